@@ -1,0 +1,261 @@
+//! Geometry types: lattice points, rings, polygons, and the flat output buffers.
+
+/// A point on the integer lattice (x grows right, y grows down).
+///
+/// # Examples
+///
+/// ```
+/// let p = tilepoly::Point::new(3, 4);
+/// assert_eq!((p.x, p.y), (3, 4));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+#[repr(C)]
+pub struct Point {
+    /// Column of the lattice line.
+    pub x: i32,
+    /// Row of the lattice line.
+    pub y: i32,
+}
+
+impl Point {
+    /// The point (x, y).
+    #[inline]
+    pub const fn new(x: i32, y: i32) -> Point {
+        Point { x, y }
+    }
+
+    /// The key of the canonical order: by y, then x.
+    #[inline]
+    pub fn yx(self) -> (i32, i32) {
+        (self.y, self.x)
+    }
+}
+
+impl From<(i32, i32)> for Point {
+    fn from((x, y): (i32, i32)) -> Point {
+        Point { x, y }
+    }
+}
+
+/// Twice the signed (shoelace) area of a closed ring given without its closing point.
+///
+/// Positive for an outer ring, negative for a hole (SPEC §2). Exact: twice an
+/// area on a grid of sides up to 2^24 fits `i64`.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{signed_area2, Point};
+/// let square = [Point::new(0, 0), Point::new(2, 0), Point::new(2, 2), Point::new(0, 2)];
+/// assert_eq!(signed_area2(&square), 8);
+/// ```
+pub fn signed_area2(ring: &[Point]) -> i64 {
+    let n = ring.len();
+    let mut sum = 0i64;
+    for i in 0..n {
+        let (p, q) = (ring[i], ring[(i + 1) % n]);
+        sum += p.x as i64 * q.y as i64 - q.x as i64 * p.y as i64;
+    }
+    sum
+}
+
+/// An owned polygon: one outer ring and its holes, each without a closing point.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{outlines, Grid, OutlineOptions};
+/// let grid = Grid::from_fn(3, 3, |x, y| !(x == 1 && y == 1))?;
+/// let polygons = outlines(&grid, &OutlineOptions::default()).to_polygons();
+/// assert_eq!(polygons[0].holes.len(), 1);
+/// assert_eq!(polygons[0].area(), 8);
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Polygon {
+    /// The outer ring (positive signed area).
+    pub outer: Vec<Point>,
+    /// The holes (negative signed area), sorted by first vertex.
+    pub holes: Vec<Vec<Point>>,
+}
+
+impl Polygon {
+    /// The area in cells: outer area minus the holes.
+    pub fn area(&self) -> i64 {
+        (signed_area2(&self.outer) + self.holes.iter().map(|h| signed_area2(h)).sum::<i64>()) / 2
+    }
+}
+
+/// Polygons with holes in flat buffers: one point buffer, ring offsets and
+/// polygon offsets. Nothing is allocated per ring.
+///
+/// Rings are stored in canonical order (by first vertex, (y, x)); each ring
+/// starts at its smallest vertex. Polygon `p` is the rings listed at
+/// `polygon_rings[polygon_starts[p]..polygon_starts[p + 1]]`, outer ring first,
+/// then its holes in order. Polygons are sorted by their first vertex.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{outlines, Grid, OutlineOptions, Point};
+/// let grid = Grid::from_fn(2, 1, |_, _| true)?;
+/// let out = outlines(&grid, &OutlineOptions::default());
+/// let poly = out.polygon(0);
+/// assert_eq!(poly.outer(), &[Point::new(0, 0), Point::new(2, 0), Point::new(2, 1), Point::new(0, 1)]);
+/// assert_eq!(poly.holes().count(), 0);
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct Outlines {
+    pub(crate) points: Vec<Point>,
+    pub(crate) ring_starts: Vec<u32>,
+    pub(crate) polygon_rings: Vec<u32>,
+    pub(crate) polygon_starts: Vec<u32>,
+}
+
+impl Outlines {
+    /// Number of polygons.
+    pub fn num_polygons(&self) -> usize {
+        self.polygon_starts.len().saturating_sub(1)
+    }
+
+    /// Number of rings (outer rings and holes).
+    pub fn num_rings(&self) -> usize {
+        self.ring_starts.len().saturating_sub(1)
+    }
+
+    /// Number of holes.
+    pub fn num_holes(&self) -> usize {
+        self.num_rings() - self.num_polygons()
+    }
+
+    /// Number of vertices over all rings.
+    pub fn num_vertices(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Every vertex, ring after ring in canonical ring order.
+    pub fn points(&self) -> &[Point] {
+        &self.points
+    }
+
+    /// Ring `i` in canonical ring order (without its closing point).
+    pub fn ring(&self, i: usize) -> &[Point] {
+        &self.points[self.ring_starts[i] as usize..self.ring_starts[i + 1] as usize]
+    }
+
+    /// All rings in canonical ring order (outer rings and holes interleaved by first vertex).
+    pub fn rings(&self) -> impl ExactSizeIterator<Item = &[Point]> + '_ {
+        (0..self.num_rings()).map(|i| self.ring(i))
+    }
+
+    /// Polygon `p`, as a view.
+    pub fn polygon(&self, p: usize) -> PolygonRef<'_> {
+        let rings = &self.polygon_rings
+            [self.polygon_starts[p] as usize..self.polygon_starts[p + 1] as usize];
+        PolygonRef { outlines: self, rings }
+    }
+
+    /// All polygons, as views, sorted by first vertex.
+    pub fn polygons(&self) -> impl ExactSizeIterator<Item = PolygonRef<'_>> + '_ {
+        (0..self.num_polygons()).map(|p| self.polygon(p))
+    }
+
+    /// Owned copies of all polygons.
+    pub fn to_polygons(&self) -> Vec<Polygon> {
+        self.polygons().map(|p| p.to_polygon()).collect()
+    }
+}
+
+/// A view of one polygon of an [`Outlines`].
+#[derive(Clone, Copy, Debug)]
+pub struct PolygonRef<'a> {
+    outlines: &'a Outlines,
+    rings: &'a [u32],
+}
+
+impl<'a> PolygonRef<'a> {
+    /// The outer ring.
+    pub fn outer(&self) -> &'a [Point] {
+        self.outlines.ring(self.rings[0] as usize)
+    }
+
+    /// The holes, sorted by first vertex.
+    pub fn holes(&self) -> impl ExactSizeIterator<Item = &'a [Point]> + 'a {
+        let outlines = self.outlines;
+        self.rings[1..].iter().map(move |&r| outlines.ring(r as usize))
+    }
+
+    /// The outer ring then the holes.
+    pub fn rings(&self) -> impl ExactSizeIterator<Item = &'a [Point]> + 'a {
+        let outlines = self.outlines;
+        self.rings.iter().map(move |&r| outlines.ring(r as usize))
+    }
+
+    /// Indices of this polygon's rings in [`Outlines::ring`] order, outer first.
+    pub fn ring_indices(&self) -> &'a [u32] {
+        self.rings
+    }
+
+    /// The area in cells.
+    pub fn area(&self) -> i64 {
+        self.rings().map(signed_area2).sum::<i64>() / 2
+    }
+
+    /// An owned copy.
+    pub fn to_polygon(&self) -> Polygon {
+        Polygon {
+            outer: self.outer().to_vec(),
+            holes: self.holes().map(<[Point]>::to_vec).collect(),
+        }
+    }
+}
+
+/// One closed ring per polygon, holes joined by zero-width channels, in flat buffers.
+///
+/// Ring `i` is polygon `i` of the [`Outlines`] of the same grid and options,
+/// starting at that polygon's first vertex. Its signed area equals the polygon's area.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{bridged, signed_area2, Grid, OutlineOptions};
+/// let grid = Grid::from_fn(3, 3, |x, y| !(x == 1 && y == 1))?;
+/// let rings = bridged(&grid, &OutlineOptions::default());
+/// assert_eq!(rings.num_rings(), 1);
+/// assert_eq!(rings.ring(0).len(), 10); // 4 + 4 corners, 2 channel ends repeated
+/// assert_eq!(signed_area2(rings.ring(0)), 2 * 8);
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct Bridged {
+    pub(crate) points: Vec<Point>,
+    pub(crate) ring_starts: Vec<u32>,
+}
+
+impl Bridged {
+    /// Number of rings (= polygons).
+    pub fn num_rings(&self) -> usize {
+        self.ring_starts.len().saturating_sub(1)
+    }
+
+    /// Number of points over all rings, channel ends counted each time they occur.
+    pub fn num_vertices(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Every point, ring after ring.
+    pub fn points(&self) -> &[Point] {
+        &self.points
+    }
+
+    /// Ring `i` (without its closing point).
+    pub fn ring(&self, i: usize) -> &[Point] {
+        &self.points[self.ring_starts[i] as usize..self.ring_starts[i + 1] as usize]
+    }
+
+    /// All rings, sorted by first vertex.
+    pub fn rings(&self) -> impl ExactSizeIterator<Item = &[Point]> + '_ {
+        (0..self.num_rings()).map(|i| self.ring(i))
+    }
+}

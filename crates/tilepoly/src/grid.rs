@@ -1,0 +1,400 @@
+//! The grid: W × H solid/empty cells in bit-packed rows.
+
+use std::fmt;
+
+/// A W × H grid of solid or empty cells, stored as bit-packed rows.
+///
+/// Row 0 is at the top, column 0 at the left; cell (x, y) covers the lattice
+/// square [x, x+1] × [y, y+1]. Each row is a run of `u64` words, bit `x % 64`
+/// of word `x / 64` holding cell x; bits past the width are always zero.
+///
+/// Constructing a grid is the fallible step (sizes are checked); every stage
+/// after it is total.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::Grid;
+///
+/// let grid = Grid::from_fn(3, 2, |x, y| x == y)?;
+/// assert!(grid.get(0, 0) && grid.get(1, 1) && !grid.get(2, 1));
+/// assert_eq!(grid.count_solid(), 2);
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+#[derive(Clone, PartialEq, Eq, Hash)]
+pub struct Grid {
+    width: u32,
+    height: u32,
+    words_per_row: usize,
+    bits: Vec<u64>,
+}
+
+/// Why a grid could not be built.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum GridError {
+    /// A side is longer than [`Grid::MAX_SIDE`], or the cell count exceeds [`Grid::MAX_CELLS`].
+    TooLarge {
+        /// Requested width in cells.
+        width: u64,
+        /// Requested height in cells.
+        height: u64,
+    },
+    /// The cell slice does not hold `width × height` entries.
+    LengthMismatch {
+        /// `width × height`.
+        expected: u64,
+        /// The slice length given.
+        actual: u64,
+    },
+}
+
+impl fmt::Display for GridError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GridError::TooLarge { width, height } => write!(
+                f,
+                "a {width} × {height} grid is too large (sides up to {} cells, at most {} cells in all)",
+                Grid::MAX_SIDE,
+                Grid::MAX_CELLS
+            ),
+            GridError::LengthMismatch { expected, actual } => {
+                write!(f, "expected {expected} cells, got {actual}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for GridError {}
+
+impl Grid {
+    /// Longest side, in cells: 2^24. Lattice coordinates up to this fit `i32`
+    /// with room to spare, and twice an area fits `i64`.
+    pub const MAX_SIDE: u32 = 1 << 24;
+    /// Most cells in one grid: 2^30 (128 MiB of bits). This bounds the number of
+    /// outline vertices below 2^32, so the tracer indexes them with `u32`.
+    pub const MAX_CELLS: u64 = 1 << 30;
+
+    /// An all-empty `width × height` grid.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::TooLarge`] past [`Grid::MAX_SIDE`] or [`Grid::MAX_CELLS`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let grid = tilepoly::Grid::new(4, 4)?;
+    /// assert_eq!(grid.count_solid(), 0);
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn new(width: u32, height: u32) -> Result<Grid, GridError> {
+        Self::check_size(width as u64, height as u64)?;
+        let words_per_row = (width as usize).div_ceil(64);
+        Ok(Grid {
+            width,
+            height,
+            words_per_row,
+            bits: vec![0; words_per_row * height as usize],
+        })
+    }
+
+    /// Checks that a `width × height` grid may be built, before anything is allocated.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::TooLarge`] past [`Grid::MAX_SIDE`] or [`Grid::MAX_CELLS`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// assert!(tilepoly::Grid::check_size(1 << 20, 512).is_ok());
+    /// assert!(tilepoly::Grid::check_size(100_000_000, 100_000_000).is_err());
+    /// ```
+    pub fn check_size(width: u64, height: u64) -> Result<(), GridError> {
+        if width > Self::MAX_SIDE as u64
+            || height > Self::MAX_SIDE as u64
+            || width * height > Self::MAX_CELLS
+        {
+            return Err(GridError::TooLarge { width, height });
+        }
+        Ok(())
+    }
+
+    /// A grid whose cell (x, y) is `f(x, y)`.
+    ///
+    /// # Errors
+    ///
+    /// As [`Grid::new`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let checker = tilepoly::Grid::from_fn(8, 8, |x, y| (x + y) % 2 == 0)?;
+    /// assert_eq!(checker.count_solid(), 32);
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn from_fn(
+        width: u32,
+        height: u32,
+        mut f: impl FnMut(u32, u32) -> bool,
+    ) -> Result<Grid, GridError> {
+        let mut grid = Grid::new(width, height)?;
+        for y in 0..height {
+            let row = grid.row_mut(y);
+            for x in 0..width {
+                if f(x, y) {
+                    row[(x / 64) as usize] |= 1 << (x % 64);
+                }
+            }
+        }
+        Ok(grid)
+    }
+
+    /// A grid from row-major booleans (`true` is solid).
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::LengthMismatch`] if `cells.len() != width × height`, else as [`Grid::new`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let grid = tilepoly::Grid::from_bools(2, 1, &[true, false])?;
+    /// assert!(grid.get(0, 0) && !grid.get(1, 0));
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn from_bools(width: u32, height: u32, cells: &[bool]) -> Result<Grid, GridError> {
+        Self::check_len(width, height, cells.len())?;
+        Grid::from_fn(width, height, |x, y| {
+            cells[y as usize * width as usize + x as usize]
+        })
+    }
+
+    /// A grid from row-major bytes: any non-zero byte is solid.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::LengthMismatch`] if `cells.len() != width × height`, else as [`Grid::new`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let grid = tilepoly::Grid::from_bytes(3, 1, &[0, 7, 1])?;
+    /// assert_eq!(grid.count_solid(), 2);
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn from_bytes(width: u32, height: u32, cells: &[u8]) -> Result<Grid, GridError> {
+        Self::check_len(width, height, cells.len())?;
+        Grid::from_fn(width, height, |x, y| {
+            cells[y as usize * width as usize + x as usize] != 0
+        })
+    }
+
+    fn check_len(width: u32, height: u32, len: usize) -> Result<(), GridError> {
+        Self::check_size(width as u64, height as u64)?;
+        let expected = width as u64 * height as u64;
+        if len as u64 != expected {
+            return Err(GridError::LengthMismatch {
+                expected,
+                actual: len as u64,
+            });
+        }
+        Ok(())
+    }
+
+    /// Width in cells.
+    #[inline]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in cells.
+    #[inline]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// `u64` words per row: `ceil(width / 64)`.
+    #[inline]
+    pub fn words_per_row(&self) -> usize {
+        self.words_per_row
+    }
+
+    /// Whether cell (x, y) is solid; cells outside the grid are empty.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let grid = tilepoly::Grid::from_fn(2, 2, |_, _| true)?;
+    /// assert!(grid.get(1, 1));
+    /// assert!(!grid.get(2, 0)); // outside
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    #[inline]
+    pub fn get(&self, x: u32, y: u32) -> bool {
+        x < self.width
+            && y < self.height
+            && self.row(y)[(x / 64) as usize] >> (x % 64) & 1 == 1
+    }
+
+    /// Like [`Grid::get`] for signed coordinates (negative is outside, so empty).
+    #[inline]
+    pub fn get_i(&self, x: i64, y: i64) -> bool {
+        x >= 0 && y >= 0 && x <= u32::MAX as i64 && y <= u32::MAX as i64 && self.get(x as u32, y as u32)
+    }
+
+    /// Sets cell (x, y). Panics if (x, y) is outside the grid.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let mut grid = tilepoly::Grid::new(3, 3)?;
+    /// grid.set(1, 2, true);
+    /// assert!(grid.get(1, 2));
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn set(&mut self, x: u32, y: u32, solid: bool) {
+        assert!(x < self.width && y < self.height, "cell ({x}, {y}) is outside the grid");
+        let word = &mut self.row_mut(y)[(x / 64) as usize];
+        let bit = 1u64 << (x % 64);
+        if solid {
+            *word |= bit;
+        } else {
+            *word &= !bit;
+        }
+    }
+
+    /// The packed words of row `y` (bits past the width are zero).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let grid = tilepoly::Grid::from_fn(3, 1, |x, _| x != 1)?;
+    /// assert_eq!(grid.row(0), &[0b101]);
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    #[inline]
+    pub fn row(&self, y: u32) -> &[u64] {
+        let start = y as usize * self.words_per_row;
+        &self.bits[start..start + self.words_per_row]
+    }
+
+    /// The packed words of row `y`, mutable. Keep bits past the width zero.
+    fn row_mut(&mut self, y: u32) -> &mut [u64] {
+        let start = y as usize * self.words_per_row;
+        &mut self.bits[start..start + self.words_per_row]
+    }
+
+    /// Number of solid cells.
+    pub fn count_solid(&self) -> u64 {
+        self.bits.iter().map(|w| w.count_ones() as u64).sum()
+    }
+
+    /// First column of the run of cells equal to cell `x` in row `y`.
+    pub(crate) fn run_start(&self, y: u32, x: u32) -> u32 {
+        let flip = if self.get(x, y) { u64::MAX } else { 0 };
+        let row = self.row(y);
+        let mut k = (x / 64) as usize;
+        // Cells at or below x that differ from cell x, as set bits.
+        let below = if x % 64 == 63 { u64::MAX } else { (1u64 << (x % 64 + 1)) - 1 };
+        let mut differ = (row[k] ^ flip) & below;
+        loop {
+            if differ != 0 {
+                return (k as u32) * 64 + (63 - differ.leading_zeros()) + 1;
+            }
+            if k == 0 {
+                return 0;
+            }
+            k -= 1;
+            differ = row[k] ^ flip;
+        }
+    }
+
+    /// Last column of the run of cells equal to cell `x` in row `y`.
+    pub(crate) fn run_end(&self, y: u32, x: u32) -> u32 {
+        let flip = if self.get(x, y) { u64::MAX } else { 0 };
+        let row = self.row(y);
+        let mut k = (x / 64) as usize;
+        let mut differ = (row[k] ^ flip) & (u64::MAX << (x % 64));
+        loop {
+            if differ != 0 {
+                // Bits past the width are zero (empty): an empty run is clamped to the width.
+                return ((k as u32) * 64 + differ.trailing_zeros()).min(self.width) - 1;
+            }
+            k += 1;
+            if k == row.len() {
+                return self.width - 1;
+            }
+            differ = row[k] ^ flip;
+        }
+    }
+
+    /// Whether cells `x0..=x1` of row `y` are all solid (`y` must be a row).
+    pub(crate) fn all_solid(&self, y: u32, x0: u32, x1: u32) -> bool {
+        debug_assert!(x0 <= x1 && x1 < self.width);
+        let row = self.row(y);
+        let (k0, k1) = ((x0 / 64) as usize, (x1 / 64) as usize);
+        let lo = u64::MAX << (x0 % 64);
+        let hi = u64::MAX >> (63 - x1 % 64);
+        if k0 == k1 {
+            let m = lo & hi;
+            return row[k0] & m == m;
+        }
+        row[k0] & lo == lo && row[k0 + 1..k1].iter().all(|&w| w == u64::MAX) && row[k1] & hi == hi
+    }
+}
+
+impl fmt::Debug for Grid {
+    /// Prints the grid as a picture: `#` solid, `.` empty.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "Grid {} × {}", self.width, self.height)?;
+        for y in 0..self.height {
+            for x in 0..self.width {
+                f.write_str(if self.get(x, y) { "#" } else { "." })?;
+            }
+            writeln!(f)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row_grid(s: &str) -> Grid {
+        let b: Vec<bool> = s.bytes().map(|c| c == b'#').collect();
+        Grid::from_bools(b.len() as u32, 1, &b).unwrap()
+    }
+
+    #[test]
+    fn runs_across_words() {
+        let s = format!("{}{}{}", ".".repeat(3), "#".repeat(130), ".".repeat(2));
+        let g = row_grid(&s);
+        for x in [3, 64, 100, 132] {
+            assert_eq!(g.run_start(0, x), 3);
+            assert_eq!(g.run_end(0, x), 132);
+        }
+        assert!(g.all_solid(0, 3, 132));
+        assert!(!g.all_solid(0, 2, 132));
+        assert!(!g.all_solid(0, 3, 133));
+        assert_eq!((g.run_start(0, 1), g.run_end(0, 1)), (0, 2));
+        assert_eq!((g.run_start(0, 134), g.run_end(0, 134)), (133, 134));
+        let full = row_grid(&"#".repeat(128));
+        assert_eq!(full.run_start(0, 127), 0);
+        assert_eq!(full.run_end(0, 0), 127);
+        assert!(full.all_solid(0, 0, 127));
+    }
+
+    #[test]
+    fn sizes_are_checked_before_allocating() {
+        assert!(matches!(Grid::new(1 << 25, 1), Err(GridError::TooLarge { .. })));
+        assert!(matches!(Grid::new(1 << 20, 1 << 20), Err(GridError::TooLarge { .. })));
+        assert!(Grid::new(1 << 20, 4).is_ok());
+        assert!(matches!(
+            Grid::from_bools(2, 2, &[true]),
+            Err(GridError::LengthMismatch { expected: 4, actual: 1 })
+        ));
+    }
+}

@@ -1,0 +1,57 @@
+//! Property tests: the fast tracer against the classic reference, and every
+//! invariant of SPEC §2, on random grids of both connectivities.
+
+use proptest::prelude::*;
+use testkit::{check_bridged, check_outlines, reference_outlines};
+use tilepoly::{Connectivity, Grid, OutlineOptions, Tracer};
+
+/// Random grids up to `max` × `max` with solid density 0.1–0.9.
+fn grids(max: u32) -> impl Strategy<Value = Grid> {
+    (0..=max, 0..=max, 0.1f64..0.9, any::<u64>())
+        .prop_map(|(w, h, p, seed)| testkit::noise(w, h, p, seed))
+}
+
+fn connectivity() -> impl Strategy<Value = Connectivity> {
+    prop_oneof![Just(Connectivity::Four), Just(Connectivity::Eight)]
+}
+
+fn check_all(grid: &Grid, conn: Connectivity) -> Result<(), TestCaseError> {
+    let opts = OutlineOptions::default().with_connectivity(conn);
+    let mut tracer = Tracer::new();
+    let out = tracer.outlines(grid, &opts);
+    let expected = reference_outlines(grid, conn);
+    prop_assert_eq!(out.to_polygons(), expected, "fast != reference on\n{:?}", grid);
+    check_outlines(grid, conn, &out).map_err(|e| TestCaseError::fail(format!("{e}\n{grid:?}")))?;
+    let bridged = tracer.bridged(grid, &opts);
+    check_bridged(grid, &out, &bridged).map_err(|e| TestCaseError::fail(format!("{e}\n{grid:?}")))?;
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn small_grids_match_reference_and_invariants(grid in grids(12), conn in connectivity()) {
+        check_all(&grid, conn)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    #[test]
+    fn grids_up_to_64_match_reference_and_invariants(grid in grids(64), conn in connectivity()) {
+        check_all(&grid, conn)?;
+    }
+}
+
+/// Wider than one machine word, so runs and vertices cross word boundaries.
+#[test]
+fn wide_and_tall_grids() {
+    for (w, h, p, seed) in [(200, 9, 0.5, 1), (130, 40, 0.3, 2), (65, 65, 0.7, 3), (128, 3, 0.5, 4), (3, 300, 0.5, 5)] {
+        let grid = testkit::noise(w, h, p, seed);
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            check_all(&grid, conn).unwrap();
+        }
+    }
+}
