@@ -74,7 +74,8 @@ pub fn rasterize<'a>(w: u32, h: u32, rings: impl IntoIterator<Item = &'a [Point]
                     continue;
                 }
                 // X − ½ = num / den at Y = y + ½.
-                let (mut num, mut den) = (2 * px * dy + (2 * y + 1 - 2 * py) * (qx - px) - dy, 2 * dy);
+                let (mut num, mut den) =
+                    (2 * px * dy + (2 * y + 1 - 2 * py) * (qx - px) - dy, 2 * dy);
                 if den < 0 {
                     num = -num;
                     den = -den;
@@ -114,12 +115,21 @@ pub fn check_outlines(grid: &Grid, conn: Connectivity, out: &Outlines) -> Result
         let n = ring.len();
         ensure!(n >= 4, "ring {r} has {n} vertices");
         let min = ring.iter().map(|p| p.yx()).min().unwrap();
-        ensure!(ring[0].yx() == min, "ring {r} does not start at its smallest vertex");
+        ensure!(
+            ring[0].yx() == min,
+            "ring {r} does not start at its smallest vertex"
+        );
         for i in 0..n {
             let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
             ensure!(a != b, "ring {r} repeats {b:?}");
-            ensure!(a.x == b.x || a.y == b.y, "ring {r}: edge {a:?}–{b:?} not axis-aligned");
-            ensure!((a.x == b.x) != (b.x == c.x), "ring {r}: {a:?} {b:?} {c:?} collinear");
+            ensure!(
+                a.x == b.x || a.y == b.y,
+                "ring {r}: edge {a:?}–{b:?} not axis-aligned"
+            );
+            ensure!(
+                (a.x == b.x) != (b.x == c.x),
+                "ring {r}: {a:?} {b:?} {c:?} collinear"
+            );
         }
         let mut seen: HashMap<Point, usize> = HashMap::new();
         for &p in ring {
@@ -128,18 +138,27 @@ pub fn check_outlines(grid: &Grid, conn: Connectivity, out: &Outlines) -> Result
         for (p, k) in seen {
             match conn {
                 Connectivity::Four => ensure!(k == 1, "ring {r} touches itself at {p:?}"),
-                _ => ensure!(k == 1 || (k == 2 && is_pinch(grid, p)), "ring {r} repeats {p:?}"),
+                _ => ensure!(
+                    k == 1 || (k == 2 && is_pinch(grid, p)),
+                    "ring {r} repeats {p:?}"
+                ),
             }
         }
         if r > 0 {
-            ensure!(out.ring(r - 1)[0].yx() < ring[0].yx(), "rings out of order at {r}");
+            ensure!(
+                out.ring(r - 1)[0].yx() < ring[0].yx(),
+                "rings out of order at {r}"
+            );
         }
     }
     let labels = components(grid, conn);
     let mut seen_labels = std::collections::HashSet::new();
     let mut last_first = None;
     for (p, poly) in out.polygons().enumerate() {
-        ensure!(signed_area2(poly.outer()) > 0, "polygon {p}: outer ring not positive");
+        ensure!(
+            signed_area2(poly.outer()) > 0,
+            "polygon {p}: outer ring not positive"
+        );
         let mut prev = None;
         for hole in poly.holes() {
             ensure!(signed_area2(hole) < 0, "polygon {p}: hole not negative");
@@ -158,7 +177,10 @@ pub fn check_outlines(grid: &Grid, conn: Connectivity, out: &Outlines) -> Result
             if wn == 1 {
                 count += 1;
                 ensure!(labels[i] != u32::MAX, "polygon {p} covers empty cell {i}");
-                ensure!(label.is_none() || label == Some(labels[i]), "polygon {p} spans components");
+                ensure!(
+                    label.is_none() || label == Some(labels[i]),
+                    "polygon {p} spans components"
+                );
                 label = Some(labels[i]);
             }
         }
@@ -168,7 +190,10 @@ pub fn check_outlines(grid: &Grid, conn: Connectivity, out: &Outlines) -> Result
             count == labels.iter().filter(|&&l| l == label).count(),
             "polygon {p} misses cells of its component"
         );
-        ensure!(poly.area() == count as i64, "polygon {p}: area != cell count");
+        ensure!(
+            poly.area() == count as i64,
+            "polygon {p}: area != cell count"
+        );
     }
     let all = rasterize(w, h, out.rings());
     for y in 0..h {
@@ -194,14 +219,22 @@ fn on_segment(a: Point, b: Point, p: Point) -> bool {
 
 /// Whether segments p–q and r–s meet only at points in `allowed`.
 fn meet_only_at(p: Point, q: Point, r: Point, s: Point, allowed: &[Point]) -> bool {
-    let (d1, d2, d3, d4) = (orient(r, s, p), orient(r, s, q), orient(p, q, r), orient(p, q, s));
+    let (d1, d2, d3, d4) = (
+        orient(r, s, p),
+        orient(r, s, q),
+        orient(p, q, r),
+        orient(p, q, s),
+    );
     if ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)) {
         return false;
     }
     if d1 == 0 && d2 == 0 {
         // Collinear: the overlap, along the dominant axis.
         let key = |t: Point| if p.x != q.x { t.x } else { t.y };
-        let (lo, hi) = (key(p).min(key(q)).max(key(r).min(key(s))), key(p).max(key(q)).min(key(r).max(key(s))));
+        let (lo, hi) = (
+            key(p).min(key(q)).max(key(r).min(key(s))),
+            key(p).max(key(q)).min(key(r).max(key(s))),
+        );
         if lo > hi {
             return true;
         }
@@ -225,7 +258,11 @@ fn meet_only_at(p: Point, q: Point, r: Point, s: Point, allowed: &[Point]) -> bo
 /// # Errors
 ///
 /// The first invariant that fails.
-pub fn check_bridged(grid: &Grid, outlines: &Outlines, bridged: &Bridged) -> Result<(), CheckError> {
+pub fn check_bridged(
+    grid: &Grid,
+    outlines: &Outlines,
+    bridged: &Bridged,
+) -> Result<(), CheckError> {
     ensure!(
         bridged.num_rings() == outlines.num_polygons(),
         "{} bridged rings for {} polygons",
@@ -239,8 +276,15 @@ pub fn check_bridged(grid: &Grid, outlines: &Outlines, bridged: &Bridged) -> Res
     let mut channels: Vec<(Point, Point)> = Vec::new();
     for (i, poly) in outlines.polygons().enumerate() {
         let ring = bridged.ring(i);
-        ensure!(ring[0] == poly.outer()[0], "ring {i} starts at {:?}", ring[0]);
-        ensure!(signed_area2(ring) == 2 * poly.area(), "ring {i}: area differs from its polygon");
+        ensure!(
+            ring[0] == poly.outer()[0],
+            "ring {i} starts at {:?}",
+            ring[0]
+        );
+        ensure!(
+            signed_area2(ring) == 2 * poly.area(),
+            "ring {i}: area differs from its polygon"
+        );
         let mut count: HashMap<(Point, Point), i64> = HashMap::new();
         for k in 0..ring.len() {
             let e = (ring[k], ring[(k + 1) % ring.len()]);
@@ -250,14 +294,21 @@ pub fn check_bridged(grid: &Grid, outlines: &Outlines, bridged: &Bridged) -> Res
         let mut hole_channels = 0;
         for (&(a, b), &k) in &count.clone() {
             if let Some(&back) = count.get(&(b, a)) {
-                ensure!(k == 1 && back == 1, "ring {i}: channel {a:?}–{b:?} used {k}/{back} times");
+                ensure!(
+                    k == 1 && back == 1,
+                    "ring {i}: channel {a:?}–{b:?} used {k}/{back} times"
+                );
                 if (a.yx()) < (b.yx()) {
                     channels.push((a, b));
                     hole_channels += 1;
                 }
             }
         }
-        ensure!(hole_channels == poly.holes().count(), "ring {i}: {hole_channels} channels for {} holes", poly.holes().count());
+        ensure!(
+            hole_channels == poly.holes().count(),
+            "ring {i}: {hole_channels} channels for {} holes",
+            poly.holes().count()
+        );
         let mut rest: HashMap<(Point, Point), i64> = count
             .into_iter()
             .filter(|&((a, b), _)| !channels.contains(&(a, b)) && !channels.contains(&(b, a)))
@@ -269,19 +320,31 @@ pub fn check_bridged(grid: &Grid, outlines: &Outlines, bridged: &Bridged) -> Res
                 *slot -= 1;
             }
         }
-        ensure!(rest.values().all(|&v| v == 0), "ring {i}: edges differ from the polygon's");
+        ensure!(
+            rest.values().all(|&v| v == 0),
+            "ring {i}: edges differ from the polygon's"
+        );
     }
     for (c, &(p, q)) in channels.iter().enumerate() {
         // Inside the solid: a point of its interior lies in (or between) solid cells.
         let (mx, my) = ((p.x + q.x) as i64, (p.y + q.y) as i64);
         let cell = |m2: i64| if m2 % 2 != 0 { (m2 - 1) / 2 } else { m2 / 2 };
-        ensure!(grid.get_i(cell(mx), cell(my)), "channel {p:?}–{q:?} runs outside the solid");
+        ensure!(
+            grid.get_i(cell(mx), cell(my)),
+            "channel {p:?}–{q:?} runs outside the solid"
+        );
         for &(r, s) in &all_edges {
-            ensure!(meet_only_at(p, q, r, s, &[p, q]), "channel {p:?}–{q:?} meets edge {r:?}–{s:?}");
+            ensure!(
+                meet_only_at(p, q, r, s, &[p, q]),
+                "channel {p:?}–{q:?} meets edge {r:?}–{s:?}"
+            );
         }
         for &(r, s) in &channels[c + 1..] {
             let shared: Vec<Point> = [p, q].into_iter().filter(|t| *t == r || *t == s).collect();
-            ensure!(meet_only_at(p, q, r, s, &shared), "channels {p:?}–{q:?} and {r:?}–{s:?} meet");
+            ensure!(
+                meet_only_at(p, q, r, s, &shared),
+                "channels {p:?}–{q:?} and {r:?}–{s:?} meet"
+            );
         }
     }
     Ok(())

@@ -20,7 +20,11 @@ pub fn golden_dir(
         .filter(|p| p.to_string_lossy().ends_with(input_suffix))
         .collect();
     inputs.sort();
-    assert!(!inputs.is_empty(), "no {input_suffix} inputs in {}", dir.display());
+    assert!(
+        !inputs.is_empty(),
+        "no {input_suffix} inputs in {}",
+        dir.display()
+    );
     let mut failures = Vec::new();
     for input in &inputs {
         let name = input.to_string_lossy();

@@ -36,7 +36,11 @@ pub fn grid(picture: &str) -> Grid {
         .map(str::trim)
         .skip_while(|l| l.is_empty())
         .collect();
-    let mut rows: Vec<&str> = rows.into_iter().rev().skip_while(|l| l.is_empty()).collect();
+    let mut rows: Vec<&str> = rows
+        .into_iter()
+        .rev()
+        .skip_while(|l| l.is_empty())
+        .collect();
     rows.reverse();
     let h = rows.len() as u32;
     let w = rows.first().map_or(0, |r| r.len()) as u32;

@@ -28,7 +28,16 @@ pub fn components(grid: &Grid, conn: Connectivity) -> Vec<u32> {
     let mut stack = Vec::new();
     let steps: &[(i64, i64)] = match conn {
         Connectivity::Four => &[(1, 0), (-1, 0), (0, 1), (0, -1)],
-        _ => &[(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)],
+        _ => &[
+            (1, 0),
+            (-1, 0),
+            (0, 1),
+            (0, -1),
+            (1, 1),
+            (1, -1),
+            (-1, 1),
+            (-1, -1),
+        ],
     };
     for y in 0..h {
         for x in 0..w {

@@ -28,6 +28,8 @@ use std::cmp::Ordering;
 /// Scratch buffers of the bridge stage, kept by [`crate::Tracer`].
 #[derive(Default, Debug)]
 pub(crate) struct Scratch {
+    /// Positions of the sweep's nodes, then of the copies made by splices.
+    pos: Vec<Point>,
     succ: Vec<u32>,
     prev: Vec<u32>,
     dup: Vec<u32>,
@@ -44,7 +46,10 @@ fn code(grid: &Grid, x: i64, y: i64) -> u8 {
 
 /// Whether lattice point (x, y) is a vertex: not uniform, not on a straight edge.
 fn is_vertex(grid: &Grid, x: i64, y: i64) -> bool {
-    !matches!(code(grid, x, y), 0b0000 | 0b1111 | 0b0011 | 0b1100 | 0b0101 | 0b1010)
+    !matches!(
+        code(grid, x, y),
+        0b0000 | 0b1111 | 0b0011 | 0b1100 | 0b0101 | 0b1010
+    )
 }
 
 fn pt(x: u32, y: u32) -> Point {
@@ -124,9 +129,9 @@ fn ccw_cmp(base: (i64, i64), u: (i64, i64), v: (i64, i64)) -> Ordering {
 }
 
 impl Scratch {
-    fn copy_node(&mut self, pos: &mut Vec<Point>, n: u32) -> u32 {
-        let c = pos.len() as u32;
-        pos.push(pos[n as usize]);
+    fn copy_node(&mut self, n: u32) -> u32 {
+        let c = self.pos.len() as u32;
+        self.pos.push(self.pos[n as usize]);
         self.succ.push(NONE);
         self.prev.push(NONE);
         self.dup.push(self.dup[n as usize]);
@@ -136,10 +141,10 @@ impl Scratch {
 
     /// Whether direction `d` from node `n` lies strictly inside n's interior
     /// wedge (counterclockwise from its outgoing edge to its incoming one).
-    fn in_wedge(&self, pos: &[Point], n: u32, d: (i64, i64)) -> bool {
-        let at = pos[n as usize];
-        let out = sub(pos[self.succ[n as usize] as usize], at);
-        let back = sub(pos[self.prev[n as usize] as usize], at);
+    fn in_wedge(&self, n: u32, d: (i64, i64)) -> bool {
+        let at = self.pos[n as usize];
+        let out = sub(self.pos[self.succ[n as usize] as usize], at);
+        let back = sub(self.pos[self.prev[n as usize] as usize], at);
         let same_as_out = cross(out, d) == 0 && out.0 * d.0 + out.1 * d.1 > 0;
         !same_as_out && ccw_cmp(out, d, back) == Ordering::Less
     }
@@ -148,7 +153,7 @@ impl Scratch {
     /// of the nodes whose wedge holds `d`, the one whose outgoing edge comes last
     /// before `d` counterclockwise.
     fn pick(&self, trace: &Trace, v: Point, d: (i64, i64)) -> u32 {
-        let row = &trace.pos
+        let row = &self.pos
             [trace.row_start[v.y as usize] as usize..trace.row_start[v.y as usize + 1] as usize];
         let i = row.partition_point(|p| p.x < v.x);
         debug_assert!(row.get(i) == Some(&v), "the target is a vertex");
@@ -156,13 +161,13 @@ impl Scratch {
         let mut best = NONE;
         let mut best_out = (0, 0);
         for orig in first..first + 2 {
-            if trace.pos.get(orig as usize) != Some(&v) {
+            if orig as usize >= trace.len || self.pos[orig as usize] != v {
                 break;
             }
             let mut n = orig;
             while n != NONE {
-                if self.in_wedge(&trace.pos, n, d) {
-                    let out = sub(trace.pos[self.succ[n as usize] as usize], v);
+                if self.in_wedge(n, d) {
+                    let out = sub(self.pos[self.succ[n as usize] as usize], v);
                     if best == NONE || ccw_cmp(d, best_out, out) == Ordering::Less {
                         best = n;
                         best_out = out;
@@ -177,9 +182,9 @@ impl Scratch {
 
     /// Joins the ring through `a` to the ring through `b` along the segment a–b:
     /// … a → b … (b's ring) … b' → a' → (a's old successor) …
-    fn splice(&mut self, pos: &mut Vec<Point>, a: u32, b: u32) {
-        let a2 = self.copy_node(pos, a);
-        let b2 = self.copy_node(pos, b);
+    fn splice(&mut self, a: u32, b: u32) {
+        let a2 = self.copy_node(a);
+        let b2 = self.copy_node(b);
         let an = self.succ[a as usize];
         let bp = self.prev[b as usize];
         self.succ[a as usize] = b;
@@ -202,7 +207,9 @@ pub(crate) fn bridge(
     out: &mut Bridged,
 ) {
     s.succ.clear();
-    s.succ.extend_from_slice(&trace.next);
+    s.succ.extend_from_slice(&trace.next[..trace.len]);
+    s.pos.clear();
+    s.pos.extend_from_slice(&trace.pos[..trace.len]);
     assemble::walk::<false>(trace, rings, &mut s.outlines);
     let n = s.succ.len();
     s.prev.clear();
@@ -221,7 +228,7 @@ pub(crate) fn bridge(
             continue;
         }
         // A hole: f is its smallest vertex, with the hole's cell below right.
-        let h = trace.pos[f as usize];
+        let h = s.pos[f as usize];
         let (q, v) = match code(grid, h.x as i64, h.y as i64) {
             0b0111 => (f, up_left(grid, h, true)),
             c => {
@@ -229,7 +236,7 @@ pub(crate) fn bridge(
                 // right end of the hole's top edge instead.
                 debug_assert_eq!(c, 0b0110);
                 let p = s.prev[f as usize];
-                let pp = trace.pos[p as usize];
+                let pp = s.pos[p as usize];
                 match code(grid, pp.x as i64, pp.y as i64) {
                     0b1011 => (p, up_right(grid, pp)),
                     c => {
@@ -239,9 +246,9 @@ pub(crate) fn bridge(
                 }
             }
         };
-        let qp = trace.pos[q as usize];
+        let qp = s.pos[q as usize];
         let a = s.pick(trace, v, sub(qp, v));
-        s.splice(&mut trace.pos, a, q);
+        s.splice(a, q);
     }
 
     out.points.clear();
@@ -251,7 +258,7 @@ pub(crate) fn bridge(
     for &f in &outer_first {
         let mut i = f;
         loop {
-            out.points.push(trace.pos[i as usize]);
+            out.points.push(s.pos[i as usize]);
             i = s.succ[i as usize];
             if i == f {
                 break;

@@ -153,7 +153,10 @@ impl Outlines {
     pub fn polygon(&self, p: usize) -> PolygonRef<'_> {
         let rings = &self.polygon_rings
             [self.polygon_starts[p] as usize..self.polygon_starts[p + 1] as usize];
-        PolygonRef { outlines: self, rings }
+        PolygonRef {
+            outlines: self,
+            rings,
+        }
     }
 
     /// All polygons, as views, sorted by first vertex.
@@ -183,7 +186,9 @@ impl<'a> PolygonRef<'a> {
     /// The holes, sorted by first vertex.
     pub fn holes(&self) -> impl ExactSizeIterator<Item = &'a [Point]> + 'a {
         let outlines = self.outlines;
-        self.rings[1..].iter().map(move |&r| outlines.ring(r as usize))
+        self.rings[1..]
+            .iter()
+            .map(move |&r| outlines.ring(r as usize))
     }
 
     /// The outer ring then the holes.

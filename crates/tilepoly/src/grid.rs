@@ -233,15 +233,17 @@ impl Grid {
     /// ```
     #[inline]
     pub fn get(&self, x: u32, y: u32) -> bool {
-        x < self.width
-            && y < self.height
-            && self.row(y)[(x / 64) as usize] >> (x % 64) & 1 == 1
+        x < self.width && y < self.height && self.row(y)[(x / 64) as usize] >> (x % 64) & 1 == 1
     }
 
     /// Like [`Grid::get`] for signed coordinates (negative is outside, so empty).
     #[inline]
     pub fn get_i(&self, x: i64, y: i64) -> bool {
-        x >= 0 && y >= 0 && x <= u32::MAX as i64 && y <= u32::MAX as i64 && self.get(x as u32, y as u32)
+        x >= 0
+            && y >= 0
+            && x <= u32::MAX as i64
+            && y <= u32::MAX as i64
+            && self.get(x as u32, y as u32)
     }
 
     /// Sets cell (x, y). Panics if (x, y) is outside the grid.
@@ -255,7 +257,10 @@ impl Grid {
     /// # Ok::<(), tilepoly::GridError>(())
     /// ```
     pub fn set(&mut self, x: u32, y: u32, solid: bool) {
-        assert!(x < self.width && y < self.height, "cell ({x}, {y}) is outside the grid");
+        assert!(
+            x < self.width && y < self.height,
+            "cell ({x}, {y}) is outside the grid"
+        );
         let word = &mut self.row_mut(y)[(x / 64) as usize];
         let bit = 1u64 << (x % 64);
         if solid {
@@ -297,7 +302,11 @@ impl Grid {
         let row = self.row(y);
         let mut k = (x / 64) as usize;
         // Cells at or below x that differ from cell x, as set bits.
-        let below = if x % 64 == 63 { u64::MAX } else { (1u64 << (x % 64 + 1)) - 1 };
+        let below = if x % 64 == 63 {
+            u64::MAX
+        } else {
+            (1u64 << (x % 64 + 1)) - 1
+        };
         let mut differ = (row[k] ^ flip) & below;
         loop {
             if differ != 0 {
@@ -389,12 +398,21 @@ mod tests {
 
     #[test]
     fn sizes_are_checked_before_allocating() {
-        assert!(matches!(Grid::new(1 << 25, 1), Err(GridError::TooLarge { .. })));
-        assert!(matches!(Grid::new(1 << 20, 1 << 20), Err(GridError::TooLarge { .. })));
+        assert!(matches!(
+            Grid::new(1 << 25, 1),
+            Err(GridError::TooLarge { .. })
+        ));
+        assert!(matches!(
+            Grid::new(1 << 20, 1 << 20),
+            Err(GridError::TooLarge { .. })
+        ));
         assert!(Grid::new(1 << 20, 4).is_ok());
         assert!(matches!(
             Grid::from_bools(2, 2, &[true]),
-            Err(GridError::LengthMismatch { expected: 4, actual: 1 })
+            Err(GridError::LengthMismatch {
+                expected: 4,
+                actual: 1
+            })
         ));
     }
 }

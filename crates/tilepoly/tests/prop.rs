@@ -11,6 +11,14 @@ fn grids(max: u32) -> impl Strategy<Value = Grid> {
         .prop_map(|(w, h, p, seed)| testkit::noise(w, h, p, seed))
 }
 
+/// `default` cases, or `PROPTEST_CASES` from the environment for a longer run.
+fn cases(default: u32) -> ProptestConfig {
+    let n = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok());
+    ProptestConfig::with_cases(n.unwrap_or(default))
+}
+
 fn connectivity() -> impl Strategy<Value = Connectivity> {
     prop_oneof![Just(Connectivity::Four), Just(Connectivity::Eight)]
 }
@@ -20,15 +28,21 @@ fn check_all(grid: &Grid, conn: Connectivity) -> Result<(), TestCaseError> {
     let mut tracer = Tracer::new();
     let out = tracer.outlines(grid, &opts);
     let expected = reference_outlines(grid, conn);
-    prop_assert_eq!(out.to_polygons(), expected, "fast != reference on\n{:?}", grid);
+    prop_assert_eq!(
+        out.to_polygons(),
+        expected,
+        "fast != reference on\n{:?}",
+        grid
+    );
     check_outlines(grid, conn, &out).map_err(|e| TestCaseError::fail(format!("{e}\n{grid:?}")))?;
     let bridged = tracer.bridged(grid, &opts);
-    check_bridged(grid, &out, &bridged).map_err(|e| TestCaseError::fail(format!("{e}\n{grid:?}")))?;
+    check_bridged(grid, &out, &bridged)
+        .map_err(|e| TestCaseError::fail(format!("{e}\n{grid:?}")))?;
     Ok(())
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+    #![proptest_config(cases(512))]
 
     #[test]
     fn small_grids_match_reference_and_invariants(grid in grids(12), conn in connectivity()) {
@@ -37,7 +51,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #![proptest_config(cases(96))]
 
     #[test]
     fn grids_up_to_64_match_reference_and_invariants(grid in grids(64), conn in connectivity()) {
@@ -48,7 +62,13 @@ proptest! {
 /// Wider than one machine word, so runs and vertices cross word boundaries.
 #[test]
 fn wide_and_tall_grids() {
-    for (w, h, p, seed) in [(200, 9, 0.5, 1), (130, 40, 0.3, 2), (65, 65, 0.7, 3), (128, 3, 0.5, 4), (3, 300, 0.5, 5)] {
+    for (w, h, p, seed) in [
+        (200, 9, 0.5, 1),
+        (130, 40, 0.3, 2),
+        (65, 65, 0.7, 3),
+        (128, 3, 0.5, 4),
+        (3, 300, 0.5, 5),
+    ] {
         let grid = testkit::noise(w, h, p, seed);
         for conn in [Connectivity::Four, Connectivity::Eight] {
             check_all(&grid, conn).unwrap();

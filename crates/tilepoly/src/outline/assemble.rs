@@ -29,19 +29,24 @@ pub(crate) struct Rings {
 /// links are consumed: afterwards `trace.next[n]` holds n's ring index.
 pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: &mut Outlines) {
     let Trace {
-        pos, next, cands, ..
+        len,
+        pos,
+        next,
+        cands,
+        ..
     } = trace;
+    let len = *len;
     rings.first.clear();
     rings.polygon.clear();
     rings.num_polygons = 0;
     if EMIT {
         out.points.clear();
-        out.points.reserve(pos.len());
+        out.points.reserve(len);
         out.ring_starts.clear();
         out.ring_starts.push(0);
     }
     let mut cand = 0usize;
-    for f in 0..pos.len() {
+    for f in 0..len {
         if next[f] & VISITED != 0 {
             continue;
         }

@@ -101,7 +101,13 @@ impl Tracer {
     pub fn bridged(&mut self, grid: &Grid, options: &OutlineOptions) -> Bridged {
         self.sweep(grid, options);
         let mut out = Bridged::default();
-        crate::bridge::bridge(grid, &mut self.trace, &mut self.rings, &mut self.bridge, &mut out);
+        crate::bridge::bridge(
+            grid,
+            &mut self.trace,
+            &mut self.rings,
+            &mut self.bridge,
+            &mut out,
+        );
         out
     }
 

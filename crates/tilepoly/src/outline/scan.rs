@@ -23,6 +23,8 @@ pub(crate) const NONE: u32 = u32::MAX;
 /// The sweep's output: vertex nodes in (y, x) order with their successors.
 #[derive(Default, Debug)]
 pub(crate) struct Trace {
+    /// Number of nodes; `pos` and `next` are longer (reused capacity, a spare slot).
+    pub len: usize,
     /// Position of each node; nodes are numbered in sweep order, so sorted by (y, x).
     pub pos: Vec<Point>,
     /// Successor of each node along its ring (solid on the left).
@@ -34,8 +36,10 @@ pub(crate) struct Trace {
     pub cands: Vec<(u32, u32)>,
     /// 4-connectivity only: pinch node pairs with the sweep paths they lie on.
     pub pinches: Vec<[u32; 4]>,
+    /// 4-connectivity only: pairs of sweep paths that meet at a node.
+    unions: Vec<(u32, u32)>,
     /// Union-find parents over sweep paths (4-connectivity only).
-    pub paths: Vec<u32>,
+    paths: Vec<u32>,
     open: Vec<u32>,
     open_path: Vec<u32>,
     zero_row: Vec<u64>,
@@ -50,11 +54,11 @@ impl Trace {
         let wpr = grid.words_per_row();
         // Lattice points 0..=w need one more bit than the cells.
         let nwords = w as usize / 64 + 1;
-        self.pos.clear();
-        self.next.clear();
+        self.len = 0;
         self.row_start.clear();
         self.cands.clear();
         self.pinches.clear();
+        self.unions.clear();
         self.paths.clear();
         self.open.clear();
         self.open.resize(w as usize + 1, NONE);
@@ -65,15 +69,34 @@ impl Trace {
         let mut zero_row = std::mem::take(&mut self.zero_row);
         zero_row.clear();
         zero_row.resize(wpr, 0);
+        let mut new_path = 0u32;
 
         for y in 0..=h {
-            self.row_start.push(self.pos.len() as u32);
+            self.row_start.push(self.len as u32);
+            // Room for the most nodes a row can make.
+            let room = self.len + 2 * (w as usize + 1);
+            if self.pos.len() < room {
+                let grow = room.max(self.pos.len() * 2);
+                self.pos.resize(grow, Point::default());
+                self.next.resize(grow, NONE);
+            }
             let above: &[u64] = if y > 0 { grid.row(y - 1) } else { &zero_row };
             let below: &[u64] = if y < h { grid.row(y) } else { &zero_row };
-            let mut row = Row {
+            // Locals, so the hot loop keeps its pointers in registers.
+            let mut cx = Ctx {
+                grid,
                 y,
+                pos: &mut self.pos[..],
+                next: &mut self.next[..],
+                open: &mut self.open[..],
+                open_path: &mut self.open_path[..],
+                cands: &mut self.cands,
+                unions: &mut self.unions,
+                pinches: &mut self.pinches,
+                len: self.len as u32,
                 pending: NONE,
                 pend_path: NONE,
+                new_path,
             };
             let (mut carry_a, mut carry_c) = (0u64, 0u64);
             for k in 0..nwords {
@@ -89,134 +112,34 @@ impl Trace {
                 while verts != 0 {
                     let i = verts.trailing_zeros();
                     verts &= verts - 1;
-                    let code = (a >> i & 1) | (b >> i & 1) << 1 | (c >> i & 1) << 2 | (d >> i & 1) << 3;
+                    let code =
+                        (a >> i & 1) | (b >> i & 1) << 1 | (c >> i & 1) << 2 | (d >> i & 1) << 3;
                     let x = k as u32 * 64 + i;
-                    self.vertex::<FOUR>(grid, &mut row, x, code as u8);
+                    // Cells a = 1, b = 2, c = 4, d = 8. A node has an edge up if
+                    // a != b (running up if b is solid), else down; one on the left
+                    // if a != c (running right if c is solid), else on the right.
+                    //                          UP     UP_OUT LEFT   LEFT_IN CAND
+                    match code {
+                        0b0001 => cx.corner::<FOUR, true, false, true, false, false>(x),
+                        0b0010 => cx.corner::<FOUR, true, true, false, false, false>(x),
+                        0b0100 => cx.corner::<FOUR, false, false, true, true, false>(x),
+                        0b1000 => cx.corner::<FOUR, false, false, false, false, false>(x),
+                        0b0111 => cx.corner::<FOUR, false, false, false, false, true>(x),
+                        0b1011 => cx.corner::<FOUR, false, false, true, false, false>(x),
+                        0b1101 => cx.corner::<FOUR, true, false, false, false, false>(x),
+                        0b1110 => cx.corner::<FOUR, true, true, true, true, false>(x),
+                        0b1001 => cx.pinch::<FOUR, true>(x),
+                        _ => cx.pinch::<FOUR, false>(x),
+                    }
                 }
             }
+            self.len = cx.len as usize;
+            new_path = cx.new_path;
         }
-        self.row_start.push(self.pos.len() as u32);
+        self.row_start.push(self.len as u32);
+        self.paths.clear();
+        self.paths.extend(0..new_path);
         self.zero_row = zero_row;
-    }
-
-    #[inline(always)]
-    fn new_node(&mut self, x: u32, y: u32) -> u32 {
-        let n = self.pos.len() as u32;
-        self.pos.push(Point::new(x as i32, y as i32));
-        self.next.push(NONE);
-        n
-    }
-
-    /// Links node `n` to the node above it at column x (its vertical edge
-    /// comes from the previous row). The edge is up-going if cell b is solid.
-    #[inline(always)]
-    fn link_up(&mut self, x: u32, n: u32, b_solid: bool) {
-        let m = self.open[x as usize];
-        debug_assert_ne!(m, NONE);
-        if b_solid {
-            self.next[n as usize] = m;
-        } else {
-            self.next[m as usize] = n;
-        }
-    }
-
-    /// Links node `n` to the pending node on its left. The edge runs right if
-    /// cell c (below it) is solid.
-    #[inline(always)]
-    fn link_left(&mut self, row: &Row, n: u32, c_solid: bool) {
-        let p = row.pending;
-        debug_assert_ne!(p, NONE);
-        if c_solid {
-            self.next[p as usize] = n;
-        } else {
-            self.next[n as usize] = p;
-        }
-    }
-
-    /// Handles the vertex at (x, row.y) whose cells a, b, c, d are bits 0..4 of `code`.
-    #[inline(always)]
-    fn vertex<const FOUR: bool>(&mut self, grid: &Grid, row: &mut Row, x: u32, code: u8) {
-        let (a, b, c, d) = (code & 1 != 0, code & 2 != 0, code & 4 != 0, code & 8 != 0);
-        let y = row.y;
-        if code == 0b1001 || code == 0b0110 {
-            // A pinch: two diagonal solid cells, two nodes. Pairing X joins
-            // (up, left) and (down, right); pairing Y joins (up, right) and (down, left).
-            // Around the solid cells: X for a-d, Y for b-c; around the empty ones, the other.
-            let pair_x = (code == 0b1001) == FOUR;
-            let n1 = self.new_node(x, y);
-            let n2 = self.new_node(x, y);
-            let (left, right) = if pair_x { (n1, n2) } else { (n2, n1) };
-            if code == 0b0110 {
-                let w = self.witness(grid, row, x);
-                self.cands.push((right, w));
-            }
-            self.link_up(x, n1, b);
-            self.link_left(row, left, c);
-            if FOUR {
-                let up_path = self.open_path[x as usize];
-                let (p1, p2) = if pair_x {
-                    (self.union(up_path, row.pend_path), self.new_path())
-                } else {
-                    (up_path, row.pend_path)
-                };
-                self.pinches.push([n1, n2, p1, p2]);
-                self.open_path[x as usize] = p2;
-                row.pend_path = if pair_x { p2 } else { p1 };
-            }
-            self.open[x as usize] = n2;
-            row.pending = right;
-            return;
-        }
-        let n = self.new_node(x, y);
-        let (up, down, left, right) = (a != b, c != d, a != c, b != d);
-        if code == 0b0111 {
-            // Three solid cells with the empty one below right: where a hole may start.
-            let w = self.witness(grid, row, x);
-            self.cands.push((n, w));
-        }
-        if up {
-            self.link_up(x, n, b);
-        }
-        if left {
-            self.link_left(row, n, c);
-        }
-        if FOUR {
-            let path = match (up, left) {
-                (true, true) => self.union(self.open_path[x as usize], row.pend_path),
-                (true, false) => self.open_path[x as usize],
-                (false, true) => row.pend_path,
-                (false, false) => self.new_path(),
-            };
-            if down {
-                self.open_path[x as usize] = path;
-            }
-            if right {
-                row.pend_path = path;
-            }
-        }
-        if down {
-            self.open[x as usize] = n;
-        }
-        if right {
-            row.pending = n;
-        }
-    }
-
-    /// The witness of a possible hole starting at (x, y), where cell (x-1, y) is
-    /// solid: the top node of the up-going edge on the left of that cell's run.
-    /// Columns left of x are done for this row, so `open` already holds it.
-    #[inline]
-    fn witness(&self, grid: &Grid, row: &Row, x: u32) -> u32 {
-        let start = grid.run_start(row.y, x - 1);
-        let w = self.open[start as usize];
-        debug_assert_ne!(w, NONE);
-        w
-    }
-
-    fn new_path(&mut self) -> u32 {
-        let p = self.paths.len() as u32;
-        self.paths.push(p);
-        p
     }
 
     fn find(&mut self, mut p: u32) -> u32 {
@@ -228,19 +151,19 @@ impl Trace {
         p
     }
 
-    fn union(&mut self, p: u32, q: u32) -> u32 {
-        let (rp, rq) = (self.find(p), self.find(q));
-        // Keep the older root: deterministic and cheap.
-        let (lo, hi) = if rp < rq { (rp, rq) } else { (rq, rp) };
-        self.paths[hi as usize] = lo;
-        lo
-    }
-
-    /// 4-connectivity: at each pinch whose two solid cells turned out to be one
-    /// component (so both passes lie on one ring, which would touch itself), swap
-    /// the successors of its two nodes. That splits the ring in two at the point
-    /// (a hole touching the outer ring or another hole), as GEOS would.
+    /// 4-connectivity: joins the sweep paths that met, then, at each pinch whose
+    /// two solid cells turned out to be one component (so both passes lie on one
+    /// ring, which would touch itself), swaps the successors of its two nodes.
+    /// That splits the ring in two at the point (a hole touching the outer ring
+    /// or another hole), as GEOS would.
     pub fn resolve_pinches(&mut self) {
+        for i in 0..self.unions.len() {
+            let (p, q) = self.unions[i];
+            let (rp, rq) = (self.find(p), self.find(q));
+            // Keep the older root: deterministic.
+            let (lo, hi) = if rp < rq { (rp, rq) } else { (rq, rp) };
+            self.paths[hi as usize] = lo;
+        }
         for i in 0..self.pinches.len() {
             let [n1, n2, p1, p2] = self.pinches[i];
             if self.find(p1) == self.find(p2) {
@@ -250,9 +173,145 @@ impl Trace {
     }
 }
 
-/// Per-row sweep state.
-struct Row {
+/// The sweep's state within one lattice row, borrowed from [`Trace`].
+struct Ctx<'a> {
+    grid: &'a Grid,
     y: u32,
+    pos: &'a mut [Point],
+    next: &'a mut [u32],
+    open: &'a mut [u32],
+    open_path: &'a mut [u32],
+    cands: &'a mut Vec<(u32, u32)>,
+    unions: &'a mut Vec<(u32, u32)>,
+    pinches: &'a mut Vec<[u32; 4]>,
+    len: u32,
+    /// The node whose horizontal edge is still open to the right, and its path.
     pending: u32,
     pend_path: u32,
+    new_path: u32,
+}
+
+impl Ctx<'_> {
+    /// Links node `n` to the node left open above it at column x; the edge runs
+    /// up (n → m) if `up_out` (cell b solid).
+    #[inline(always)]
+    fn link_up(&mut self, x: u32, n: u32, up_out: bool) {
+        let m = self.open[x as usize];
+        debug_assert_ne!(m, NONE);
+        let (src, dst) = if up_out { (n, m) } else { (m, n) };
+        self.next[src as usize] = dst;
+    }
+
+    /// Links node `n` to the pending node on its left; the edge runs right
+    /// (pending → n) if `left_in` (cell c solid).
+    #[inline(always)]
+    fn link_left(&mut self, n: u32, left_in: bool) {
+        let p = self.pending;
+        debug_assert_ne!(p, NONE);
+        let (src, dst) = if left_in { (p, n) } else { (n, p) };
+        self.next[src as usize] = dst;
+    }
+
+    /// The witness of a possible hole starting at (x, y), where cell (x-1, y) is
+    /// solid: the top node of the up-going edge on the left of that cell's run.
+    /// Columns left of x are done for this row, so `open` already holds it.
+    #[inline(always)]
+    fn candidate(&mut self, x: u32, n: u32) {
+        let w = self.open[self.grid.run_start(self.y, x - 1) as usize];
+        debug_assert_ne!(w, NONE);
+        self.cands.push((n, w));
+    }
+
+    #[inline(always)]
+    fn new_node(&mut self, x: u32) -> u32 {
+        let n = self.len;
+        self.pos[n as usize] = Point::new(x as i32, self.y as i32);
+        self.len += 1;
+        n
+    }
+
+    /// A vertex with one node: one edge up or down, one left or right.
+    #[inline(always)]
+    fn corner<
+        const FOUR: bool,
+        const UP: bool,
+        const UP_OUT: bool,
+        const LEFT: bool,
+        const LEFT_IN: bool,
+        const CAND: bool,
+    >(
+        &mut self,
+        x: u32,
+    ) {
+        let n = self.new_node(x);
+        if CAND {
+            self.candidate(x, n);
+        }
+        if UP {
+            self.link_up(x, n, UP_OUT);
+        }
+        if LEFT {
+            self.link_left(n, LEFT_IN);
+        }
+        if FOUR {
+            let path = match (UP, LEFT) {
+                (true, true) => {
+                    self.unions
+                        .push((self.open_path[x as usize], self.pend_path));
+                    self.open_path[x as usize]
+                }
+                (true, false) => self.open_path[x as usize],
+                (false, true) => self.pend_path,
+                (false, false) => {
+                    self.new_path += 1;
+                    self.new_path - 1
+                }
+            };
+            if !UP {
+                self.open_path[x as usize] = path;
+            }
+            if !LEFT {
+                self.pend_path = path;
+            }
+        }
+        if !UP {
+            self.open[x as usize] = n;
+        }
+        if !LEFT {
+            self.pending = n;
+        }
+    }
+
+    /// A pinch: two diagonal solid cells, two nodes. Pairing X joins (up, left)
+    /// and (down, right); pairing Y joins (up, right) and (down, left). Around
+    /// the solid cells: X for a-d (`AD`), Y for b-c; around the empty ones, the other.
+    #[inline(always)]
+    fn pinch<const FOUR: bool, const AD: bool>(&mut self, x: u32) {
+        let pair_x = AD == FOUR;
+        let n1 = self.new_node(x);
+        let n2 = self.new_node(x);
+        let (left, right) = if pair_x { (n1, n2) } else { (n2, n1) };
+        if !AD {
+            self.candidate(x, right);
+        }
+        // a-d: the edge above runs down into n1 and the left one leaves n1 leftward;
+        // b-c: the edge above leaves upward, the left one comes in.
+        self.link_up(x, n1, !AD);
+        self.link_left(left, !AD);
+        if FOUR {
+            let up_path = self.open_path[x as usize];
+            let (p1, p2) = if pair_x {
+                self.unions.push((up_path, self.pend_path));
+                self.new_path += 1;
+                (up_path, self.new_path - 1)
+            } else {
+                (up_path, self.pend_path)
+            };
+            self.pinches.push([n1, n2, p1, p2]);
+            self.open_path[x as usize] = p2;
+            self.pend_path = if pair_x { p2 } else { p1 };
+        }
+        self.open[x as usize] = n2;
+        self.pending = right;
+    }
 }

@@ -1,0 +1,138 @@
+//! Command-line arguments (SPEC §4).
+
+use clap::{Parser, ValueEnum};
+use std::path::PathBuf;
+
+/// Collision geometry from tile maps: exact outlines, zero-width-channel rings.
+#[derive(Parser, Debug)]
+#[command(name = "tilepoly", version, about, max_term_width = 100)]
+pub struct Args {
+    /// The map: a text grid (.txt), or CSV (.csv). `-` reads a text grid from standard input.
+    pub input: PathBuf,
+
+    /// Where to write; standard output if absent. Written atomically (a temporary file renamed into place).
+    #[arg(short, long, value_name = "OUTPUT")]
+    pub output: Option<PathBuf>,
+
+    /// Output format. Default: from the OUTPUT extension (.json, .geojson, .svg), else json.
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
+
+    /// What to produce.
+    #[arg(long, value_enum, default_value_t = ModeArg::Outlines)]
+    pub mode: ModeArg,
+
+    /// Which cells form one polygon: 4 (edges only) or 8 (corners too).
+    #[arg(long, default_value = "4", value_parser = parse_connectivity)]
+    pub connectivity: u8,
+
+    /// Tile size in world units: W or WxH.
+    #[arg(long, value_name = "W[xH]", default_value = "1", value_parser = parse_tile_size)]
+    pub tile_size: TileSize,
+
+    /// World coordinates of the map's top-left corner: X,Y (bottom-left with --y-up).
+    #[arg(long, value_name = "X,Y", default_value = "0,0", value_parser = parse_origin, allow_hyphen_values = true)]
+    pub origin: (f64, f64),
+
+    /// Flip y to grow upward (y = height − row); rings are reversed so the solid stays on the left.
+    #[arg(long)]
+    pub y_up: bool,
+
+    /// Reverse every ring (solid on the right), for engines that want the opposite winding.
+    #[arg(long)]
+    pub reverse: bool,
+
+    /// CSV: the values that are solid, e.g. `1,3`. Default: any non-zero value.
+    #[arg(long, value_name = "SPEC")]
+    pub solid: Option<String>,
+
+    /// Read INPUT as this format, whatever its extension.
+    #[arg(long, value_enum)]
+    pub input_format: Option<InputFormatArg>,
+
+    /// Refuse maps with more cells than this, before allocating them.
+    #[arg(long, value_name = "N", default_value_t = 1 << 30)]
+    pub max_cells: u64,
+
+    /// Print polygons, holes, vertices and elapsed time to standard error.
+    #[arg(long)]
+    pub stats: bool,
+}
+
+/// `--format`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// tilepoly's JSON schema.
+    Json,
+    /// GeoJSON FeatureCollection.
+    Geojson,
+    /// SVG preview.
+    Svg,
+}
+
+/// `--mode`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModeArg {
+    /// Polygons with holes, one vertex per corner.
+    Outlines,
+    /// One ring per polygon, holes joined by zero-width channels.
+    Bridged,
+}
+
+/// `--input-format`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum InputFormatArg {
+    /// `#`/`.` text grid.
+    Text,
+    /// Comma-separated integers.
+    Csv,
+}
+
+/// `--tile-size`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TileSize {
+    pub width: f64,
+    pub height: f64,
+}
+
+fn positive(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("'{s}' is not a positive number")),
+    }
+}
+
+fn parse_tile_size(s: &str) -> Result<TileSize, String> {
+    let (w, h) = match s.split_once(['x', 'X']) {
+        Some((w, h)) => (positive(w)?, positive(h)?),
+        None => {
+            let v = positive(s)?;
+            (v, v)
+        }
+    };
+    Ok(TileSize {
+        width: w,
+        height: h,
+    })
+}
+
+fn parse_origin(s: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("'{s}' is not X,Y (two numbers)");
+    let (x, y) = s.split_once(',').ok_or_else(bad)?;
+    let num = |v: &str| {
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(bad)
+    };
+    Ok((num(x)?, num(y)?))
+}
+
+fn parse_connectivity(s: &str) -> Result<u8, String> {
+    match s {
+        "4" => Ok(4),
+        "8" => Ok(8),
+        _ => Err(format!("'{s}' is not 4 or 8")),
+    }
+}

@@ -1,0 +1,198 @@
+//! load → build → write. No geometry here: the core does it.
+
+use crate::args::{Args, Format, InputFormatArg, ModeArg};
+use anyhow::{bail, Context, Result};
+use std::fs;
+use std::io::{self, BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tilepoly::{Connectivity, OutlineOptions, Tracer};
+use tilepoly_formats::{
+    Document, Geometry, InputFormat, OutputFormat, ReadOptions, SolidValues, Transform,
+};
+
+/// Runs the command. Errors carry their context (file, line, cause).
+pub fn run(args: &Args) -> Result<()> {
+    let started = Instant::now();
+    let from_stdin = args.input.as_os_str() == "-";
+    let format = match (args.input_format, from_stdin) {
+        (Some(InputFormatArg::Text), _) | (None, true) => InputFormat::Text,
+        (Some(InputFormatArg::Csv), _) => InputFormat::Csv,
+        (None, false) => args
+            .input
+            .extension()
+            .and_then(|e| e.to_str())
+            .and_then(InputFormat::from_extension)
+            .with_context(|| {
+                format!(
+                    "{}: cannot tell the format from the extension (known: .txt, .csv); use --input-format",
+                    args.input.display()
+                )
+            })?,
+    };
+    let name = if from_stdin {
+        "<stdin>".to_string()
+    } else {
+        args.input.display().to_string()
+    };
+    if let Some(out) = &args.output {
+        if !from_stdin && same_file(&args.input, out) {
+            bail!("{}: the output would overwrite the input", out.display());
+        }
+    }
+
+    let bytes = if from_stdin {
+        let mut b = Vec::new();
+        io::stdin()
+            .read_to_end(&mut b)
+            .context("<stdin>: cannot read")?;
+        b
+    } else {
+        fs::read(&args.input).with_context(|| format!("{name}: cannot read"))?
+    };
+    let solid = match &args.solid {
+        Some(spec) => SolidValues::parse(spec).map_err(|e| anyhow::anyhow!("--solid: {e}"))?,
+        None => SolidValues::NonZero,
+    };
+    let options = ReadOptions::default()
+        .with_solid(solid)
+        .with_max_cells(args.max_cells);
+    let map = format
+        .read(&bytes, &options)
+        .map_err(|e| anyhow::anyhow!("{name}:{}{e}", sep(&e.to_string())))?;
+    drop(bytes);
+
+    let connectivity = if args.connectivity == 8 {
+        Connectivity::Eight
+    } else {
+        Connectivity::Four
+    };
+    let opts = OutlineOptions::default().with_connectivity(connectivity);
+    let mut tracer = Tracer::new();
+    let traced = Instant::now();
+    let mut stats = (0usize, 0usize, 0usize);
+    let classes: Vec<(String, Geometry)> = map
+        .classes
+        .iter()
+        .map(|class| {
+            let outlines = tracer.outlines(&class.grid, &opts);
+            stats.0 += outlines.num_polygons();
+            stats.1 += outlines.num_holes();
+            let geometry = match args.mode {
+                ModeArg::Outlines => {
+                    stats.2 += outlines.num_vertices();
+                    Geometry::Outlines(outlines)
+                }
+                ModeArg::Bridged => {
+                    let bridged = tracer.bridged(&class.grid, &opts);
+                    stats.2 += bridged.num_vertices();
+                    Geometry::Bridged(bridged)
+                }
+            };
+            (class.name.clone(), geometry)
+        })
+        .collect();
+    let trace_time = traced.elapsed();
+
+    let mut transform = Transform::default()
+        .with_tile_size(args.tile_size.width, args.tile_size.height)
+        .with_origin(args.origin.0, args.origin.1)
+        .with_reverse(args.reverse);
+    if args.y_up {
+        transform = transform.with_y_up(map.height);
+    }
+    let doc = Document::new(&map, transform, classes).with_connectivity(connectivity);
+    let out_format = match args.format {
+        Some(Format::Json) => OutputFormat::Json,
+        Some(Format::Geojson) => OutputFormat::GeoJson,
+        Some(Format::Svg) => OutputFormat::Svg,
+        None => args
+            .output
+            .as_deref()
+            .and_then(Path::extension)
+            .and_then(|e| e.to_str())
+            .and_then(OutputFormat::from_extension)
+            .unwrap_or(OutputFormat::Json),
+    };
+    match &args.output {
+        Some(path) if path.as_os_str() != "-" => {
+            write_atomically(path, |w| out_format.write(w, &doc))?
+        }
+        _ => {
+            let stdout = io::stdout();
+            let mut w = BufWriter::with_capacity(1 << 16, stdout.lock());
+            out_format
+                .write(&mut w, &doc)
+                .and_then(|()| w.flush())
+                .context("<stdout>: cannot write")?;
+        }
+    }
+    if args.stats {
+        eprintln!(
+            "tilepoly: {}: {} × {}, mode {}, connectivity {}: {} polygons, {} holes, {} vertices; traced in {:.3} ms, {:.3} ms in all",
+            name,
+            map.width,
+            map.height,
+            doc.mode().name(),
+            args.connectivity,
+            stats.0,
+            stats.1,
+            stats.2,
+            trace_time.as_secs_f64() * 1e3,
+            started.elapsed().as_secs_f64() * 1e3
+        );
+    }
+    Ok(())
+}
+
+/// `": "` before a message that does not start with a line:column, else `":"`.
+fn sep(message: &str) -> &'static str {
+    if message.starts_with(|c: char| c.is_ascii_digit()) {
+        ""
+    } else {
+        " "
+    }
+}
+
+/// Whether `a` and `b` name the same existing file (through links and `..`).
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (fs::canonicalize(a), fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// Writes through `write` into a temporary file beside `path`, then renames it
+/// into place: a failure leaves `path` as it was and no temporary file behind.
+fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<fs::File>) -> io::Result<()>,
+) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let file_name = path
+        .file_name()
+        .with_context(|| format!("{}: not a file name", path.display()))?;
+    if path.is_dir() {
+        bail!("{}: is a directory", path.display());
+    }
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        file_name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| -> io::Result<()> {
+        let file = fs::File::create(&tmp)?;
+        let mut w = BufWriter::with_capacity(1 << 16, file);
+        write(&mut w)?;
+        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = fs::remove_file(&tmp);
+        return Err(e).with_context(|| format!("{}: cannot write", path.display()));
+    }
+    Ok(())
+}

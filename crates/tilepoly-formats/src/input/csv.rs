@@ -1,0 +1,76 @@
+//! CSV grids: integers separated by commas, one row per line.
+
+use super::{line_col, lines, Map, ReadError, ReadOptions};
+use tilepoly::Grid;
+
+/// Reads a CSV grid: integers separated by commas (spaces around them
+/// allowed), one row per line; blank lines at the end are ignored. A value is
+/// solid as `options.solid` says (default: non-zero).
+///
+/// # Errors
+///
+/// [`ReadError::NotAnInteger`] naming line and column, [`ReadError::Ragged`]
+/// for a row of another length, [`ReadError::NotUtf8`], [`ReadError::TooLarge`].
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly_formats::{input::read_csv, ReadOptions, SolidValues};
+/// let opts = ReadOptions::default().with_solid(SolidValues::List(vec![3]));
+/// let map = read_csv(b"0,3,1\n3, 3 ,0\n", &opts)?;
+/// assert_eq!(map.classes[0].grid.count_solid(), 3);
+/// let err = read_csv(b"0,1\n0,a\n", &opts).unwrap_err();
+/// assert_eq!(err.to_string(), "2:3: 'a' is not an integer");
+/// # Ok::<(), tilepoly_formats::ReadError>(())
+/// ```
+pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
+    if let Err(e) = std::str::from_utf8(bytes) {
+        let (line, column) = line_col(bytes, e.valid_up_to());
+        return Err(ReadError::NotUtf8 { line, column });
+    }
+    let mut rows: Vec<(usize, &[u8])> = lines(bytes).collect();
+    while rows
+        .last()
+        .is_some_and(|(_, l)| l.iter().all(u8::is_ascii_whitespace))
+    {
+        rows.pop();
+    }
+    let mut width = None;
+    for &(start, line) in &rows {
+        let n = line.split(|&b| b == b',').count();
+        let w = *width.get_or_insert(n);
+        if n != w {
+            let (l, _) = line_col(bytes, start);
+            return Err(ReadError::Ragged {
+                line: l,
+                column: line.len() + 1,
+                expected: w,
+                found: n,
+            });
+        }
+    }
+    let width = width.unwrap_or(0) as u64;
+    options.check_size(width, rows.len() as u64)?;
+    let mut grid = Grid::new(width as u32, rows.len() as u32)?;
+    for (y, &(start, line)) in rows.iter().enumerate() {
+        let mut offset = 0;
+        for (x, field) in line.split(|&b| b == b',').enumerate() {
+            let text = std::str::from_utf8(field).unwrap_or_default();
+            let trimmed = text.trim();
+            let value: i64 = trimmed.parse().map_err(|_| {
+                let lead = text.len() - text.trim_start().len();
+                let (l, c) = line_col(bytes, start + offset + lead);
+                ReadError::NotAnInteger {
+                    line: l,
+                    column: c,
+                    field: trimmed.to_string(),
+                }
+            })?;
+            if options.solid.is_solid(value) {
+                grid.set(x as u32, y as u32, true);
+            }
+            offset += field.len() + 1;
+        }
+    }
+    Ok(Map::solid(grid))
+}

@@ -1,0 +1,60 @@
+//! Text grids: one row per line, `#` solid, `.` empty.
+
+use super::{line_col, lines, Map, ReadError, ReadOptions};
+use tilepoly::Grid;
+
+/// Reads a text grid (SPEC §4): one row per line, `#` solid, `.` empty, a
+/// trailing newline optional, `\r\n` accepted. An empty input is the 0 × 0 map.
+///
+/// # Errors
+///
+/// [`ReadError::BadChar`] for any other character, [`ReadError::Ragged`] for a
+/// row of another width than the first, [`ReadError::TooLarge`] past `max_cells`.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly_formats::{input::read_text, ReadError, ReadOptions};
+/// let map = read_text(b"#.\r\n.#\r\n", &ReadOptions::default())?;
+/// assert_eq!((map.width, map.height), (2, 2));
+/// let err = read_text(b"#.\n#x\n", &ReadOptions::default()).unwrap_err();
+/// assert_eq!(err.to_string(), "2:2: unexpected character 'x' (a text grid holds only '#' and '.')");
+/// # Ok::<(), ReadError>(())
+/// ```
+pub fn read_text(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
+    // First pass: validate and measure, so nothing is allocated for a bad or huge input.
+    let mut width = None;
+    let mut height = 0u64;
+    for (start, line) in lines(bytes) {
+        if let Some(i) = line.iter().position(|&b| b != b'#' && b != b'.') {
+            let (l, c) = line_col(bytes, start + i);
+            let found = String::from_utf8_lossy(&line[i..])
+                .chars()
+                .next()
+                .unwrap_or('\u{fffd}');
+            return Err(ReadError::BadChar {
+                line: l,
+                column: c,
+                found,
+            });
+        }
+        let w = *width.get_or_insert(line.len());
+        if line.len() != w {
+            let (l, _) = line_col(bytes, start);
+            return Err(ReadError::Ragged {
+                line: l,
+                column: w.min(line.len()) + 1,
+                expected: w,
+                found: line.len(),
+            });
+        }
+        height += 1;
+    }
+    let width = width.unwrap_or(0) as u64;
+    options.check_size(width, height)?;
+    let rows: Vec<&[u8]> = lines(bytes).map(|(_, l)| l).collect();
+    let grid = Grid::from_fn(width as u32, height as u32, |x, y| {
+        rows[y as usize][x as usize] == b'#'
+    })?;
+    Ok(Map::solid(grid))
+}

@@ -1,0 +1,59 @@
+//! RFC 7946 GeoJSON.
+
+use super::{json_str, Coords, Document, Geometry};
+use std::io::{self, Write};
+
+/// Writes `doc` as a GeoJSON FeatureCollection: one Feature per polygon (per
+/// ring in bridged mode), `Polygon` geometry with closed rings, exterior first,
+/// and `properties` holding `class` and `mode`. One Feature per line.
+///
+/// # Errors
+///
+/// Whatever `out` returns.
+pub fn write_geojson(out: &mut impl Write, doc: &Document) -> io::Result<()> {
+    let c = Coords::new(doc.transform);
+    out.write_all(b"{\"type\":\"FeatureCollection\",\"features\":[")?;
+    let mut first = true;
+    let mode = doc.mode().name();
+    for (name, geometry) in &doc.classes {
+        match geometry {
+            Geometry::Outlines(o) => {
+                for poly in o.polygons() {
+                    start_feature(out, &mut first, name, mode)?;
+                    for (j, ring) in poly.rings().enumerate() {
+                        if j > 0 {
+                            out.write_all(b",")?;
+                        }
+                        c.ring(out, ring, true)?;
+                    }
+                    out.write_all(b"]}}")?;
+                }
+            }
+            Geometry::Bridged(b) => {
+                for ring in b.rings() {
+                    start_feature(out, &mut first, name, mode)?;
+                    c.ring(out, ring, true)?;
+                    out.write_all(b"]}}")?;
+                }
+            }
+        }
+    }
+    out.write_all(b"\n]}\n")
+}
+
+/// Writes a Feature up to the start of its coordinates.
+fn start_feature(
+    out: &mut impl Write,
+    first: &mut bool,
+    class: &str,
+    mode: &str,
+) -> io::Result<()> {
+    out.write_all(if *first { b"\n" } else { b",\n" })?;
+    *first = false;
+    out.write_all(b"{\"type\":\"Feature\",\"properties\":{\"class\":")?;
+    json_str(out, class)?;
+    write!(
+        out,
+        ",\"mode\":\"{mode}\"}},\"geometry\":{{\"type\":\"Polygon\",\"coordinates\":["
+    )
+}

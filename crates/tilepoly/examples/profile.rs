@@ -1,0 +1,30 @@
+//! Traces one generated map many times, for profilers: `profile KIND SIZE [bridged]`.
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let kind = args.next().unwrap_or_else(|| "noise".into());
+    let size: u32 = args.next().and_then(|s| s.parse().ok()).unwrap_or(1024);
+    let mode = args.next().unwrap_or_default();
+    let bridged = mode == "bridged";
+    let reuse = mode == "reuse";
+    let kind = testkit::MapKind::ALL
+        .into_iter()
+        .find(|k| k.name() == kind)
+        .expect("kind");
+    let grid = kind.generate(size, size, 7);
+    let mut tracer = tilepoly::Tracer::new();
+    let opts = tilepoly::OutlineOptions::default();
+    let t = std::time::Instant::now();
+    let mut v = 0;
+    let mut out = tilepoly::Outlines::default();
+    for _ in 0..5 {
+        v += if bridged {
+            tracer.bridged(&grid, &opts).num_vertices()
+        } else if reuse {
+            tracer.outlines_into(&grid, &opts, &mut out);
+            out.num_vertices()
+        } else {
+            tracer.outlines(&grid, &opts).num_vertices()
+        };
+    }
+    eprintln!("{} vertices, {:?} per run", v / 5, t.elapsed() / 5);
+}
