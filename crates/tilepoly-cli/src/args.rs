@@ -2,6 +2,7 @@
 
 use clap::{Parser, ValueEnum};
 use std::path::PathBuf;
+use tilepoly_formats::SolidValues;
 
 /// Collision geometry from tile maps: exact outlines, zero-width-channel rings.
 #[derive(Parser, Debug)]
@@ -43,8 +44,8 @@ pub struct Args {
     pub reverse: bool,
 
     /// CSV: the values that are solid, e.g. `1,3`. Default: any non-zero value.
-    #[arg(long, value_name = "SPEC")]
-    pub solid: Option<String>,
+    #[arg(long, value_name = "SPEC", value_parser = SolidValues::parse)]
+    pub solid: Option<SolidValues>,
 
     /// Read INPUT as this format, whatever its extension.
     #[arg(long, value_enum)]

@@ -50,10 +50,7 @@ pub fn run(args: &Args) -> Result<()> {
     } else {
         fs::read(&args.input).with_context(|| format!("{name}: cannot read"))?
     };
-    let solid = match &args.solid {
-        Some(spec) => SolidValues::parse(spec).map_err(|e| anyhow::anyhow!("--solid: {e}"))?,
-        None => SolidValues::NonZero,
-    };
+    let solid = args.solid.clone().unwrap_or(SolidValues::NonZero);
     let options = ReadOptions::default()
         .with_solid(solid)
         .with_max_cells(args.max_cells);

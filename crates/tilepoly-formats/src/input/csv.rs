@@ -74,3 +74,61 @@ pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
     }
     Ok(Map::solid(grid))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::SolidValues;
+
+    fn read(s: &str) -> Result<Map, ReadError> {
+        read_csv(s.as_bytes(), &ReadOptions::default())
+    }
+
+    #[test]
+    fn values_spaces_and_blank_tail() {
+        let m = read("0, 5 ,-1\r\n0,0,0\n\n\n").unwrap();
+        assert_eq!((m.width, m.height), (3, 2));
+        let g = &m.classes[0].grid;
+        assert_eq!((g.get(0, 0), g.get(1, 0), g.get(2, 0)), (false, true, true));
+        let only_five = read_csv(
+            b"0,5,-1\n",
+            &ReadOptions::default().with_solid(SolidValues::List(vec![5])),
+        )
+        .unwrap();
+        assert_eq!(only_five.classes[0].grid.count_solid(), 1);
+        assert_eq!(read("").unwrap().width, 0);
+    }
+
+    #[test]
+    fn errors_name_line_and_column() {
+        assert_eq!(
+            read("1,2\n3, x4\n").unwrap_err(),
+            ReadError::NotAnInteger {
+                line: 2,
+                column: 4,
+                field: "x4".into()
+            }
+        );
+        assert_eq!(
+            read("1,2\n3,4,5\n").unwrap_err(),
+            ReadError::Ragged {
+                line: 2,
+                column: 6,
+                expected: 2,
+                found: 3
+            }
+        );
+        assert!(matches!(
+            read("1,,2").unwrap_err(),
+            ReadError::NotAnInteger { column: 3, .. }
+        ));
+        assert!(matches!(
+            read("1.5").unwrap_err(),
+            ReadError::NotAnInteger { .. }
+        ));
+        assert!(matches!(
+            read_csv(b"1,\xff", &ReadOptions::default()).unwrap_err(),
+            ReadError::NotUtf8 { line: 1, column: 3 }
+        ));
+    }
+}

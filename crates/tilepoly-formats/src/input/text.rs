@@ -58,3 +58,79 @@ pub fn read_text(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> 
     })?;
     Ok(Map::solid(grid))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(s: &str) -> Result<Map, ReadError> {
+        read_text(s.as_bytes(), &ReadOptions::default())
+    }
+
+    #[test]
+    fn sizes_and_line_endings() {
+        for s in ["#.\n.#\n", "#.\n.#", "#.\r\n.#\r\n", "#.\r\n.#"] {
+            let m = read(s).unwrap();
+            assert_eq!((m.width, m.height), (2, 2), "{s:?}");
+            assert!(m.classes[0].grid.get(0, 0) && m.classes[0].grid.get(1, 1));
+        }
+        let empty = read("").unwrap();
+        assert_eq!((empty.width, empty.height), (0, 0));
+    }
+
+    #[test]
+    fn errors_name_line_and_column() {
+        assert_eq!(
+            read("##\n#é\n").unwrap_err(),
+            ReadError::BadChar {
+                line: 2,
+                column: 2,
+                found: 'é'
+            }
+        );
+        assert_eq!(
+            read("##\n###\n").unwrap_err(),
+            ReadError::Ragged {
+                line: 2,
+                column: 3,
+                expected: 2,
+                found: 3
+            }
+        );
+        assert_eq!(
+            read("###\n#\n").unwrap_err(),
+            ReadError::Ragged {
+                line: 2,
+                column: 2,
+                expected: 3,
+                found: 1
+            }
+        );
+        // A blank line inside the grid is a row of width 0: ragged.
+        assert!(matches!(
+            read("##\n\n##").unwrap_err(),
+            ReadError::Ragged { line: 2, .. }
+        ));
+        assert!(matches!(
+            read("# #").unwrap_err(),
+            ReadError::BadChar {
+                column: 2,
+                found: ' ',
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn max_cells_is_checked_before_building() {
+        let opts = ReadOptions::default().with_max_cells(3);
+        assert_eq!(
+            read_text(b"##\n##\n", &opts).unwrap_err(),
+            ReadError::TooLarge {
+                width: 2,
+                height: 2,
+                max_cells: 3
+            }
+        );
+    }
+}

@@ -177,3 +177,262 @@ pub fn outlines(grid: &Grid, options: &OutlineOptions) -> Outlines {
 pub fn bridged(grid: &Grid, options: &OutlineOptions) -> Bridged {
     Tracer::new().bridged(grid, options)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Point;
+
+    /// A grid from a picture: `#` solid; blank lines and indentation ignored.
+    fn grid(picture: &str) -> Grid {
+        let rows: Vec<&str> = picture
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect();
+        let w = rows.first().map_or(0, |r| r.len()) as u32;
+        Grid::from_fn(w, rows.len() as u32, |x, y| {
+            rows[y as usize].as_bytes()[x as usize] == b'#'
+        })
+        .unwrap()
+    }
+
+    fn rings(out: &Outlines) -> Vec<Vec<(i32, i32)>> {
+        out.rings()
+            .map(|r| r.iter().map(|p| (p.x, p.y)).collect())
+            .collect()
+    }
+
+    fn trace(picture: &str, conn: Connectivity) -> Outlines {
+        outlines(
+            &grid(picture),
+            &OutlineOptions::default().with_connectivity(conn),
+        )
+    }
+
+    const FOUR: Connectivity = Connectivity::Four;
+    const EIGHT: Connectivity = Connectivity::Eight;
+
+    #[test]
+    fn single_cell() {
+        let out = trace("#", FOUR);
+        assert_eq!(rings(&out), [vec![(0, 0), (1, 0), (1, 1), (0, 1)]]);
+        assert_eq!((out.num_polygons(), out.num_holes()), (1, 0));
+    }
+
+    #[test]
+    fn empty_and_all_solid() {
+        assert_eq!(trace("", FOUR).num_rings(), 0);
+        assert_eq!(trace("...\n...", FOUR).num_rings(), 0);
+        let out = trace("###\n###", EIGHT);
+        assert_eq!(rings(&out), [vec![(0, 0), (3, 0), (3, 2), (0, 2)]]);
+        let zero_width = outlines(&Grid::new(0, 5).unwrap(), &OutlineOptions::default());
+        assert_eq!(zero_width.num_rings(), 0);
+    }
+
+    #[test]
+    fn diagonal_pinch_four_is_two_polygons() {
+        let out = trace("#.\n.#", FOUR);
+        assert_eq!(
+            rings(&out),
+            [
+                vec![(0, 0), (1, 0), (1, 1), (0, 1)],
+                vec![(1, 1), (2, 1), (2, 2), (1, 2)]
+            ]
+        );
+        assert_eq!(out.num_polygons(), 2);
+        let other = trace(".#\n#.", FOUR);
+        assert_eq!(
+            rings(&other),
+            [
+                vec![(1, 0), (2, 0), (2, 1), (1, 1)],
+                vec![(0, 1), (1, 1), (1, 2), (0, 2)]
+            ]
+        );
+    }
+
+    #[test]
+    fn diagonal_pinch_eight_is_one_ring_touching_itself() {
+        let out = trace("#.\n.#", EIGHT);
+        assert_eq!(
+            rings(&out),
+            [vec![
+                (0, 0),
+                (1, 0),
+                (1, 1),
+                (2, 1),
+                (2, 2),
+                (1, 2),
+                (1, 1),
+                (0, 1)
+            ]]
+        );
+        let other = trace(".#\n#.", EIGHT);
+        assert_eq!(
+            rings(&other),
+            [vec![
+                (1, 0),
+                (2, 0),
+                (2, 1),
+                (1, 1),
+                (1, 2),
+                (0, 2),
+                (0, 1),
+                (1, 1)
+            ]]
+        );
+    }
+
+    #[test]
+    fn checkerboard() {
+        let pic = "#.#\n.#.\n#.#";
+        let four = trace(pic, FOUR);
+        assert_eq!((four.num_polygons(), four.num_vertices()), (5, 20));
+        let eight = trace(pic, EIGHT);
+        assert_eq!(
+            (
+                eight.num_polygons(),
+                eight.num_holes(),
+                eight.num_vertices()
+            ),
+            (1, 0, 20)
+        );
+    }
+
+    #[test]
+    fn hole_touching_the_outer_ring_at_a_corner() {
+        let pic = "
+            ###
+            #.#
+            ##.
+        ";
+        for conn in [FOUR, EIGHT] {
+            let out = trace(pic, conn);
+            let poly = out.polygon(0);
+            assert_eq!(out.num_polygons(), 1);
+            let outer: Vec<(i32, i32)> = poly.outer().iter().map(|p| (p.x, p.y)).collect();
+            assert_eq!(outer, [(0, 0), (3, 0), (3, 2), (2, 2), (2, 3), (0, 3)]);
+            let hole: Vec<(i32, i32)> = poly
+                .holes()
+                .next()
+                .unwrap()
+                .iter()
+                .map(|p| (p.x, p.y))
+                .collect();
+            assert_eq!(hole, [(1, 1), (1, 2), (2, 2), (2, 1)]);
+        }
+    }
+
+    #[test]
+    fn two_holes_touching_at_a_corner() {
+        let pic = "
+            ####
+            #.##
+            ##.#
+            ####
+        ";
+        for conn in [FOUR, EIGHT] {
+            let out = trace(pic, conn);
+            assert_eq!((out.num_polygons(), out.num_holes()), (1, 2), "{conn:?}");
+            let holes: Vec<Vec<Point>> = out.polygon(0).holes().map(<[Point]>::to_vec).collect();
+            assert_eq!(holes[0][0], Point::new(1, 1));
+            assert_eq!(holes[1][0], Point::new(2, 2));
+        }
+    }
+
+    #[test]
+    fn islands_in_holes_in_islands() {
+        let pic = "
+            ###########
+            #.........#
+            #.#######.#
+            #.#.....#.#
+            #.#.###.#.#
+            #.#.#.#.#.#
+            #.#.###.#.#
+            #.#.....#.#
+            #.#######.#
+            #.........#
+            ###########
+        ";
+        for conn in [FOUR, EIGHT] {
+            let out = trace(pic, conn);
+            assert_eq!(out.num_polygons(), 3);
+            for (p, first) in out.polygons().zip([(0, 0), (2, 2), (4, 4)]) {
+                assert_eq!(p.holes().count(), 1);
+                assert_eq!((p.outer()[0].x, p.outer()[0].y), first);
+            }
+            let b = bridged(
+                &grid(pic),
+                &OutlineOptions::default().with_connectivity(conn),
+            );
+            assert_eq!(b.num_rings(), 3);
+        }
+    }
+
+    #[test]
+    fn spiral() {
+        let pic = "
+            #########
+            #.......#
+            #.#####.#
+            #.#...#.#
+            #.#.#.#.#
+            #.#.###.#
+            #.#.....#
+            #.#######
+            #........
+        ";
+        let out = trace(pic, FOUR);
+        assert_eq!((out.num_polygons(), out.num_holes()), (1, 0));
+        assert_eq!(out.polygon(0).area(), grid(pic).count_solid() as i64);
+    }
+
+    #[test]
+    fn comb() {
+        let pic = "
+            #########
+            #.#.#.#.#
+            #.#.#.#.#
+        ";
+        let out = trace(pic, FOUR);
+        assert_eq!((out.num_polygons(), out.num_vertices()), (1, 20));
+    }
+
+    #[test]
+    fn lines_one_cell_thick() {
+        let row = trace("#####", FOUR);
+        assert_eq!(rings(&row), [vec![(0, 0), (5, 0), (5, 1), (0, 1)]]);
+        let column = trace("#\n#\n#\n#", FOUR);
+        assert_eq!(rings(&column), [vec![(0, 0), (1, 0), (1, 4), (0, 4)]]);
+        let dashes = trace("#.#.#", FOUR);
+        assert_eq!(dashes.num_polygons(), 3);
+    }
+
+    #[test]
+    fn shapes_on_the_map_border() {
+        let pic = "
+            #..#
+            ....
+            #..#
+        ";
+        let out = trace(pic, FOUR);
+        let firsts: Vec<(i32, i32)> = out
+            .polygons()
+            .map(|p| (p.outer()[0].x, p.outer()[0].y))
+            .collect();
+        assert_eq!(firsts, [(0, 0), (3, 0), (0, 2), (3, 2)]);
+        // A frame on the border encloses a hole; the empty border corner does not.
+        let frame = trace("###\n#.#\n###", FOUR);
+        assert_eq!(frame.num_holes(), 1);
+    }
+
+    #[test]
+    fn reused_tracer_gives_the_same_output() {
+        let mut tracer = Tracer::new();
+        let big = grid("##.#\n#..#\n####");
+        let first = tracer.outlines(&big, &OutlineOptions::default());
+        let _ = tracer.bridged(&grid("#"), &OutlineOptions::default());
+        assert_eq!(tracer.outlines(&big, &OutlineOptions::default()), first);
+    }
+}

@@ -1,0 +1,90 @@
+//! Golden files in `testdata/golden/`: for each input, every writer's output in
+//! each mode and connectivity. `BLESS=1 cargo test -p tilepoly-formats --test golden`
+//! rewrites them after a reviewed change.
+
+use std::path::{Path, PathBuf};
+use testkit::golden_dir;
+use tilepoly::{Connectivity, OutlineOptions, Tracer};
+use tilepoly_formats::{
+    Document, Geometry, InputFormat, OutputFormat, ReadOptions, SolidValues, Transform,
+};
+
+fn dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/golden")
+}
+
+/// Reads `path`, traces it and writes it; `transform` gets the map height.
+fn render(
+    path: &Path,
+    bridged: bool,
+    conn: Connectivity,
+    format: OutputFormat,
+    transform: impl Fn(u32) -> Transform,
+) -> String {
+    let bytes = std::fs::read(path).unwrap();
+    let ext = path.extension().unwrap().to_str().unwrap();
+    // CSV goldens: the values 1 and 3 are solid, 0 and others empty.
+    let solid = if ext == "csv" {
+        SolidValues::List(vec![1, 3])
+    } else {
+        SolidValues::NonZero
+    };
+    let map = InputFormat::from_extension(ext)
+        .unwrap()
+        .read(&bytes, &ReadOptions::default().with_solid(solid))
+        .unwrap();
+    let opts = OutlineOptions::default().with_connectivity(conn);
+    let mut tracer = Tracer::new();
+    let classes = map
+        .classes
+        .iter()
+        .map(|c| {
+            let g = if bridged {
+                Geometry::Bridged(tracer.bridged(&c.grid, &opts))
+            } else {
+                Geometry::Outlines(tracer.outlines(&c.grid, &opts))
+            };
+            (c.name.clone(), g)
+        })
+        .collect();
+    let doc = Document::new(&map, transform(map.height), classes).with_connectivity(conn);
+    let mut out = Vec::new();
+    format.write(&mut out, &doc).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
+#[test]
+fn golden_outputs() {
+    let (four, eight) = (Connectivity::Four, Connectivity::Eight);
+    let plain = |_| Transform::default();
+    for input in [".txt", ".csv"] {
+        let golden = |suffix: &str, bridged, conn, format, t: &dyn Fn(u32) -> Transform| {
+            golden_dir(&dir(), input, &format!("{input}{suffix}"), |p| {
+                render(p, bridged, conn, format, t)
+            })
+        };
+        golden(".outlines.json", false, four, OutputFormat::Json, &plain);
+        golden(".outlines8.json", false, eight, OutputFormat::Json, &plain);
+        golden(".bridged.json", true, four, OutputFormat::Json, &plain);
+        golden(".geojson", false, four, OutputFormat::GeoJson, &plain);
+        golden(
+            ".bridged.geojson",
+            true,
+            eight,
+            OutputFormat::GeoJson,
+            &plain,
+        );
+        golden(".yup16.json", false, four, OutputFormat::Json, &|h| {
+            Transform::default()
+                .with_tile_size(16.0, 16.0)
+                .with_origin(8.0, -4.0)
+                .with_y_up(h)
+        });
+    }
+    golden_dir(&dir(), "cave.txt", "cave.txt.svg", |p| {
+        render(p, false, four, OutputFormat::Svg, plain)
+    });
+    golden_dir(&dir(), "cave.txt", "cave.txt.bridged.svg", |p| {
+        render(p, true, four, OutputFormat::Svg, plain)
+    });
+}

@@ -1,0 +1,91 @@
+//! Every hard case, and every real map grid in `testdata/maps/grids/`, traced
+//! in both connectivities: fast == reference, and all invariants of SPEC §2
+//! for outlines and bridged.
+
+use std::path::{Path, PathBuf};
+use testkit::{check_bridged, check_outlines, grid, reference_outlines};
+use tilepoly::{Connectivity, Grid, OutlineOptions, Tracer};
+
+const CASES: &[(&str, &str)] = &[
+    ("pinch a-d", "#.\n.#"),
+    ("pinch b-c", ".#\n#."),
+    ("checker", "#.#.#\n.#.#.\n#.#.#\n.#.#.\n#.#.#"),
+    ("hole touching outer", "###\n#.#\n##."),
+    ("hole touching outer, other diagonal", "###\n#.#\n.##"),
+    ("two holes touching", "####\n#.##\n##.#\n####"),
+    ("hole chain", "#####\n#.###\n##.##\n###.#\n#####"),
+    ("holes touching across a pinch of solid", "#####\n#.#.#\n##.##\n#.#.#\n#####"),
+    (
+        "nested islands",
+        "#########\n#.......#\n#.#####.#\n#.#...#.#\n#.#.#.#.#\n#.#...#.#\n#.#####.#\n#.......#\n#########",
+    ),
+    ("spiral", "#######\n#.....#\n#.###.#\n#.#.#.#\n#.#...#\n#.#####\n#......"),
+    ("comb", "#######\n#.#.#.#\n#.#.#.#"),
+    ("row", "#####"),
+    ("column", "#\n#\n#"),
+    ("border corners", "#..#\n....\n#..#"),
+    ("ring with island touching", "#####\n#...#\n#.#.#\n#..##\n#####"),
+    ("U that closes at a pinch", "#.#\n#.#\n.#."),
+    ("hole under a pinch", "##.##\n#.#.#\n#...#\n#####"),
+    ("single", "#"),
+    ("empty", "...\n..."),
+    ("solid", "####\n####"),
+];
+
+fn check(name: &str, g: &Grid) {
+    let mut tracer = Tracer::new();
+    for conn in [Connectivity::Four, Connectivity::Eight] {
+        let opts = OutlineOptions::default().with_connectivity(conn);
+        let out = tracer.outlines(g, &opts);
+        assert_eq!(
+            out.to_polygons(),
+            reference_outlines(g, conn),
+            "{name} ({conn:?}): fast != reference"
+        );
+        check_outlines(g, conn, &out).unwrap_or_else(|e| panic!("{name} ({conn:?}): {e}"));
+        let b = tracer.bridged(g, &opts);
+        check_bridged(g, &out, &b).unwrap_or_else(|e| panic!("{name} ({conn:?}) bridged: {e}"));
+    }
+}
+
+#[test]
+fn hard_cases() {
+    for (name, picture) in CASES {
+        check(name, &grid(picture));
+    }
+}
+
+fn text_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            text_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "txt") {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn every_real_map_grid() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/maps/grids");
+    let mut files = Vec::new();
+    text_files(&dir, &mut files);
+    files.sort();
+    assert!(
+        files.len() >= 100,
+        "expected the corpus's grids in {}",
+        dir.display()
+    );
+    let mut polygons = 0;
+    for file in &files {
+        let g = grid(&std::fs::read_to_string(file).unwrap());
+        check(&file.display().to_string(), &g);
+        polygons += tilepoly::outlines(&g, &OutlineOptions::default()).num_polygons();
+    }
+    // The 119 grids hold 624 polygons in 4-connectivity: guard against tracing nothing.
+    assert!(
+        polygons >= 600,
+        "expected the corpus's polygons, saw {polygons}"
+    );
+}
