@@ -21,14 +21,14 @@ pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
         Connectivity::Four => 4,
         _ => 8,
     };
-    write!(
+    writeln!(
         out,
-        "{{\"format\":\"tilepoly\",\"version\":{SCHEMA_VERSION},\"mode\":\"{}\",\"connectivity\":{conn},\n",
+        "{{\"format\":\"tilepoly\",\"version\":{SCHEMA_VERSION},\"mode\":\"{}\",\"connectivity\":{conn},",
         doc.mode().name()
     )?;
-    write!(
+    writeln!(
         out,
-        "\"map\":{{\"width\":{},\"height\":{}}},\"tile\":{{\"width\":{},\"height\":{}}},\"origin\":[{},{}],\"y_axis\":\"{}\",\"orientation\":\"{}\",\n",
+        "\"map\":{{\"width\":{},\"height\":{}}},\"tile\":{{\"width\":{},\"height\":{}}},\"origin\":[{},{}],\"y_axis\":\"{}\",\"orientation\":\"{}\",",
         doc.width,
         doc.height,
         t.tile_width,
