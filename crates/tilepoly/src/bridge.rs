@@ -207,9 +207,10 @@ pub(crate) fn bridge(
     out: &mut Bridged,
 ) {
     s.succ.clear();
-    s.succ.extend_from_slice(&trace.next[..trace.len]);
+    s.succ
+        .extend(trace.nodes[..trace.len].iter().map(|n| n.next));
     s.pos.clear();
-    s.pos.extend_from_slice(&trace.pos[..trace.len]);
+    s.pos.extend(trace.nodes[..trace.len].iter().map(|n| n.pos));
     assemble::walk::<false>(trace, rings, &mut s.outlines);
     let n = s.succ.len();
     s.prev.clear();

@@ -26,14 +26,10 @@ pub(crate) struct Rings {
 
 /// Walks every ring of `trace`. With `EMIT`, appends the points to `out`
 /// (points and ring offsets); without, only `rings` is filled. The successor
-/// links are consumed: afterwards `trace.next[n]` holds n's ring index.
+/// links are consumed: afterwards `trace.nodes[n].next` holds n's ring index.
 pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: &mut Outlines) {
     let Trace {
-        len,
-        pos,
-        next,
-        cands,
-        ..
+        len, nodes, cands, ..
     } = trace;
     let len = *len;
     rings.first.clear();
@@ -47,13 +43,13 @@ pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: 
     }
     let mut cand = 0usize;
     for f in 0..len {
-        if next[f] & VISITED != 0 {
+        if nodes[f].next & VISITED != 0 {
             continue;
         }
         let ring = rings.first.len() as u32;
         rings.first.push(f as u32);
-        let start = pos[f];
-        let is_outer = pos[next[f] as usize].y == start.y;
+        let start = nodes[f].pos;
+        let is_outer = nodes[nodes[f].next as usize].pos.y == start.y;
         let polygon = if is_outer {
             rings.num_polygons += 1;
             rings.num_polygons - 1
@@ -63,17 +59,21 @@ pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: 
             }
             debug_assert_eq!(cands[cand].0, f as u32, "a hole starts at a candidate");
             let witness = cands[cand].1 as usize;
-            debug_assert!(next[witness] & VISITED != 0, "the witness ring comes first");
-            rings.polygon[(next[witness] & !VISITED) as usize]
+            debug_assert!(
+                nodes[witness].next & VISITED != 0,
+                "the witness ring comes first"
+            );
+            rings.polygon[(nodes[witness].next & !VISITED) as usize]
         };
         rings.polygon.push(polygon);
         let mut i = f;
         loop {
+            let node = &mut nodes[i];
             if EMIT {
-                out.points.push(pos[i]);
+                out.points.push(node.pos);
             }
-            let n = next[i] as usize;
-            next[i] = VISITED | ring;
+            let n = node.next as usize;
+            node.next = VISITED | ring;
             i = n;
             if i == f {
                 break;

@@ -20,15 +20,23 @@ use crate::{Grid, Point};
 /// No node.
 pub(crate) const NONE: u32 = u32::MAX;
 
+/// A vertex node: its position and its successor along its ring (solid on the
+/// left). Position and successor sit together so that following a ring costs
+/// one cache miss per node, not two.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C)]
+pub(crate) struct Node {
+    pub pos: Point,
+    pub next: u32,
+}
+
 /// The sweep's output: vertex nodes in (y, x) order with their successors.
 #[derive(Default, Debug)]
 pub(crate) struct Trace {
-    /// Number of nodes; `pos` and `next` are longer (reused capacity, a spare slot).
+    /// Number of nodes; `nodes` is longer (its capacity is reused between calls).
     pub len: usize,
-    /// Position of each node; nodes are numbered in sweep order, so sorted by (y, x).
-    pub pos: Vec<Point>,
-    /// Successor of each node along its ring (solid on the left).
-    pub next: Vec<u32>,
+    /// The vertex nodes, numbered in sweep order, so sorted by (y, x).
+    pub nodes: Vec<Node>,
     /// Nodes of lattice row y are `row_start[y]..row_start[y + 1]`.
     pub row_start: Vec<u32>,
     /// Possible first nodes of holes, ascending, each with a witness: a node of
@@ -75,10 +83,9 @@ impl Trace {
             self.row_start.push(self.len as u32);
             // Room for the most nodes a row can make.
             let room = self.len + 2 * (w as usize + 1);
-            if self.pos.len() < room {
-                let grow = room.max(self.pos.len() * 2);
-                self.pos.resize(grow, Point::default());
-                self.next.resize(grow, NONE);
+            if self.nodes.len() < room {
+                let grow = room.max(self.nodes.len() * 2);
+                self.nodes.resize(grow, Node::default());
             }
             let above: &[u64] = if y > 0 { grid.row(y - 1) } else { &zero_row };
             let below: &[u64] = if y < h { grid.row(y) } else { &zero_row };
@@ -86,8 +93,7 @@ impl Trace {
             let mut cx = Ctx {
                 grid,
                 y,
-                pos: &mut self.pos[..],
-                next: &mut self.next[..],
+                nodes: &mut self.nodes[..],
                 open: &mut self.open[..],
                 open_path: &mut self.open_path[..],
                 cands: &mut self.cands,
@@ -167,7 +173,9 @@ impl Trace {
         for i in 0..self.pinches.len() {
             let [n1, n2, p1, p2] = self.pinches[i];
             if self.find(p1) == self.find(p2) {
-                self.next.swap(n1 as usize, n2 as usize);
+                let (a, b) = (self.nodes[n1 as usize].next, self.nodes[n2 as usize].next);
+                self.nodes[n1 as usize].next = b;
+                self.nodes[n2 as usize].next = a;
             }
         }
     }
@@ -177,8 +185,7 @@ impl Trace {
 struct Ctx<'a> {
     grid: &'a Grid,
     y: u32,
-    pos: &'a mut [Point],
-    next: &'a mut [u32],
+    nodes: &'a mut [Node],
     open: &'a mut [u32],
     open_path: &'a mut [u32],
     cands: &'a mut Vec<(u32, u32)>,
@@ -199,7 +206,7 @@ impl Ctx<'_> {
         let m = self.open[x as usize];
         debug_assert_ne!(m, NONE);
         let (src, dst) = if up_out { (n, m) } else { (m, n) };
-        self.next[src as usize] = dst;
+        self.nodes[src as usize].next = dst;
     }
 
     /// Links node `n` to the pending node on its left; the edge runs right
@@ -209,7 +216,7 @@ impl Ctx<'_> {
         let p = self.pending;
         debug_assert_ne!(p, NONE);
         let (src, dst) = if left_in { (p, n) } else { (n, p) };
-        self.next[src as usize] = dst;
+        self.nodes[src as usize].next = dst;
     }
 
     /// The witness of a possible hole starting at (x, y), where cell (x-1, y) is
@@ -225,7 +232,7 @@ impl Ctx<'_> {
     #[inline(always)]
     fn new_node(&mut self, x: u32) -> u32 {
         let n = self.len;
-        self.pos[n as usize] = Point::new(x as i32, self.y as i32);
+        self.nodes[n as usize].pos = Point::new(x as i32, self.y as i32);
         self.len += 1;
         n
     }
