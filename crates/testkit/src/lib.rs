@@ -26,9 +26,10 @@ use tilepoly::Grid;
 /// ```
 /// let g = testkit::grid("
 ///     #.
-///     ##
+///     .#
+///     .#
 /// ");
-/// assert_eq!((g.width(), g.height(), g.count_solid()), (2, 2, 3));
+/// assert_eq!((g.width(), g.height(), g.count_solid()), (2, 3, 3));
 /// ```
 pub fn grid(picture: &str) -> Grid {
     let rows: Vec<&str> = picture
