@@ -26,3 +26,8 @@ mod transform;
 pub use input::{InputFormat, Map, MapClass, ReadError, ReadOptions, SolidValues};
 pub use output::{Document, Geometry, Mode, OutputFormat};
 pub use transform::Transform;
+
+/// The top-level README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -89,3 +89,29 @@ fn every_real_map_grid() {
         "expected the corpus's polygons, saw {polygons}"
     );
 }
+
+/// Sides of 2^20 cells: coordinates and areas must not overflow, and long runs
+/// crossing thousands of words must trace like short ones.
+#[test]
+fn sides_of_a_million_cells() {
+    let side = 1u32 << 20;
+    let wide = Grid::from_fn(side, 3, |x, y| {
+        y == 1 || (y == 0 && x % 1000 < 3) || (y == 2 && x > side - 5)
+    })
+    .unwrap();
+    let tall = Grid::from_fn(2, side, |x, y| x == 0 || y % 4096 == 0).unwrap();
+    for (g, polygons) in [(&wide, 1), (&tall, 1)] {
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            let opts = OutlineOptions::default().with_connectivity(conn);
+            let out = tilepoly::outlines(g, &opts);
+            assert_eq!(out.num_polygons(), polygons);
+            check_outlines(g, conn, &out).unwrap();
+            assert_eq!(out.polygon(0).area(), g.count_solid() as i64);
+            let b = tilepoly::bridged(g, &opts);
+            assert_eq!(
+                tilepoly::signed_area2(b.ring(0)),
+                2 * g.count_solid() as i64
+            );
+        }
+    }
+}
