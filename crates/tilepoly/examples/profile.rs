@@ -1,4 +1,5 @@
-//! Traces one generated map many times, for profilers: `profile KIND SIZE [bridged]`.
+//! Traces one generated map five times, for profilers: `profile KIND SIZE [bridged|reuse]`
+//! (`EIGHT=1` for 8-connectivity).
 fn main() {
     let mut args = std::env::args().skip(1);
     let kind = args.next().unwrap_or_else(|| "noise".into());
@@ -12,7 +13,12 @@ fn main() {
         .expect("kind");
     let grid = kind.generate(size, size, 7);
     let mut tracer = tilepoly::Tracer::new();
-    let opts = tilepoly::OutlineOptions::default();
+    let eight = std::env::var_os("EIGHT").is_some();
+    let opts = tilepoly::OutlineOptions::default().with_connectivity(if eight {
+        tilepoly::Connectivity::Eight
+    } else {
+        tilepoly::Connectivity::Four
+    });
     let t = std::time::Instant::now();
     let mut v = 0;
     let mut out = tilepoly::Outlines::default();

@@ -9,7 +9,7 @@
 //! already known. No search, no sort.
 
 use super::scan::Trace;
-use crate::Outlines;
+use crate::{Outlines, Point};
 
 const VISITED: u32 = 1 << 31;
 
@@ -36,11 +36,13 @@ pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: 
     rings.polygon.clear();
     rings.num_polygons = 0;
     if EMIT {
+        // Every node is one output point: size the buffer once, fill by index.
         out.points.clear();
-        out.points.reserve(len);
+        out.points.resize(len, Point::default());
         out.ring_starts.clear();
         out.ring_starts.push(0);
     }
+    let mut k = 0usize;
     let mut cand = 0usize;
     for f in 0..len {
         if nodes[f].next & VISITED != 0 {
@@ -70,7 +72,8 @@ pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: 
         loop {
             let node = &mut nodes[i];
             if EMIT {
-                out.points.push(node.pos);
+                out.points[k] = node.pos;
+                k += 1;
             }
             let n = node.next as usize;
             node.next = VISITED | ring;
@@ -80,9 +83,10 @@ pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: 
             }
         }
         if EMIT {
-            out.ring_starts.push(out.points.len() as u32);
+            out.ring_starts.push(k as u32);
         }
     }
+    debug_assert!(!EMIT || k == len);
     if EMIT {
         group_by_polygon(rings, out);
     }

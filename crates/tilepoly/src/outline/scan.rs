@@ -91,8 +91,8 @@ impl Trace {
             let below: &[u64] = if y < h { grid.row(y) } else { &zero_row };
             // Locals, so the hot loop keeps its pointers in registers.
             let mut cx = Ctx {
-                grid,
                 y,
+                below,
                 nodes: &mut self.nodes[..],
                 open: &mut self.open[..],
                 open_path: &mut self.open_path[..],
@@ -181,10 +181,27 @@ impl Trace {
     }
 }
 
+/// First column of the run of solid cells in `row` that holds the solid cell `x`.
+#[inline(always)]
+fn run_start(row: &[u64], x: u32) -> u32 {
+    let mut k = (x / 64) as usize;
+    // Empty cells at or below x, as set bits (cell x itself is solid).
+    let mut empty = !row[k] & (u64::MAX >> (63 - x % 64));
+    while empty == 0 {
+        if k == 0 {
+            return 0;
+        }
+        k -= 1;
+        empty = !row[k];
+    }
+    k as u32 * 64 + 64 - empty.leading_zeros()
+}
+
 /// The sweep's state within one lattice row, borrowed from [`Trace`].
 struct Ctx<'a> {
-    grid: &'a Grid,
     y: u32,
+    /// The cell row below this lattice row (row y), packed.
+    below: &'a [u64],
     nodes: &'a mut [Node],
     open: &'a mut [u32],
     open_path: &'a mut [u32],
@@ -224,7 +241,7 @@ impl Ctx<'_> {
     /// Columns left of x are done for this row, so `open` already holds it.
     #[inline(always)]
     fn candidate(&mut self, x: u32, n: u32) {
-        let w = self.open[self.grid.run_start(self.y, x - 1) as usize];
+        let w = self.open[run_start(self.below, x - 1) as usize];
         debug_assert_ne!(w, NONE);
         self.cands.push((n, w));
     }
