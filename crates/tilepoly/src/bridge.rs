@@ -20,9 +20,8 @@
 //! has several nodes (a pinch, or earlier channels), the channel goes to the
 //! node whose angular sector holds its direction.
 
-use crate::outline::assemble::{self, Rings};
 use crate::outline::scan::{Trace, NONE};
-use crate::{Bridged, Grid, Outlines, Point};
+use crate::{Bridged, Grid, OutlineOptions, Outlines, Point, Tracer};
 use std::cmp::Ordering;
 
 /// Scratch buffers of the bridge stage, kept by [`crate::Tracer`].
@@ -198,20 +197,29 @@ impl Scratch {
     }
 }
 
-/// Bridges the swept `trace` of `grid` into `out`.
+/// Bridges the swept nodes of `tracer` (from `grid`) into `out`.
 pub(crate) fn bridge(
     grid: &Grid,
-    trace: &mut Trace,
-    rings: &mut Rings,
-    s: &mut Scratch,
+    tracer: &mut Tracer,
+    options: &OutlineOptions,
     out: &mut Bridged,
 ) {
-    s.succ.clear();
-    s.succ
-        .extend(trace.nodes[..trace.len].iter().map(|n| n.next));
-    s.pos.clear();
-    s.pos.extend(trace.nodes[..trace.len].iter().map(|n| n.pos));
-    assemble::walk::<false>(trace, rings, &mut s.outlines);
+    {
+        let (trace, _, _, s) = tracer.parts();
+        s.succ.clear();
+        s.succ
+            .extend(trace.nodes[..trace.len].iter().map(|n| n.next));
+        s.pos.clear();
+        s.pos.extend(trace.nodes[..trace.len].iter().map(|n| n.pos));
+    }
+    let mut scratch = std::mem::take(&mut tracer.parts().3.outlines);
+    tracer.walk::<false>(options, &mut scratch);
+    let (trace, rings, swaps, s) = tracer.parts();
+    s.outlines = scratch;
+    // The walk split rings at pinches by swapping successors: do the same here.
+    for &(a, b) in swaps {
+        s.succ.swap(a as usize, b as usize);
+    }
     let n = s.succ.len();
     s.prev.clear();
     s.prev.resize(n, NONE);

@@ -8,7 +8,7 @@
 //! witness's: a ring of the same solid component met earlier, whose polygon is
 //! already known. No search, no sort.
 
-use super::scan::Trace;
+use super::scan::{Trace, NONE};
 use crate::{Outlines, Point};
 
 const VISITED: u32 = 1 << 31;
@@ -24,10 +24,27 @@ pub(crate) struct Rings {
     pub num_polygons: u32,
 }
 
-/// Walks every ring of `trace`. With `EMIT`, appends the points to `out`
+/// Walks every ring of `trace`. With `EMIT`, writes the points to `out`
 /// (points and ring offsets); without, only `rings` is filled. The successor
 /// links are consumed: afterwards `trace.nodes[n].next` holds n's ring index.
-pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: &mut Outlines) {
+///
+/// `FOUR` (4-connectivity): the sweep paired every pinch around its solid
+/// cells, so a ring passing a pinch point twice would touch itself there. That
+/// happens exactly when the pinch's two solid cells are one component (a hole
+/// touching the outer ring or another hole), and the walk sees it: on reaching
+/// the second node of a pinch whose first node is already on this ring, it
+/// swaps the two nodes' successors. That splits the ring in two at the point:
+/// the stretch walked since the first node becomes a ring of its own, handed
+/// back unvisited so that it is met again, in canonical order, at its smallest
+/// node. A stretch handed back holds no such point, so no node is walked more
+/// than twice. Each swap is recorded in `swaps`.
+pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
+    trace: &mut Trace,
+    rings: &mut Rings,
+    out: &mut Outlines,
+    stack: &mut Vec<u32>,
+    swaps: &mut Vec<(u32, u32)>,
+) {
     let Trace {
         len, nodes, cands, ..
     } = trace;
@@ -35,12 +52,18 @@ pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: 
     rings.first.clear();
     rings.polygon.clear();
     rings.num_polygons = 0;
+    swaps.clear();
     if EMIT {
         // Every node is one output point: size the buffer once, fill by index.
         out.points.clear();
         out.points.resize(len, Point::default());
         out.ring_starts.clear();
         out.ring_starts.push(0);
+    }
+    if FOUR {
+        // The nodes of the ring being walked, in order, at their output index.
+        stack.clear();
+        stack.resize(len, 0);
     }
     let mut k = 0usize;
     let mut cand = 0usize;
@@ -68,13 +91,40 @@ pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: 
             rings.polygon[(nodes[witness].next & !VISITED) as usize]
         };
         rings.polygon.push(polygon);
+        let ring_start = k;
         let mut i = f;
         loop {
+            if FOUR {
+                let partner = nodes[i].partner;
+                if partner != NONE && nodes[partner as usize].next == VISITED | ring {
+                    // Second pass through this point: split the ring here.
+                    let at = ring_start
+                        + stack[ring_start..k]
+                            .iter()
+                            .rposition(|&n| n == partner)
+                            .unwrap();
+                    let rest = nodes[i].next;
+                    let stretch = &stack[at + 1..k];
+                    for w in stretch.windows(2) {
+                        nodes[w[0] as usize].next = w[1];
+                    }
+                    nodes[*stretch.last().unwrap() as usize].next = i as u32;
+                    nodes[i].next = stretch[0];
+                    k = at + 1;
+                    swaps.push((partner, i as u32));
+                    i = rest as usize;
+                    if i == f {
+                        break;
+                    }
+                    continue;
+                }
+                stack[k] = i as u32;
+            }
             let node = &mut nodes[i];
             if EMIT {
                 out.points[k] = node.pos;
-                k += 1;
             }
+            k += 1;
             let n = node.next as usize;
             node.next = VISITED | ring;
             i = n;
@@ -86,8 +136,8 @@ pub(crate) fn walk<const EMIT: bool>(trace: &mut Trace, rings: &mut Rings, out: 
             out.ring_starts.push(k as u32);
         }
     }
-    debug_assert!(!EMIT || k == len);
     if EMIT {
+        out.points.truncate(k);
         group_by_polygon(rings, out);
     }
 }

@@ -75,6 +75,8 @@ impl OutlineOptions {
 pub struct Tracer {
     trace: Trace,
     rings: Rings,
+    stack: Vec<u32>,
+    swaps: Vec<(u32, u32)>,
     pub(crate) bridge: crate::bridge::Scratch,
 }
 
@@ -94,31 +96,49 @@ impl Tracer {
     /// As [`outlines`], writing into `out` (its buffers are reused).
     pub fn outlines_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Outlines) {
         self.sweep(grid, options);
-        assemble::walk::<true>(&mut self.trace, &mut self.rings, out);
+        self.walk::<true>(options, out);
+    }
+
+    /// Walks the swept rings (see [`assemble::walk`]).
+    pub(crate) fn walk<const EMIT: bool>(&mut self, options: &OutlineOptions, out: &mut Outlines) {
+        let (t, r, st, sw) = (
+            &mut self.trace,
+            &mut self.rings,
+            &mut self.stack,
+            &mut self.swaps,
+        );
+        match options.connectivity {
+            Connectivity::Four => assemble::walk::<EMIT, true>(t, r, out, st, sw),
+            Connectivity::Eight => assemble::walk::<EMIT, false>(t, r, out, st, sw),
+        }
     }
 
     /// As [`bridged`], reusing this tracer's buffers.
     pub fn bridged(&mut self, grid: &Grid, options: &OutlineOptions) -> Bridged {
         self.sweep(grid, options);
         let mut out = Bridged::default();
-        crate::bridge::bridge(
-            grid,
-            &mut self.trace,
-            &mut self.rings,
-            &mut self.bridge,
-            &mut out,
-        );
+        crate::bridge::bridge(grid, self, options, &mut out);
         out
     }
 
     fn sweep(&mut self, grid: &Grid, options: &OutlineOptions) {
         match options.connectivity {
-            Connectivity::Four => {
-                self.trace.scan::<true>(grid);
-                self.trace.resolve_pinches();
-            }
+            Connectivity::Four => self.trace.scan::<true>(grid),
             Connectivity::Eight => self.trace.scan::<false>(grid),
         }
+    }
+
+    /// The swept nodes, the rings walked from them, the pinch swaps made, and
+    /// the bridge stage's scratch.
+    pub(crate) fn parts(
+        &mut self,
+    ) -> (
+        &mut Trace,
+        &Rings,
+        &[(u32, u32)],
+        &mut crate::bridge::Scratch,
+    ) {
+        (&mut self.trace, &self.rings, &self.swaps, &mut self.bridge)
     }
 }
 

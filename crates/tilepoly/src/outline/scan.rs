@@ -24,10 +24,12 @@ pub(crate) const NONE: u32 = u32::MAX;
 /// left). Position and successor sit together so that following a ring costs
 /// one cache miss per node, not two.
 #[derive(Clone, Copy, Debug, Default)]
-#[repr(C)]
+#[repr(C, align(16))]
 pub(crate) struct Node {
     pub pos: Point,
     pub next: u32,
+    /// The other node at this point if it is a pinch, else [`NONE`].
+    pub partner: u32,
 }
 
 /// The sweep's output: vertex nodes in (y, x) order with their successors.
@@ -42,21 +44,14 @@ pub(crate) struct Trace {
     /// Possible first nodes of holes, ascending, each with a witness: a node of
     /// another ring of the same solid component, reached by a ray to the left.
     pub cands: Vec<(u32, u32)>,
-    /// 4-connectivity only: pinch node pairs with the sweep paths they lie on.
-    pub pinches: Vec<[u32; 4]>,
-    /// 4-connectivity only: pairs of sweep paths that meet at a node.
-    unions: Vec<(u32, u32)>,
-    /// Union-find parents over sweep paths (4-connectivity only).
-    paths: Vec<u32>,
     open: Vec<u32>,
-    open_path: Vec<u32>,
     zero_row: Vec<u64>,
 }
 
 impl Trace {
-    /// Sweeps `grid`. `FOUR` selects the pinch pairing of 4-connectivity (the
-    /// pinch is first traced around each solid cell and resolved later by
-    /// [`Trace::resolve_pinches`]); otherwise 8-connectivity (around each empty cell).
+    /// Sweeps `grid`. `FOUR` selects the pinch pairing of 4-connectivity: around
+    /// each solid cell, which the ring walk corrects where a ring would touch
+    /// itself (see `assemble::walk`); otherwise 8-connectivity (around each empty cell).
     pub fn scan<const FOUR: bool>(&mut self, grid: &Grid) {
         let (w, h) = (grid.width(), grid.height());
         let wpr = grid.words_per_row();
@@ -65,19 +60,11 @@ impl Trace {
         self.len = 0;
         self.row_start.clear();
         self.cands.clear();
-        self.pinches.clear();
-        self.unions.clear();
-        self.paths.clear();
         self.open.clear();
         self.open.resize(w as usize + 1, NONE);
-        self.open_path.clear();
-        if FOUR {
-            self.open_path.resize(w as usize + 1, NONE);
-        }
         let mut zero_row = std::mem::take(&mut self.zero_row);
         zero_row.clear();
         zero_row.resize(wpr, 0);
-        let mut new_path = 0u32;
 
         for y in 0..=h {
             self.row_start.push(self.len as u32);
@@ -95,14 +82,9 @@ impl Trace {
                 below,
                 nodes: &mut self.nodes[..],
                 open: &mut self.open[..],
-                open_path: &mut self.open_path[..],
                 cands: &mut self.cands,
-                unions: &mut self.unions,
-                pinches: &mut self.pinches,
                 len: self.len as u32,
                 pending: NONE,
-                pend_path: NONE,
-                new_path,
             };
             let (mut carry_a, mut carry_c) = (0u64, 0u64);
             for k in 0..nwords {
@@ -126,58 +108,23 @@ impl Trace {
                     // if a != c (running right if c is solid), else on the right.
                     //                          UP     UP_OUT LEFT   LEFT_IN CAND
                     match code {
-                        0b0001 => cx.corner::<FOUR, true, false, true, false, false>(x),
-                        0b0010 => cx.corner::<FOUR, true, true, false, false, false>(x),
-                        0b0100 => cx.corner::<FOUR, false, false, true, true, false>(x),
-                        0b1000 => cx.corner::<FOUR, false, false, false, false, false>(x),
-                        0b0111 => cx.corner::<FOUR, false, false, false, false, true>(x),
-                        0b1011 => cx.corner::<FOUR, false, false, true, false, false>(x),
-                        0b1101 => cx.corner::<FOUR, true, false, false, false, false>(x),
-                        0b1110 => cx.corner::<FOUR, true, true, true, true, false>(x),
+                        0b0001 => cx.corner::<true, false, true, false, false>(x),
+                        0b0010 => cx.corner::<true, true, false, false, false>(x),
+                        0b0100 => cx.corner::<false, false, true, true, false>(x),
+                        0b1000 => cx.corner::<false, false, false, false, false>(x),
+                        0b0111 => cx.corner::<false, false, false, false, true>(x),
+                        0b1011 => cx.corner::<false, false, true, false, false>(x),
+                        0b1101 => cx.corner::<true, false, false, false, false>(x),
+                        0b1110 => cx.corner::<true, true, true, true, false>(x),
                         0b1001 => cx.pinch::<FOUR, true>(x),
                         _ => cx.pinch::<FOUR, false>(x),
                     }
                 }
             }
             self.len = cx.len as usize;
-            new_path = cx.new_path;
         }
         self.row_start.push(self.len as u32);
-        self.paths.clear();
-        self.paths.extend(0..new_path);
         self.zero_row = zero_row;
-    }
-
-    fn find(&mut self, mut p: u32) -> u32 {
-        while self.paths[p as usize] != p {
-            let gp = self.paths[self.paths[p as usize] as usize];
-            self.paths[p as usize] = gp;
-            p = gp;
-        }
-        p
-    }
-
-    /// 4-connectivity: joins the sweep paths that met, then, at each pinch whose
-    /// two solid cells turned out to be one component (so both passes lie on one
-    /// ring, which would touch itself), swaps the successors of its two nodes.
-    /// That splits the ring in two at the point (a hole touching the outer ring
-    /// or another hole), as GEOS would.
-    pub fn resolve_pinches(&mut self) {
-        for i in 0..self.unions.len() {
-            let (p, q) = self.unions[i];
-            let (rp, rq) = (self.find(p), self.find(q));
-            // Keep the older root: deterministic.
-            let (lo, hi) = if rp < rq { (rp, rq) } else { (rq, rp) };
-            self.paths[hi as usize] = lo;
-        }
-        for i in 0..self.pinches.len() {
-            let [n1, n2, p1, p2] = self.pinches[i];
-            if self.find(p1) == self.find(p2) {
-                let (a, b) = (self.nodes[n1 as usize].next, self.nodes[n2 as usize].next);
-                self.nodes[n1 as usize].next = b;
-                self.nodes[n2 as usize].next = a;
-            }
-        }
     }
 }
 
@@ -204,15 +151,10 @@ struct Ctx<'a> {
     below: &'a [u64],
     nodes: &'a mut [Node],
     open: &'a mut [u32],
-    open_path: &'a mut [u32],
     cands: &'a mut Vec<(u32, u32)>,
-    unions: &'a mut Vec<(u32, u32)>,
-    pinches: &'a mut Vec<[u32; 4]>,
     len: u32,
-    /// The node whose horizontal edge is still open to the right, and its path.
+    /// The node whose horizontal edge is still open to the right.
     pending: u32,
-    pend_path: u32,
-    new_path: u32,
 }
 
 impl Ctx<'_> {
@@ -249,7 +191,11 @@ impl Ctx<'_> {
     #[inline(always)]
     fn new_node(&mut self, x: u32) -> u32 {
         let n = self.len;
-        self.nodes[n as usize].pos = Point::new(x as i32, self.y as i32);
+        self.nodes[n as usize] = Node {
+            pos: Point::new(x as i32, self.y as i32),
+            next: NONE,
+            partner: NONE,
+        };
         self.len += 1;
         n
     }
@@ -257,7 +203,6 @@ impl Ctx<'_> {
     /// A vertex with one node: one edge up or down, one left or right.
     #[inline(always)]
     fn corner<
-        const FOUR: bool,
         const UP: bool,
         const UP_OUT: bool,
         const LEFT: bool,
@@ -276,27 +221,6 @@ impl Ctx<'_> {
         }
         if LEFT {
             self.link_left(n, LEFT_IN);
-        }
-        if FOUR {
-            let path = match (UP, LEFT) {
-                (true, true) => {
-                    self.unions
-                        .push((self.open_path[x as usize], self.pend_path));
-                    self.open_path[x as usize]
-                }
-                (true, false) => self.open_path[x as usize],
-                (false, true) => self.pend_path,
-                (false, false) => {
-                    self.new_path += 1;
-                    self.new_path - 1
-                }
-            };
-            if !UP {
-                self.open_path[x as usize] = path;
-            }
-            if !LEFT {
-                self.pend_path = path;
-            }
         }
         if !UP {
             self.open[x as usize] = n;
@@ -322,19 +246,8 @@ impl Ctx<'_> {
         // b-c: the edge above leaves upward, the left one comes in.
         self.link_up(x, n1, !AD);
         self.link_left(left, !AD);
-        if FOUR {
-            let up_path = self.open_path[x as usize];
-            let (p1, p2) = if pair_x {
-                self.unions.push((up_path, self.pend_path));
-                self.new_path += 1;
-                (up_path, self.new_path - 1)
-            } else {
-                (up_path, self.pend_path)
-            };
-            self.pinches.push([n1, n2, p1, p2]);
-            self.open_path[x as usize] = p2;
-            self.pend_path = if pair_x { p2 } else { p1 };
-        }
+        self.nodes[n1 as usize].partner = n2;
+        self.nodes[n2 as usize].partner = n1;
         self.open[x as usize] = n2;
         self.pending = right;
     }
