@@ -2,13 +2,15 @@
 //!
 //! Run: `cargo bench -p tilepoly --bench trace` (add a filter such as `outlines/caves`).
 //! The grid is built once per map; only tracing is timed, with a reused
-//! [`Tracer`] as an engine reloading a level would use it.
+//! [`Tracer`] and output buffer, as an engine re-tracing a level uses them.
+//! `fresh/*` allocates a new output each time, for the two largest outputs:
+//! on a machine where first-touch page faults are slow, that dominates.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use std::time::Duration;
 use testkit::MapKind;
-use tilepoly::{OutlineOptions, Tracer};
+use tilepoly::{Bridged, OutlineOptions, Outlines, Tracer};
 
 fn bench(c: &mut Criterion) {
     let opts = OutlineOptions::default();
@@ -18,21 +20,39 @@ fn bench(c: &mut Criterion) {
             .sample_size(20)
             .warm_up_time(Duration::from_millis(500));
         for size in [1024u32, 4096] {
-            group.measurement_time(Duration::from_secs(if size > 1024 { 4 } else { 2 }));
+            group.measurement_time(Duration::from_secs(if size > 1024 { 6 } else { 2 }));
             for kind in MapKind::ALL {
                 let grid = kind.generate(size, size, 7);
                 group.throughput(Throughput::Elements(size as u64 * size as u64));
                 let mut tracer = Tracer::new();
+                let (mut out, mut ring) = (Outlines::default(), Bridged::default());
                 group.bench_with_input(BenchmarkId::new(kind.name(), size), &grid, |b, grid| {
-                    b.iter(|| match mode {
-                        "outlines" => black_box(tracer.outlines(grid, &opts).num_vertices()),
-                        _ => black_box(tracer.bridged(grid, &opts).num_vertices()),
+                    b.iter(|| {
+                        if mode == "outlines" {
+                            tracer.outlines_into(grid, &opts, &mut out);
+                            black_box(out.num_vertices())
+                        } else {
+                            tracer.bridged_into(grid, &opts, &mut ring);
+                            black_box(ring.num_vertices())
+                        }
                     })
                 });
             }
         }
         group.finish();
     }
+    let mut group = c.benchmark_group("fresh");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(6));
+    for kind in [MapKind::Noise, MapKind::Checker] {
+        let grid = kind.generate(4096, 4096, 7);
+        let mut tracer = Tracer::new();
+        group.bench_with_input(BenchmarkId::new(kind.name(), 4096), &grid, |b, grid| {
+            b.iter(|| black_box(tracer.outlines(grid, &opts).num_vertices()))
+        });
+    }
+    group.finish();
 }
 
 criterion_group!(benches, bench);

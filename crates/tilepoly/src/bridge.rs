@@ -260,19 +260,19 @@ pub(crate) fn bridge(
         s.splice(a, q);
     }
 
-    out.points.clear();
-    out.ring_starts.clear();
-    out.ring_starts.push(0);
-    out.points.reserve(s.succ.len());
+    out.flat.points.clear();
+    out.flat.ring_starts.clear();
+    out.flat.ring_starts.push(0);
+    out.flat.points.reserve(s.succ.len());
     for &f in &outer_first {
         let mut i = f;
         loop {
-            out.points.push(s.pos[i as usize]);
+            out.flat.points.push(s.pos[i as usize]);
             i = s.succ[i as usize];
             if i == f {
                 break;
             }
         }
-        out.ring_starts.push(out.points.len() as u32);
+        out.flat.ring_starts.push(out.flat.points.len() as u32);
     }
 }

@@ -107,10 +107,31 @@ impl Polygon {
 /// ```
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub struct Outlines {
-    pub(crate) points: Vec<Point>,
-    pub(crate) ring_starts: Vec<u32>,
+    pub(crate) flat: FlatRings,
     pub(crate) polygon_rings: Vec<u32>,
     pub(crate) polygon_starts: Vec<u32>,
+}
+
+/// Rings in one point buffer with offsets: ring `i` is
+/// `points[ring_starts[i]..ring_starts[i + 1]]`. Shared by [`Outlines`] and [`Bridged`].
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub(crate) struct FlatRings {
+    pub points: Vec<Point>,
+    pub ring_starts: Vec<u32>,
+}
+
+impl FlatRings {
+    fn len(&self) -> usize {
+        self.ring_starts.len().saturating_sub(1)
+    }
+
+    fn ring(&self, i: usize) -> &[Point] {
+        &self.points[self.ring_starts[i] as usize..self.ring_starts[i + 1] as usize]
+    }
+
+    fn rings(&self) -> impl ExactSizeIterator<Item = &[Point]> + '_ {
+        (0..self.len()).map(|i| self.ring(i))
+    }
 }
 
 impl Outlines {
@@ -121,7 +142,7 @@ impl Outlines {
 
     /// Number of rings (outer rings and holes).
     pub fn num_rings(&self) -> usize {
-        self.ring_starts.len().saturating_sub(1)
+        self.flat.len()
     }
 
     /// Number of holes.
@@ -131,22 +152,22 @@ impl Outlines {
 
     /// Number of vertices over all rings.
     pub fn num_vertices(&self) -> usize {
-        self.points.len()
+        self.flat.points.len()
     }
 
     /// Every vertex, ring after ring in canonical ring order.
     pub fn points(&self) -> &[Point] {
-        &self.points
+        &self.flat.points
     }
 
     /// Ring `i` in canonical ring order (without its closing point).
     pub fn ring(&self, i: usize) -> &[Point] {
-        &self.points[self.ring_starts[i] as usize..self.ring_starts[i + 1] as usize]
+        self.flat.ring(i)
     }
 
     /// All rings in canonical ring order (outer rings and holes interleaved by first vertex).
     pub fn rings(&self) -> impl ExactSizeIterator<Item = &[Point]> + '_ {
-        (0..self.num_rings()).map(|i| self.ring(i))
+        self.flat.rings()
     }
 
     /// Polygon `p`, as a view.
@@ -234,33 +255,32 @@ impl<'a> PolygonRef<'a> {
 /// ```
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub struct Bridged {
-    pub(crate) points: Vec<Point>,
-    pub(crate) ring_starts: Vec<u32>,
+    pub(crate) flat: FlatRings,
 }
 
 impl Bridged {
     /// Number of rings (= polygons).
     pub fn num_rings(&self) -> usize {
-        self.ring_starts.len().saturating_sub(1)
+        self.flat.len()
     }
 
     /// Number of points over all rings, channel ends counted each time they occur.
     pub fn num_vertices(&self) -> usize {
-        self.points.len()
+        self.flat.points.len()
     }
 
     /// Every point, ring after ring.
     pub fn points(&self) -> &[Point] {
-        &self.points
+        &self.flat.points
     }
 
     /// Ring `i` (without its closing point).
     pub fn ring(&self, i: usize) -> &[Point] {
-        &self.points[self.ring_starts[i] as usize..self.ring_starts[i + 1] as usize]
+        self.flat.ring(i)
     }
 
     /// All rings, sorted by first vertex.
     pub fn rings(&self) -> impl ExactSizeIterator<Item = &[Point]> + '_ {
-        (0..self.num_rings()).map(|i| self.ring(i))
+        self.flat.rings()
     }
 }

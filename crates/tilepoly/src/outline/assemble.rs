@@ -55,10 +55,10 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
     swaps.clear();
     if EMIT {
         // Every node is one output point: size the buffer once, fill by index.
-        out.points.clear();
-        out.points.resize(len, Point::default());
-        out.ring_starts.clear();
-        out.ring_starts.push(0);
+        out.flat.points.clear();
+        out.flat.points.resize(len, Point::default());
+        out.flat.ring_starts.clear();
+        out.flat.ring_starts.push(0);
     }
     if FOUR {
         // The nodes of the ring being walked, in order, at their output index.
@@ -122,7 +122,7 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
             }
             let node = &mut nodes[i];
             if EMIT {
-                out.points[k] = node.pos;
+                out.flat.points[k] = node.pos;
             }
             k += 1;
             let n = node.next as usize;
@@ -133,11 +133,11 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
             }
         }
         if EMIT {
-            out.ring_starts.push(k as u32);
+            out.flat.ring_starts.push(k as u32);
         }
     }
     if EMIT {
-        out.points.truncate(k);
+        out.flat.points.truncate(k);
         group_by_polygon(rings, out);
     }
 }

@@ -115,10 +115,15 @@ impl Tracer {
 
     /// As [`bridged`], reusing this tracer's buffers.
     pub fn bridged(&mut self, grid: &Grid, options: &OutlineOptions) -> Bridged {
-        self.sweep(grid, options);
         let mut out = Bridged::default();
-        crate::bridge::bridge(grid, self, options, &mut out);
+        self.bridged_into(grid, options, &mut out);
         out
+    }
+
+    /// As [`bridged`], writing into `out` (its buffers are reused).
+    pub fn bridged_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Bridged) {
+        self.sweep(grid, options);
+        crate::bridge::bridge(grid, self, options, out);
     }
 
     fn sweep(&mut self, grid: &Grid, options: &OutlineOptions) {
