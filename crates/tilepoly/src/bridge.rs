@@ -207,10 +207,9 @@ pub(crate) fn bridge(
     {
         let (trace, _, _, s) = tracer.parts();
         s.succ.clear();
-        s.succ
-            .extend(trace.nodes[..trace.len].iter().map(|n| n.next));
+        s.succ.extend_from_slice(&trace.next[..trace.len]);
         s.pos.clear();
-        s.pos.extend(trace.nodes[..trace.len].iter().map(|n| n.pos));
+        s.pos.extend_from_slice(&trace.pos[..trace.len]);
     }
     let mut scratch = std::mem::take(&mut tracer.parts().3.outlines);
     tracer.walk::<false>(options, &mut scratch);

@@ -8,7 +8,7 @@
 //! witness's: a ring of the same solid component met earlier, whose polygon is
 //! already known. No search, no sort.
 
-use super::scan::{Trace, NONE};
+use super::scan::Trace;
 use crate::{Outlines, Point};
 
 const VISITED: u32 = 1 << 31;
@@ -26,7 +26,7 @@ pub(crate) struct Rings {
 
 /// Walks every ring of `trace`. With `EMIT`, writes the points to `out`
 /// (points and ring offsets); without, only `rings` is filled. The successor
-/// links are consumed: afterwards `trace.nodes[n].next` holds n's ring index.
+/// links are consumed: afterwards `trace.next[n]` holds n's ring index.
 ///
 /// `FOUR` (4-connectivity): the sweep paired every pinch around its solid
 /// cells, so a ring passing a pinch point twice would touch itself there. That
@@ -46,7 +46,12 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
     swaps: &mut Vec<(u32, u32)>,
 ) {
     let Trace {
-        len, nodes, cands, ..
+        len,
+        pos,
+        next,
+        pinch,
+        cands,
+        ..
     } = trace;
     let len = *len;
     rings.first.clear();
@@ -68,13 +73,13 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
     let mut k = 0usize;
     let mut cand = 0usize;
     for f in 0..len {
-        if nodes[f].next & VISITED != 0 {
+        if next[f] & VISITED != 0 {
             continue;
         }
         let ring = rings.first.len() as u32;
         rings.first.push(f as u32);
-        let start = nodes[f].pos;
-        let is_outer = nodes[nodes[f].next as usize].pos.y == start.y;
+        let start = pos[f];
+        let is_outer = pos[next[f] as usize].y == start.y;
         let polygon = if is_outer {
             rings.num_polygons += 1;
             rings.num_polygons - 1
@@ -84,32 +89,30 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
             }
             debug_assert_eq!(cands[cand].0, f as u32, "a hole starts at a candidate");
             let witness = cands[cand].1 as usize;
-            debug_assert!(
-                nodes[witness].next & VISITED != 0,
-                "the witness ring comes first"
-            );
-            rings.polygon[(nodes[witness].next & !VISITED) as usize]
+            debug_assert!(next[witness] & VISITED != 0, "the witness ring comes first");
+            rings.polygon[(next[witness] & !VISITED) as usize]
         };
         rings.polygon.push(polygon);
         let ring_start = k;
         let mut i = f;
         loop {
-            if FOUR {
-                let partner = nodes[i].partner;
-                if partner != NONE && nodes[partner as usize].next == VISITED | ring {
+            if FOUR && pinch[i / 64] >> (i % 64) & 1 == 1 {
+                // The other node of i's pinch: its neighbour at the same point.
+                let partner = if pos[i + 1] == pos[i] { i + 1 } else { i - 1 } as u32;
+                if next[partner as usize] == VISITED | ring {
                     // Second pass through this point: split the ring here.
                     let at = ring_start
                         + stack[ring_start..k]
                             .iter()
                             .rposition(|&n| n == partner)
                             .unwrap();
-                    let rest = nodes[i].next;
+                    let rest = next[i];
                     let stretch = &stack[at + 1..k];
                     for w in stretch.windows(2) {
-                        nodes[w[0] as usize].next = w[1];
+                        next[w[0] as usize] = w[1];
                     }
-                    nodes[*stretch.last().unwrap() as usize].next = i as u32;
-                    nodes[i].next = stretch[0];
+                    next[*stretch.last().unwrap() as usize] = i as u32;
+                    next[i] = stretch[0];
                     k = at + 1;
                     swaps.push((partner, i as u32));
                     i = rest as usize;
@@ -118,15 +121,16 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
                     }
                     continue;
                 }
+            }
+            if FOUR {
                 stack[k] = i as u32;
             }
-            let node = &mut nodes[i];
             if EMIT {
-                out.flat.points[k] = node.pos;
+                out.flat.points[k] = pos[i];
             }
             k += 1;
-            let n = node.next as usize;
-            node.next = VISITED | ring;
+            let n = next[i] as usize;
+            next[i] = VISITED | ring;
             i = n;
             if i == f {
                 break;

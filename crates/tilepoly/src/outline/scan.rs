@@ -20,25 +20,19 @@ use crate::{Grid, Point};
 /// No node.
 pub(crate) const NONE: u32 = u32::MAX;
 
-/// A vertex node: its position and its successor along its ring (solid on the
-/// left). Position and successor sit together so that following a ring costs
-/// one cache miss per node, not two.
-#[derive(Clone, Copy, Debug, Default)]
-#[repr(C, align(16))]
-pub(crate) struct Node {
-    pub pos: Point,
-    pub next: u32,
-    /// The other node at this point if it is a pinch, else [`NONE`].
-    pub partner: u32,
-}
-
 /// The sweep's output: vertex nodes in (y, x) order with their successors.
 #[derive(Default, Debug)]
 pub(crate) struct Trace {
-    /// Number of nodes; `nodes` is longer (its capacity is reused between calls).
+    /// Number of nodes; the arrays are longer (their capacity is reused between calls).
+    /// (Separate arrays measured faster than one array of nodes.)
     pub len: usize,
-    /// The vertex nodes, numbered in sweep order, so sorted by (y, x).
-    pub nodes: Vec<Node>,
+    /// Position of each node; nodes are numbered in sweep order, so sorted by (y, x).
+    pub pos: Vec<Point>,
+    /// Successor of each node along its ring (solid on the left).
+    pub next: Vec<u32>,
+    /// 4-connectivity: bit n is set if node n is one of the two nodes of a
+    /// pinch (the other is the neighbour at the same point).
+    pub pinch: Vec<u64>,
     /// Nodes of lattice row y are `row_start[y]..row_start[y + 1]`.
     pub row_start: Vec<u32>,
     /// Possible first nodes of holes, ascending, each with a witness: a node of
@@ -60,6 +54,7 @@ impl Trace {
         self.len = 0;
         self.row_start.clear();
         self.cands.clear();
+        self.pinch.clear();
         self.open.clear();
         self.open.resize(w as usize + 1, NONE);
         let mut zero_row = std::mem::take(&mut self.zero_row);
@@ -70,9 +65,13 @@ impl Trace {
             self.row_start.push(self.len as u32);
             // Room for the most nodes a row can make.
             let room = self.len + 2 * (w as usize + 1);
-            if self.nodes.len() < room {
-                let grow = room.max(self.nodes.len() * 2);
-                self.nodes.resize(grow, Node::default());
+            if self.pos.len() < room {
+                let grow = room.max(self.pos.len() * 2);
+                self.pos.resize(grow, Point::default());
+                self.next.resize(grow, NONE);
+            }
+            if FOUR {
+                self.pinch.resize(self.pos.len().div_ceil(64) + 1, 0);
             }
             let above: &[u64] = if y > 0 { grid.row(y - 1) } else { &zero_row };
             let below: &[u64] = if y < h { grid.row(y) } else { &zero_row };
@@ -80,7 +79,9 @@ impl Trace {
             let mut cx = Ctx {
                 y,
                 below,
-                nodes: &mut self.nodes[..],
+                pos: &mut self.pos[..],
+                next: &mut self.next[..],
+                pinch: &mut self.pinch[..],
                 open: &mut self.open[..],
                 cands: &mut self.cands,
                 len: self.len as u32,
@@ -149,7 +150,9 @@ struct Ctx<'a> {
     y: u32,
     /// The cell row below this lattice row (row y), packed.
     below: &'a [u64],
-    nodes: &'a mut [Node],
+    pos: &'a mut [Point],
+    next: &'a mut [u32],
+    pinch: &'a mut [u64],
     open: &'a mut [u32],
     cands: &'a mut Vec<(u32, u32)>,
     len: u32,
@@ -165,7 +168,7 @@ impl Ctx<'_> {
         let m = self.open[x as usize];
         debug_assert_ne!(m, NONE);
         let (src, dst) = if up_out { (n, m) } else { (m, n) };
-        self.nodes[src as usize].next = dst;
+        self.next[src as usize] = dst;
     }
 
     /// Links node `n` to the pending node on its left; the edge runs right
@@ -175,7 +178,7 @@ impl Ctx<'_> {
         let p = self.pending;
         debug_assert_ne!(p, NONE);
         let (src, dst) = if left_in { (p, n) } else { (n, p) };
-        self.nodes[src as usize].next = dst;
+        self.next[src as usize] = dst;
     }
 
     /// The witness of a possible hole starting at (x, y), where cell (x-1, y) is
@@ -191,11 +194,7 @@ impl Ctx<'_> {
     #[inline(always)]
     fn new_node(&mut self, x: u32) -> u32 {
         let n = self.len;
-        self.nodes[n as usize] = Node {
-            pos: Point::new(x as i32, self.y as i32),
-            next: NONE,
-            partner: NONE,
-        };
+        self.pos[n as usize] = Point::new(x as i32, self.y as i32);
         self.len += 1;
         n
     }
@@ -246,8 +245,11 @@ impl Ctx<'_> {
         // b-c: the edge above leaves upward, the left one comes in.
         self.link_up(x, n1, !AD);
         self.link_left(left, !AD);
-        self.nodes[n1 as usize].partner = n2;
-        self.nodes[n2 as usize].partner = n1;
+        if FOUR {
+            // n1 and n2 are consecutive, so two bits of one word or of two.
+            self.pinch[n1 as usize / 64] |= 1 << (n1 % 64);
+            self.pinch[n2 as usize / 64] |= 1 << (n2 % 64);
+        }
         self.open[x as usize] = n2;
         self.pending = right;
     }
