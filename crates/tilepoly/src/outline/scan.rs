@@ -63,6 +63,14 @@ impl Trace {
 
         for y in 0..=h {
             self.row_start.push(self.len as u32);
+            // Two equal cell rows have no vertex between them (c = a, d = b):
+            // one comparison skips the lattice row. Tried only after a row
+            // without vertices, where long equal stretches are likely.
+            let quiet = self.row_start.len() >= 2
+                && self.row_start[self.row_start.len() - 2] == self.len as u32;
+            if quiet && y < h && grid.row(y - 1) == grid.row(y) {
+                continue;
+            }
             // Room for the most nodes a row can make.
             let room = self.len + 2 * (w as usize + 1);
             if self.pos.len() < room {
