@@ -2,11 +2,11 @@
 //!
 //! The seed joins each hole to the nearest point of its enclosing ring and
 //! checks the tile at the channel's midpoint; that lets channels cross other
-//! rings and treats islands as holes. Here each hole is joined in ring order
-//! (by first vertex), from a vertex `q` on its top row, to a vertex `v` that
-//! `q` provably sees and that lies strictly above the hole's top row, so on a
-//! ring joined before it (the outer ring or a hole above): the joins form a
-//! tree and every polygon ends as one ring.
+//! rings and treats islands as holes. Here each hole is joined from a vertex
+//! `q` on its top row to a vertex `v` that `q` provably sees and that lies
+//! strictly above the hole's top row, so on a ring of the same polygon met
+//! before it (the outer ring or a hole above): the joins form a tree rooted at
+//! the outer ring.
 //!
 //! Visibility comes from the grid itself. Above `q` stands a stack of solid
 //! rows over the same columns (a solid rectangle with `q` on its bottom edge);
@@ -15,24 +15,52 @@
 //! first in angle from the horizontal (earcut's minimum-angle choice), found by
 //! climbing the stack row by row.
 //!
-//! Splicing follows earcut's `splitPolygon`: `v` and `q` are duplicated and the
-//! two rings are cut open and joined along the channel. Where a point already
-//! has several nodes (a pinch, or earlier channels), the channel goes to the
-//! node whose angular sector holds its direction.
+//! The rings come from [`crate::outlines`]' own walk, contiguous in one buffer.
+//! Each channel is an attachment (the index of `v` in its ring, the hole, the
+//! index of `q`); where `v` occurs twice (a pinch), the occurrence whose
+//! angular sector holds the channel is taken. Attachments at one vertex are
+//! ordered clockwise from its incoming edge, so the joined ring never crosses
+//! itself. The ring of a polygon is then written by a depth-first walk over
+//! the attachment tree that copies runs of the outline buffer.
 
-use crate::outline::scan::{Trace, NONE};
+use crate::outline::assemble::{ring_of, VISITED};
 use crate::{Bridged, Grid, OutlineOptions, Outlines, Point, Tracer};
 use std::cmp::Ordering;
 
 /// Scratch buffers of the bridge stage, kept by [`crate::Tracer`].
 #[derive(Default, Debug)]
 pub(crate) struct Scratch {
-    /// Positions of the sweep's nodes, then of the copies made by splices.
-    pos: Vec<Point>,
-    succ: Vec<u32>,
-    prev: Vec<u32>,
-    dup: Vec<u32>,
     outlines: Outlines,
+    attach: Vec<Attach>,
+    /// Attachments of ring r: `attach[ring_attach[r]..ring_attach[r + 1]]`.
+    ring_attach: Vec<u32>,
+    items: Vec<Item>,
+    /// What to write for ring r: `items[ring_items[r]..ring_items[r + 1]]`.
+    ring_items: Vec<u32>,
+    /// Per hole, in ring order: the index of its `q`, and the direction from
+    /// `q` back to its `v`.
+    holes: Vec<(u32, (i64, i64))>,
+    stack: Vec<(u32, u32)>,
+}
+
+/// A channel: from point `at` (an index into the outline buffer) of the ring
+/// that receives it to the `q` of ring `hole`, in direction `dir` (q − v).
+/// `out` is the direction of the edge leaving `at`.
+#[derive(Clone, Copy, Debug)]
+struct Attach {
+    at: u32,
+    hole: u32,
+    dir: (i64, i64),
+    out: (i64, i64),
+}
+
+/// One step of writing a joined ring.
+#[derive(Clone, Copy, Debug)]
+enum Item {
+    /// Copy points `a..b` of the outline buffer.
+    Run(u32, u32),
+    /// Write hole ring `r` (entered and left at its `q`).
+    Hole(u32),
 }
 
 /// Cell code around lattice point (x, y): bit 0 = (x-1, y-1), 1 = (x, y-1), 2 = (x-1, y), 3 = (x, y).
@@ -127,151 +155,263 @@ fn ccw_cmp(base: (i64, i64), u: (i64, i64), v: (i64, i64)) -> Ordering {
     half(u).cmp(&half(v)).then_with(|| 0.cmp(&cross(u, v)))
 }
 
-impl Scratch {
-    fn copy_node(&mut self, n: u32) -> u32 {
-        let c = self.pos.len() as u32;
-        self.pos.push(self.pos[n as usize]);
-        self.succ.push(NONE);
-        self.prev.push(NONE);
-        self.dup.push(self.dup[n as usize]);
-        self.dup[n as usize] = c;
-        c
-    }
+/// Whether direction `d` lies strictly inside the interior wedge of a vertex
+/// whose outgoing edge points along `out` and incoming edge comes from `back`
+/// (counterclockwise from `out` to `back`).
+fn in_wedge(out: (i64, i64), back: (i64, i64), d: (i64, i64)) -> bool {
+    let same_as_out = cross(out, d) == 0 && out.0 * d.0 + out.1 * d.1 > 0;
+    !same_as_out && ccw_cmp(out, d, back) == Ordering::Less
+}
 
-    /// Whether direction `d` from node `n` lies strictly inside n's interior
-    /// wedge (counterclockwise from its outgoing edge to its incoming one).
-    fn in_wedge(&self, n: u32, d: (i64, i64)) -> bool {
-        let at = self.pos[n as usize];
-        let out = sub(self.pos[self.succ[n as usize] as usize], at);
-        let back = sub(self.pos[self.prev[n as usize] as usize], at);
-        let same_as_out = cross(out, d) == 0 && out.0 * d.0 + out.1 * d.1 > 0;
-        !same_as_out && ccw_cmp(out, d, back) == Ordering::Less
-    }
-
-    /// The node at point `v` (original or copy) whose sector holds direction `d`:
-    /// of the nodes whose wedge holds `d`, the one whose outgoing edge comes last
-    /// before `d` counterclockwise.
-    fn pick(&self, trace: &Trace, v: Point, d: (i64, i64)) -> u32 {
-        let row = &self.pos
-            [trace.row_start[v.y as usize] as usize..trace.row_start[v.y as usize + 1] as usize];
-        let i = row.partition_point(|p| p.x < v.x);
-        debug_assert!(row.get(i) == Some(&v), "the target is a vertex");
-        let first = trace.row_start[v.y as usize] + i as u32;
-        let mut best = NONE;
-        let mut best_out = (0, 0);
-        for orig in first..first + 2 {
-            if orig as usize >= trace.len || self.pos[orig as usize] != v {
-                break;
-            }
-            let mut n = orig;
-            while n != NONE {
-                if self.in_wedge(n, d) {
-                    let out = sub(self.pos[self.succ[n as usize] as usize], v);
-                    if best == NONE || ccw_cmp(d, best_out, out) == Ordering::Less {
-                        best = n;
-                        best_out = out;
-                    }
-                }
-                n = self.dup[n as usize];
-            }
+/// The first node of `pos[range]` (one lattice row, sorted by x) at x or
+/// right of it: a few interpolation steps, then bisection.
+fn find_x(pos: &[Point], range: std::ops::Range<usize>, x: i32) -> usize {
+    let (mut lo, mut hi) = (range.start, range.end);
+    for _ in 0..4 {
+        if hi - lo <= 16 {
+            break;
         }
-        debug_assert_ne!(best, NONE, "the channel leaves v into the solid");
-        best
+        let (xl, xh) = (pos[lo].x, pos[hi - 1].x);
+        if x <= xl {
+            return lo;
+        }
+        if x > xh {
+            return hi;
+        }
+        let guess = lo + ((x - xl) as i64 * (hi - 1 - lo) as i64 / (xh - xl) as i64) as usize;
+        if pos[guess].x < x {
+            lo = guess + 1;
+        } else {
+            hi = guess + 1;
+        }
     }
+    lo + pos[lo..hi].partition_point(|p| p.x < x)
+}
 
-    /// Joins the ring through `a` to the ring through `b` along the segment a–b:
-    /// … a → b … (b's ring) … b' → a' → (a's old successor) …
-    fn splice(&mut self, a: u32, b: u32) {
-        let a2 = self.copy_node(a);
-        let b2 = self.copy_node(b);
-        let an = self.succ[a as usize];
-        let bp = self.prev[b as usize];
-        self.succ[a as usize] = b;
-        self.prev[b as usize] = a;
-        self.succ[a2 as usize] = an;
-        self.prev[an as usize] = a2;
-        self.succ[b2 as usize] = a2;
-        self.prev[a2 as usize] = b2;
-        self.succ[bp as usize] = b2;
-        self.prev[b2 as usize] = bp;
+/// The direction of the edge leaving a vertex of one node, from its cell code
+/// (bits a, b, c, d as in [`code`]): up if b is solid above, down if c is solid
+/// below, left if a is, right if d is, among the edges it has.
+fn out_arm(code: u8) -> (i64, i64) {
+    let (a, b, c, d) = (code & 1 != 0, code & 2 != 0, code & 4 != 0, code & 8 != 0);
+    if a != b && b {
+        (0, -1)
+    } else if c != d && c {
+        (0, 1)
+    } else if a != c && a {
+        (-1, 0)
+    } else {
+        debug_assert!(b != d && d);
+        (1, 0)
     }
 }
 
-/// Bridges the swept nodes of `tracer` (from `grid`) into `out`.
-pub(crate) fn bridge(
-    grid: &Grid,
-    tracer: &mut Tracer,
-    options: &OutlineOptions,
-    out: &mut Bridged,
-) {
-    {
-        let (trace, _, _, s) = tracer.parts();
-        s.succ.clear();
-        s.succ.extend_from_slice(&trace.next[..trace.len]);
-        s.pos.clear();
-        s.pos.extend_from_slice(&trace.pos[..trace.len]);
-    }
-    let mut scratch = std::mem::take(&mut tracer.parts().3.outlines);
-    tracer.walk::<false>(options, &mut scratch);
-    let (trace, rings, swaps, s) = tracer.parts();
-    s.outlines = scratch;
-    // The walk split rings at pinches by swapping successors: do the same here.
-    for &(a, b) in swaps {
-        s.succ.swap(a as usize, b as usize);
-    }
-    let n = s.succ.len();
-    s.prev.clear();
-    s.prev.resize(n, NONE);
-    for (i, &nx) in s.succ.iter().enumerate() {
-        s.prev[nx as usize] = i as u32;
-    }
-    s.dup.clear();
-    s.dup.resize(n, NONE);
+/// The neighbours of point `j` on the ring `start..end` of `pts`, as directions.
+fn arms(pts: &[Point], start: u32, end: u32, j: u32) -> ((i64, i64), (i64, i64)) {
+    let prev = if j == start { end - 1 } else { j - 1 };
+    let next = if j + 1 == end { start } else { j + 1 };
+    let at = pts[j as usize];
+    (sub(pts[next as usize], at), sub(pts[prev as usize], at))
+}
 
-    let mut outer_first = Vec::with_capacity(rings.num_polygons as usize);
-    for r in 0..rings.first.len() {
-        let f = rings.first[r];
-        if rings.polygon[r] as usize == outer_first.len() {
-            outer_first.push(f);
-            continue;
+/// Bridges the swept nodes of `tracer` (from `grid`) into `out`.
+pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, options: &OutlineOptions, out: &mut Bridged) {
+    let mut o = std::mem::take(&mut tracer.parts().2.outlines);
+    tracer.walk(options, &mut o);
+    let (trace, rings, s) = tracer.parts();
+    let pts = &o.flat.points[..];
+    let starts = &o.flat.ring_starts[..];
+    let nr = starts.len() - 1;
+    let ring_of = |j: u32| ring_of(starts, j);
+
+    // 1. One channel per hole.
+    s.attach.clear();
+    s.holes.clear();
+    for r in 0..nr {
+        let (start, end) = (starts[r], starts[r + 1]);
+        let h = pts[start as usize];
+        if pts[start as usize + 1].y == h.y {
+            continue; // An outer ring leaves its first vertex to the right.
         }
-        // A hole: f is its smallest vertex, with the hole's cell below right.
-        let h = s.pos[f as usize];
+        // A hole: h is its smallest vertex, with the hole's cell below right.
         let (q, v) = match code(grid, h.x as i64, h.y as i64) {
-            0b0111 => (f, up_left(grid, h, true)),
+            0b0111 => (start, up_left(grid, h, true)),
             c => {
                 // A pinch (solid above right and below left): start from the
-                // right end of the hole's top edge instead.
+                // right end of the hole's top edge, its last vertex, instead.
                 debug_assert_eq!(c, 0b0110);
-                let p = s.prev[f as usize];
-                let pp = s.pos[p as usize];
-                match code(grid, pp.x as i64, pp.y as i64) {
-                    0b1011 => (p, up_right(grid, pp)),
+                let qp = pts[end as usize - 1];
+                match code(grid, qp.x as i64, qp.y as i64) {
+                    0b1011 => (end - 1, up_right(grid, qp)),
                     c => {
                         debug_assert_eq!(c, 0b1001);
-                        (p, up_left(grid, pp, false))
+                        (end - 1, up_left(grid, qp, false))
                     }
                 }
             }
         };
-        let qp = s.pos[q as usize];
-        let a = s.pick(trace, v, sub(qp, v));
-        s.splice(a, q);
+        let qp = pts[q as usize];
+        let d = sub(qp, v);
+        s.holes.push((q, sub(v, qp)));
+        // The occurrence of v whose sector holds d: of the nodes at v whose
+        // wedge holds d, the one whose outgoing edge comes last before d
+        // counterclockwise.
+        let row = trace.row_start[v.y as usize] as usize..trace.row_start[v.y as usize + 1] as usize;
+        let first = find_x(&trace.pos, row, v.x);
+        debug_assert_eq!(trace.pos[first], v, "the target is a vertex");
+        // After the walk a node's link holds where its point went.
+        let slot = |n: usize| trace.next[n] & !VISITED;
+        let code_v = code(grid, v.x as i64, v.y as i64);
+        let best = if code_v != 0b0110 && code_v != 0b1001 {
+            // One node, whose wedge holds every direction into the solid.
+            Some((slot(first), out_arm(code_v)))
+        } else {
+            // A pinch: of its two nodes whose wedge holds d, the one whose
+            // outgoing edge comes last before d counterclockwise.
+            let mut best: Option<(u32, (i64, i64))> = None;
+            for n in [first, first + 1] {
+                let j = slot(n);
+                let rn = ring_of(j) as usize;
+                let (out_d, back) = arms(pts, starts[rn], starts[rn + 1], j);
+                if in_wedge(out_d, back, d) && best.is_none_or(|(_, bo)| ccw_cmp(d, bo, out_d) == Ordering::Less) {
+                    best = Some((j, out_d));
+                }
+            }
+            best
+        };
+        let (at, out) = best.expect("the channel leaves v into the solid");
+        s.attach.push(Attach { at, hole: r as u32, dir: d, out });
     }
 
+    // 2. Order the channels by vertex, and at a vertex clockwise from its
+    // incoming edge (by decreasing angle from its outgoing edge).
+    s.attach.sort_unstable_by(|x, y| x.at.cmp(&y.at).then_with(|| ccw_cmp(x.out, y.dir, x.dir)));
+    s.ring_attach.clear();
+    let mut a = 0;
+    for &st in starts {
+        while a < s.attach.len() && s.attach[a].at < st {
+            a += 1;
+        }
+        s.ring_attach.push(a as u32);
+    }
+
+    // 3. What to write for each ring of a polygon with holes (a polygon
+    // without holes is its outer ring as it is).
+    s.items.clear();
+    s.ring_items.clear();
+    let mut hole = 0;
+    for r in 0..nr {
+        s.ring_items.push(s.items.len() as u32);
+        let (start, end) = (starts[r], starts[r + 1]);
+        let is_hole = pts[start as usize + 1].y != pts[start as usize].y;
+        let (q, pd) = if is_hole {
+            hole += 1;
+            s.holes[hole - 1]
+        } else {
+            let p = rings.polygon[r] as usize;
+            if o.polygon_starts[p + 1] - o.polygon_starts[p] == 1 {
+                continue;
+            }
+            (start, (0, 0))
+        };
+        let atts = &s.attach[s.ring_attach[r] as usize..s.ring_attach[r + 1] as usize];
+        // At a vertex with channels: the vertex, then per channel the hole
+        // and the vertex again.
+        let visit = |items: &mut Vec<Item>, cursor: &mut u32, c: &Attach| {
+            if *cursor <= c.at {
+                items.push(Item::Run(*cursor, c.at + 1));
+                *cursor = c.at + 1;
+            }
+            items.push(Item::Hole(c.hole));
+            items.push(Item::Run(c.at, c.at + 1));
+        };
+        if !is_hole {
+            // From the first vertex to the last.
+            let mut cursor = start;
+            for c in atts {
+                visit(&mut s.items, &mut cursor, c);
+            }
+            if cursor < end {
+                s.items.push(Item::Run(cursor, end));
+            }
+            continue;
+        }
+        // A hole is entered and left at q, by the channel from its parent. The
+        // channels at q after that one (clockwise) are taken on entry, those
+        // before it on the way out.
+        let (out_d, _) = arms(pts, start, end, q);
+        let at_q = atts.iter().filter(|c| c.at == q);
+        let (before, after): (Vec<&Attach>, Vec<&Attach>) =
+            at_q.partition(|c| ccw_cmp(out_d, c.dir, pd) == Ordering::Greater);
+        s.items.push(Item::Run(q, q + 1));
+        for c in after {
+            s.items.push(Item::Hole(c.hole));
+            s.items.push(Item::Run(q, q + 1));
+        }
+        // Round the ring from q + 1, wrapping at its end, back to q.
+        let mut cursor = q + 1;
+        let split = atts.partition_point(|c| c.at <= q);
+        for c in &atts[split..] {
+            visit(&mut s.items, &mut cursor, c);
+        }
+        if cursor < end {
+            s.items.push(Item::Run(cursor, end));
+        }
+        cursor = start;
+        for c in atts[..split].iter().filter(|c| c.at != q) {
+            visit(&mut s.items, &mut cursor, c);
+        }
+        if cursor < q {
+            s.items.push(Item::Run(cursor, q));
+        }
+        s.items.push(Item::Run(q, q + 1));
+        for c in before {
+            s.items.push(Item::Hole(c.hole));
+            s.items.push(Item::Run(q, q + 1));
+        }
+    }
+    s.ring_items.push(s.items.len() as u32);
+
+    // 4. Write each polygon's ring: depth first over the attachment tree.
     out.flat.points.clear();
+    out.flat.points.reserve(pts.len() + 2 * s.attach.len());
     out.flat.ring_starts.clear();
     out.flat.ring_starts.push(0);
-    out.flat.points.reserve(s.succ.len());
-    for &f in &outer_first {
-        let mut i = f;
-        loop {
-            out.flat.points.push(s.pos[i as usize]);
-            i = s.succ[i as usize];
-            if i == f {
-                break;
+    // Hole-free polygons whose rings lie next to each other in the outline
+    // buffer are copied as one run: `run` is the range not yet copied.
+    let mut run = (0u32, 0u32);
+    for p in 0..o.num_polygons() {
+        let root = o.polygon_rings[o.polygon_starts[p] as usize] as usize;
+        if o.polygon_starts[p + 1] - o.polygon_starts[p] == 1 {
+            if run.1 != starts[root] {
+                out.flat.points.extend_from_slice(&pts[run.0 as usize..run.1 as usize]);
+                run = (starts[root], starts[root]);
+            }
+            run.1 = starts[root + 1];
+            let written = out.flat.points.len() as u32 + (run.1 - run.0);
+            out.flat.ring_starts.push(written);
+            continue;
+        }
+        out.flat.points.extend_from_slice(&pts[run.0 as usize..run.1 as usize]);
+        run = (0, 0);
+        s.stack.clear();
+        s.stack.push((s.ring_items[root], s.ring_items[root + 1]));
+        while let Some(top) = s.stack.last_mut() {
+            if top.0 == top.1 {
+                s.stack.pop();
+                continue;
+            }
+            let item = s.items[top.0 as usize];
+            top.0 += 1;
+            match item {
+                Item::Run(a, b) => out.flat.points.extend_from_slice(&pts[a as usize..b as usize]),
+                Item::Hole(c) => {
+                    let c = c as usize;
+                    s.stack.push((s.ring_items[c], s.ring_items[c + 1]));
+                }
             }
         }
         out.flat.ring_starts.push(out.flat.points.len() as u32);
     }
+    out.flat.points.extend_from_slice(&pts[run.0 as usize..run.1 as usize]);
+    tracer.parts().2.outlines = o;
 }

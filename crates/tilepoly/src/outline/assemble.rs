@@ -11,7 +11,8 @@
 use super::scan::Trace;
 use crate::{Outlines, Point};
 
-const VISITED: u32 = 1 << 31;
+/// Marks a walked node; the low bits then hold its ring.
+pub(crate) const VISITED: u32 = 1 << 31;
 
 /// What the walk learned about the rings, beyond their points.
 #[derive(Default, Debug)]
@@ -24,9 +25,10 @@ pub(crate) struct Rings {
     pub num_polygons: u32,
 }
 
-/// Walks every ring of `trace`. With `EMIT`, writes the points to `out`
-/// (points and ring offsets); without, only `rings` is filled. The successor
-/// links are consumed: afterwards `trace.next[n]` holds n's ring index.
+/// Walks every ring of `trace` into `out` (points, ring and polygon offsets)
+/// and `rings`. The successor links are consumed: afterwards `trace.next[n]`
+/// is `VISITED |` the index of n's point in `out` (the bridge stage finds
+/// channel ends by it; [`ring_of`] gives the ring).
 ///
 /// `FOUR` (4-connectivity): the sweep paired every pinch around its solid
 /// cells, so a ring passing a pinch point twice would touch itself there. That
@@ -37,13 +39,12 @@ pub(crate) struct Rings {
 /// the stretch walked since the first node becomes a ring of its own, handed
 /// back unvisited so that it is met again, in canonical order, at its smallest
 /// node. A stretch handed back holds no such point, so no node is walked more
-/// than twice. Each swap is recorded in `swaps`.
-pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
+/// than twice.
+pub(crate) fn walk<const FOUR: bool>(
     trace: &mut Trace,
     rings: &mut Rings,
     out: &mut Outlines,
     stack: &mut Vec<u32>,
-    swaps: &mut Vec<(u32, u32)>,
 ) {
     let Trace {
         len,
@@ -57,14 +58,11 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
     rings.first.clear();
     rings.polygon.clear();
     rings.num_polygons = 0;
-    swaps.clear();
-    if EMIT {
-        // Every node is one output point: size the buffer once, fill by index.
-        out.flat.points.clear();
-        out.flat.points.resize(len, Point::default());
-        out.flat.ring_starts.clear();
-        out.flat.ring_starts.push(0);
-    }
+    // Every node is one output point: size the buffer once, fill by index.
+    out.flat.points.clear();
+    out.flat.points.resize(len, Point::default());
+    out.flat.ring_starts.clear();
+    out.flat.ring_starts.push(0);
     if FOUR {
         // The nodes of the ring being walked, in order, at their output index.
         stack.clear();
@@ -76,7 +74,6 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
         if next[f] & VISITED != 0 {
             continue;
         }
-        let ring = rings.first.len() as u32;
         rings.first.push(f as u32);
         let start = pos[f];
         let is_outer = pos[next[f] as usize].y == start.y;
@@ -90,7 +87,8 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
             debug_assert_eq!(cands[cand].0, f as u32, "a hole starts at a candidate");
             let witness = cands[cand].1 as usize;
             debug_assert!(next[witness] & VISITED != 0, "the witness ring comes first");
-            rings.polygon[(next[witness] & !VISITED) as usize]
+            let slot = next[witness] & !VISITED;
+            rings.polygon[ring_of(&out.flat.ring_starts, slot) as usize]
         };
         rings.polygon.push(polygon);
         let ring_start = k;
@@ -99,13 +97,10 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
             if FOUR && pinch[i / 64] >> (i % 64) & 1 == 1 {
                 // The other node of i's pinch: its neighbour at the same point.
                 let partner = if pos[i + 1] == pos[i] { i + 1 } else { i - 1 } as u32;
-                if next[partner as usize] == VISITED | ring {
-                    // Second pass through this point: split the ring here.
-                    let at = ring_start
-                        + stack[ring_start..k]
-                            .iter()
-                            .rposition(|&n| n == partner)
-                            .unwrap();
+                let np = next[partner as usize];
+                if np & VISITED != 0 && (np & !VISITED) as usize >= ring_start {
+                    // Second pass through this point on this ring: split it here.
+                    let at = (np & !VISITED) as usize;
                     let rest = next[i];
                     let stretch = &stack[at + 1..k];
                     for w in stretch.windows(2) {
@@ -114,7 +109,6 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
                     next[*stretch.last().unwrap() as usize] = i as u32;
                     next[i] = stretch[0];
                     k = at + 1;
-                    swaps.push((partner, i as u32));
                     i = rest as usize;
                     if i == f {
                         break;
@@ -125,25 +119,24 @@ pub(crate) fn walk<const EMIT: bool, const FOUR: bool>(
             if FOUR {
                 stack[k] = i as u32;
             }
-            if EMIT {
-                out.flat.points[k] = pos[i];
-            }
-            k += 1;
+            out.flat.points[k] = pos[i];
             let n = next[i] as usize;
-            next[i] = VISITED | ring;
+            next[i] = VISITED | k as u32;
+            k += 1;
             i = n;
             if i == f {
                 break;
             }
         }
-        if EMIT {
-            out.flat.ring_starts.push(k as u32);
-        }
+        out.flat.ring_starts.push(k as u32);
     }
-    if EMIT {
-        out.flat.points.truncate(k);
-        group_by_polygon(rings, out);
-    }
+    debug_assert_eq!(k, len);
+    group_by_polygon(rings, out);
+}
+
+/// The ring holding point `slot`, given the ring start offsets so far.
+pub(crate) fn ring_of(ring_starts: &[u32], slot: u32) -> u32 {
+    (ring_starts.partition_point(|&s| s <= slot) - 1) as u32
 }
 
 /// Fills the polygon offsets of `out`: a counting sort of ring indices by

@@ -76,7 +76,6 @@ pub struct Tracer {
     trace: Trace,
     rings: Rings,
     stack: Vec<u32>,
-    swaps: Vec<(u32, u32)>,
     pub(crate) bridge: crate::bridge::Scratch,
 }
 
@@ -96,20 +95,15 @@ impl Tracer {
     /// As [`outlines`], writing into `out` (its buffers are reused).
     pub fn outlines_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Outlines) {
         self.sweep(grid, options);
-        self.walk::<true>(options, out);
+        self.walk(options, out);
     }
 
     /// Walks the swept rings (see [`assemble::walk`]).
-    pub(crate) fn walk<const EMIT: bool>(&mut self, options: &OutlineOptions, out: &mut Outlines) {
-        let (t, r, st, sw) = (
-            &mut self.trace,
-            &mut self.rings,
-            &mut self.stack,
-            &mut self.swaps,
-        );
+    pub(crate) fn walk(&mut self, options: &OutlineOptions, out: &mut Outlines) {
+        let (t, r, st) = (&mut self.trace, &mut self.rings, &mut self.stack);
         match options.connectivity {
-            Connectivity::Four => assemble::walk::<EMIT, true>(t, r, out, st, sw),
-            Connectivity::Eight => assemble::walk::<EMIT, false>(t, r, out, st, sw),
+            Connectivity::Four => assemble::walk::<true>(t, r, out, st),
+            Connectivity::Eight => assemble::walk::<false>(t, r, out, st),
         }
     }
 
@@ -133,17 +127,9 @@ impl Tracer {
         }
     }
 
-    /// The swept nodes, the rings walked from them, the pinch swaps made, and
-    /// the bridge stage's scratch.
-    pub(crate) fn parts(
-        &mut self,
-    ) -> (
-        &mut Trace,
-        &Rings,
-        &[(u32, u32)],
-        &mut crate::bridge::Scratch,
-    ) {
-        (&mut self.trace, &self.rings, &self.swaps, &mut self.bridge)
+    /// The swept (and walked) nodes, the rings, and the bridge stage's scratch.
+    pub(crate) fn parts(&mut self) -> (&Trace, &Rings, &mut crate::bridge::Scratch) {
+        (&self.trace, &self.rings, &mut self.bridge)
     }
 }
 
