@@ -32,14 +32,12 @@ use std::cmp::Ordering;
 pub(crate) struct Scratch {
     outlines: Outlines,
     attach: Vec<Attach>,
+    /// Where each polygon with holes starts in `polygon_rings`.
+    expand: Vec<u32>,
+    items: Vec<Item>,
+
     /// Attachments of ring r: `attach[ring_attach[r]..ring_attach[r + 1]]`.
     ring_attach: Vec<u32>,
-    items: Vec<Item>,
-    /// What to write for ring r: `items[ring_items[r]..ring_items[r + 1]]`.
-    ring_items: Vec<u32>,
-    /// Per hole, in ring order: the index of its `q`, and the direction from
-    /// `q` back to its `v`.
-    holes: Vec<(u32, (i64, i64))>,
     stack: Vec<(u32, u32)>,
 }
 
@@ -50,6 +48,8 @@ pub(crate) struct Scratch {
 struct Attach {
     at: u32,
     hole: u32,
+    /// The index of the hole's `q`.
+    q: u32,
     dir: (i64, i64),
     out: (i64, i64),
 }
@@ -59,16 +59,24 @@ struct Attach {
 enum Item {
     /// Copy points `a..b` of the outline buffer.
     Run(u32, u32),
-    /// Write hole ring `r` (entered and left at its `q`).
+    /// Write the hole of attachment i (entered and left at its `q`).
     Hole(u32),
 }
 
 /// Cell code around lattice point (x, y): bit 0 = (x-1, y-1), 1 = (x, y-1), 2 = (x-1, y), 3 = (x, y).
 fn code(grid: &Grid, x: i64, y: i64) -> u8 {
-    grid.get_i(x - 1, y - 1) as u8
-        | (grid.get_i(x, y - 1) as u8) << 1
-        | (grid.get_i(x - 1, y) as u8) << 2
-        | (grid.get_i(x, y) as u8) << 3
+    // The two cells of row `cy` at columns x-1 and x, as bits 0 and 1.
+    let pair = |cy: i64| -> u8 {
+        if cy < 0 || cy >= grid.height() as i64 {
+            return 0;
+        }
+        let row = grid.row(cy as u32);
+        let bit = |cx: i64| {
+            cx >= 0 && cx < grid.width() as i64 && row[cx as usize / 64] >> (cx % 64) & 1 == 1
+        };
+        bit(x - 1) as u8 | (bit(x) as u8) << 1
+    };
+    pair(y - 1) | pair(y) << 2
 }
 
 /// Whether lattice point (x, y) is a vertex: not uniform, not on a straight edge.
@@ -214,7 +222,12 @@ fn arms(pts: &[Point], start: u32, end: u32, j: u32) -> ((i64, i64), (i64, i64))
 }
 
 /// Bridges the swept nodes of `tracer` (from `grid`) into `out`.
-pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, options: &OutlineOptions, out: &mut Bridged) {
+pub(crate) fn bridge(
+    grid: &Grid,
+    tracer: &mut Tracer,
+    options: &OutlineOptions,
+    out: &mut Bridged,
+) {
     let mut o = std::mem::take(&mut tracer.parts().2.outlines);
     tracer.walk(options, &mut o);
     let (trace, rings, s) = tracer.parts();
@@ -225,14 +238,11 @@ pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, options: &OutlineOptions,
 
     // 1. One channel per hole.
     s.attach.clear();
-    s.holes.clear();
-    for r in 0..nr {
+    for &r in &rings.holes {
+        let r = r as usize;
         let (start, end) = (starts[r], starts[r + 1]);
+        // h is the hole's smallest vertex, with the hole's cell below right.
         let h = pts[start as usize];
-        if pts[start as usize + 1].y == h.y {
-            continue; // An outer ring leaves its first vertex to the right.
-        }
-        // A hole: h is its smallest vertex, with the hole's cell below right.
         let (q, v) = match code(grid, h.x as i64, h.y as i64) {
             0b0111 => (start, up_left(grid, h, true)),
             c => {
@@ -251,11 +261,11 @@ pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, options: &OutlineOptions,
         };
         let qp = pts[q as usize];
         let d = sub(qp, v);
-        s.holes.push((q, sub(v, qp)));
         // The occurrence of v whose sector holds d: of the nodes at v whose
         // wedge holds d, the one whose outgoing edge comes last before d
         // counterclockwise.
-        let row = trace.row_start[v.y as usize] as usize..trace.row_start[v.y as usize + 1] as usize;
+        let row =
+            trace.row_start[v.y as usize] as usize..trace.row_start[v.y as usize + 1] as usize;
         let first = find_x(&trace.pos, row, v.x);
         debug_assert_eq!(trace.pos[first], v, "the target is a vertex");
         // After the walk a node's link holds where its point went.
@@ -272,19 +282,28 @@ pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, options: &OutlineOptions,
                 let j = slot(n);
                 let rn = ring_of(j) as usize;
                 let (out_d, back) = arms(pts, starts[rn], starts[rn + 1], j);
-                if in_wedge(out_d, back, d) && best.is_none_or(|(_, bo)| ccw_cmp(d, bo, out_d) == Ordering::Less) {
+                if in_wedge(out_d, back, d)
+                    && best.is_none_or(|(_, bo)| ccw_cmp(d, bo, out_d) == Ordering::Less)
+                {
                     best = Some((j, out_d));
                 }
             }
             best
         };
         let (at, out) = best.expect("the channel leaves v into the solid");
-        s.attach.push(Attach { at, hole: r as u32, dir: d, out });
+        s.attach.push(Attach {
+            at,
+            hole: r as u32,
+            q,
+            dir: d,
+            out,
+        });
     }
 
     // 2. Order the channels by vertex, and at a vertex clockwise from its
     // incoming edge (by decreasing angle from its outgoing edge).
-    s.attach.sort_unstable_by(|x, y| x.at.cmp(&y.at).then_with(|| ccw_cmp(x.out, y.dir, x.dir)));
+    s.attach
+        .sort_unstable_by(|x, y| x.at.cmp(&y.at).then_with(|| ccw_cmp(x.out, y.dir, x.dir)));
     s.ring_attach.clear();
     let mut a = 0;
     for &st in starts {
@@ -294,124 +313,167 @@ pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, options: &OutlineOptions,
         s.ring_attach.push(a as u32);
     }
 
-    // 3. What to write for each ring of a polygon with holes (a polygon
-    // without holes is its outer ring as it is).
-    s.items.clear();
-    s.ring_items.clear();
-    let mut hole = 0;
-    for r in 0..nr {
-        s.ring_items.push(s.items.len() as u32);
-        let (start, end) = (starts[r], starts[r + 1]);
-        let is_hole = pts[start as usize + 1].y != pts[start as usize].y;
-        let (q, pd) = if is_hole {
-            hole += 1;
-            s.holes[hole - 1]
-        } else {
-            let p = rings.polygon[r] as usize;
-            if o.polygon_starts[p + 1] - o.polygon_starts[p] == 1 {
-                continue;
-            }
-            (start, (0, 0))
-        };
-        let atts = &s.attach[s.ring_attach[r] as usize..s.ring_attach[r + 1] as usize];
-        // At a vertex with channels: the vertex, then per channel the hole
-        // and the vertex again.
-        let visit = |items: &mut Vec<Item>, cursor: &mut u32, c: &Attach| {
-            if *cursor <= c.at {
-                items.push(Item::Run(*cursor, c.at + 1));
-                *cursor = c.at + 1;
-            }
-            items.push(Item::Hole(c.hole));
-            items.push(Item::Run(c.at, c.at + 1));
-        };
-        if !is_hole {
-            // From the first vertex to the last.
-            let mut cursor = start;
-            for c in atts {
-                visit(&mut s.items, &mut cursor, c);
-            }
-            if cursor < end {
-                s.items.push(Item::Run(cursor, end));
-            }
-            continue;
-        }
-        // A hole is entered and left at q, by the channel from its parent. The
-        // channels at q after that one (clockwise) are taken on entry, those
-        // before it on the way out.
-        let (out_d, _) = arms(pts, start, end, q);
-        let at_q = atts.iter().filter(|c| c.at == q);
-        let (before, after): (Vec<&Attach>, Vec<&Attach>) =
-            at_q.partition(|c| ccw_cmp(out_d, c.dir, pd) == Ordering::Greater);
-        s.items.push(Item::Run(q, q + 1));
-        for c in after {
-            s.items.push(Item::Hole(c.hole));
-            s.items.push(Item::Run(q, q + 1));
-        }
-        // Round the ring from q + 1, wrapping at its end, back to q.
-        let mut cursor = q + 1;
-        let split = atts.partition_point(|c| c.at <= q);
-        for c in &atts[split..] {
-            visit(&mut s.items, &mut cursor, c);
-        }
-        if cursor < end {
-            s.items.push(Item::Run(cursor, end));
-        }
-        cursor = start;
-        for c in atts[..split].iter().filter(|c| c.at != q) {
-            visit(&mut s.items, &mut cursor, c);
-        }
-        if cursor < q {
-            s.items.push(Item::Run(cursor, q));
-        }
-        s.items.push(Item::Run(q, q + 1));
-        for c in before {
-            s.items.push(Item::Hole(c.hole));
-            s.items.push(Item::Run(q, q + 1));
-        }
-    }
-    s.ring_items.push(s.items.len() as u32);
-
-    // 4. Write each polygon's ring: depth first over the attachment tree.
+    // 3. Write: the outline buffer with the holes taken out and each polygon
+    // that has holes written whole where its outer ring stands. Everything in
+    // between (outer rings of polygons without holes) is copied as one run.
     out.flat.points.clear();
     out.flat.points.reserve(pts.len() + 2 * s.attach.len());
     out.flat.ring_starts.clear();
     out.flat.ring_starts.push(0);
-    // Hole-free polygons whose rings lie next to each other in the outline
-    // buffer are copied as one run: `run` is the range not yet copied.
-    let mut run = (0u32, 0u32);
-    for p in 0..o.num_polygons() {
-        let root = o.polygon_rings[o.polygon_starts[p] as usize] as usize;
-        if o.polygon_starts[p + 1] - o.polygon_starts[p] == 1 {
-            if run.1 != starts[root] {
-                out.flat.points.extend_from_slice(&pts[run.0 as usize..run.1 as usize]);
-                run = (starts[root], starts[root]);
+    s.expand.clear();
+    s.expand.extend(rings.holes.iter().map(|&h| {
+        let p = rings.polygon[h as usize] as usize;
+        o.polygon_starts[p]
+    }));
+    // Holes of different polygons interleave in ring order: sort by polygon.
+    s.expand.sort_unstable();
+    s.expand.dedup();
+    let copy = |out: &mut Bridged, a: usize, b: usize| {
+        let (from, to) = (starts[a], starts[b]);
+        let base = out.flat.points.len() as u32;
+        out.flat
+            .points
+            .extend_from_slice(&pts[from as usize..to as usize]);
+        out.flat
+            .ring_starts
+            .extend(starts[a + 1..=b].iter().map(|&e| base + e - from));
+    };
+    let (mut done, mut next_hole) = (0usize, 0usize);
+    for e in 0..s.expand.len() {
+        let root = o.polygon_rings[s.expand[e] as usize] as usize;
+        // Rings before this polygon's outer ring: holes are skipped, the rest copied.
+        while done < root {
+            let stop = rings
+                .holes
+                .get(next_hole)
+                .map_or(root, |&h| (h as usize).min(root));
+            copy(out, done, stop);
+            done = stop;
+            if done < root {
+                done += 1; // a hole, written with its polygon
+                next_hole += 1;
             }
-            run.1 = starts[root + 1];
-            let written = out.flat.points.len() as u32 + (run.1 - run.0);
-            out.flat.ring_starts.push(written);
+        }
+        write_polygon(s, root, pts, starts, out);
+        done = root + 1;
+    }
+    // The rest: skip the remaining holes, copy the others.
+    while done < nr {
+        let stop = rings.holes.get(next_hole).map_or(nr, |&h| h as usize);
+        copy(out, done, stop);
+        done = stop;
+        if done < nr {
+            done += 1;
+            next_hole += 1;
+        }
+    }
+    tracer.parts().2.outlines = o;
+}
+
+/// Appends what to write for ring `r` to `s.items`: its points from its entry
+/// `q` round to `q` again (from its first vertex to its last for the outer
+/// ring, `pd` none), with each channel's hole written where it attaches.
+fn ring_items(
+    s: &mut Scratch,
+    r: usize,
+    q: u32,
+    pd: Option<(i64, i64)>,
+    pts: &[Point],
+    starts: &[u32],
+) {
+    let (start, end) = (starts[r], starts[r + 1]);
+    let (lo, hi) = (s.ring_attach[r] as usize, s.ring_attach[r + 1] as usize);
+    // At a vertex with channels: the vertex, then per channel the hole and
+    // the vertex again.
+    let visit = |items: &mut Vec<Item>, cursor: &mut u32, i: usize, at: u32| {
+        if *cursor <= at {
+            items.push(Item::Run(*cursor, at + 1));
+            *cursor = at + 1;
+        }
+        items.push(Item::Hole(i as u32));
+        items.push(Item::Run(at, at + 1));
+    };
+    let Some(pd) = pd else {
+        let mut cursor = start;
+        for i in lo..hi {
+            visit(&mut s.items, &mut cursor, i, s.attach[i].at);
+        }
+        if cursor < end {
+            s.items.push(Item::Run(cursor, end));
+        }
+        return;
+    };
+    // A hole is entered and left at q, by the channel from its parent
+    // (direction `pd` from q). The channels at q after that one (clockwise)
+    // are taken on entry, those before it on the way out.
+    let (out_d, _) = arms(pts, start, end, q);
+    let split = lo + s.attach[lo..hi].partition_point(|c| c.at < q);
+    let split_end = lo + s.attach[lo..hi].partition_point(|c| c.at <= q);
+    let before = |c: &Attach| ccw_cmp(out_d, c.dir, pd) == Ordering::Greater;
+    s.items.push(Item::Run(q, q + 1));
+    for i in split..split_end {
+        if !before(&s.attach[i]) {
+            s.items.push(Item::Hole(i as u32));
+            s.items.push(Item::Run(q, q + 1));
+        }
+    }
+    // Round the ring from q + 1, wrapping at its end, back to q.
+    let mut cursor = q + 1;
+    for i in split_end..hi {
+        visit(&mut s.items, &mut cursor, i, s.attach[i].at);
+    }
+    if cursor < end {
+        s.items.push(Item::Run(cursor, end));
+    }
+    cursor = start;
+    for i in lo..split {
+        visit(&mut s.items, &mut cursor, i, s.attach[i].at);
+    }
+    if cursor < q {
+        s.items.push(Item::Run(cursor, q));
+    }
+    s.items.push(Item::Run(q, q + 1));
+    for i in split..split_end {
+        if before(&s.attach[i]) {
+            s.items.push(Item::Hole(i as u32));
+            s.items.push(Item::Run(q, q + 1));
+        }
+    }
+}
+
+/// Writes the joined ring of the polygon whose outer ring is `root`: depth
+/// first over its channels, each hole's steps made when it is reached.
+fn write_polygon(s: &mut Scratch, root: usize, pts: &[Point], starts: &[u32], out: &mut Bridged) {
+    s.items.clear();
+    ring_items(s, root, starts[root], None, pts, starts);
+    s.stack.clear();
+    s.stack.push((0, s.items.len() as u32));
+    while let Some(top) = s.stack.last_mut() {
+        if top.0 == top.1 {
+            s.stack.pop();
             continue;
         }
-        out.flat.points.extend_from_slice(&pts[run.0 as usize..run.1 as usize]);
-        run = (0, 0);
-        s.stack.clear();
-        s.stack.push((s.ring_items[root], s.ring_items[root + 1]));
-        while let Some(top) = s.stack.last_mut() {
-            if top.0 == top.1 {
-                s.stack.pop();
-                continue;
-            }
-            let item = s.items[top.0 as usize];
-            top.0 += 1;
-            match item {
-                Item::Run(a, b) => out.flat.points.extend_from_slice(&pts[a as usize..b as usize]),
-                Item::Hole(c) => {
-                    let c = c as usize;
-                    s.stack.push((s.ring_items[c], s.ring_items[c + 1]));
-                }
+        let item = s.items[top.0 as usize];
+        top.0 += 1;
+        match item {
+            Item::Run(a, b) => out
+                .flat
+                .points
+                .extend_from_slice(&pts[a as usize..b as usize]),
+            Item::Hole(i) => {
+                let c = s.attach[i as usize];
+                let from = s.items.len() as u32;
+                ring_items(
+                    s,
+                    c.hole as usize,
+                    c.q,
+                    Some((-c.dir.0, -c.dir.1)),
+                    pts,
+                    starts,
+                );
+                s.stack.push((from, s.items.len() as u32));
             }
         }
-        out.flat.ring_starts.push(out.flat.points.len() as u32);
     }
-    out.flat.points.extend_from_slice(&pts[run.0 as usize..run.1 as usize]);
-    tracer.parts().2.outlines = o;
+    out.flat.ring_starts.push(out.flat.points.len() as u32);
 }

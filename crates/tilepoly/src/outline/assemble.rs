@@ -23,6 +23,8 @@ pub(crate) struct Rings {
     pub polygon: Vec<u32>,
     /// Number of polygons.
     pub num_polygons: u32,
+    /// The holes, in ring order.
+    pub holes: Vec<u32>,
 }
 
 /// Walks every ring of `trace` into `out` (points, ring and polygon offsets)
@@ -57,6 +59,7 @@ pub(crate) fn walk<const FOUR: bool>(
     let len = *len;
     rings.first.clear();
     rings.polygon.clear();
+    rings.holes.clear();
     rings.num_polygons = 0;
     // Every node is one output point: size the buffer once, fill by index.
     out.flat.points.clear();
@@ -81,6 +84,7 @@ pub(crate) fn walk<const FOUR: bool>(
             rings.num_polygons += 1;
             rings.num_polygons - 1
         } else {
+            rings.holes.push(rings.first.len() as u32 - 1);
             while cands[cand].0 < f as u32 {
                 cand += 1;
             }
