@@ -218,7 +218,7 @@ fn on_segment(a: Point, b: Point, p: Point) -> bool {
 }
 
 /// Whether segments p–q and r–s meet only at points in `allowed`.
-fn meet_only_at(p: Point, q: Point, r: Point, s: Point, allowed: &[Point]) -> bool {
+pub(crate) fn meet_only_at(p: Point, q: Point, r: Point, s: Point, allowed: &[Point]) -> bool {
     let (d1, d2, d3, d4) = (
         orient(r, s, p),
         orient(r, s, q),
@@ -263,10 +263,24 @@ pub fn check_bridged(
     outlines: &Outlines,
     bridged: &Bridged,
 ) -> Result<(), CheckError> {
+    check_bridged_rings(grid, outlines, bridged.rings())
+}
+
+/// [`check_bridged`] for rings given as slices (one per polygon, in polygon order).
+///
+/// # Errors
+///
+/// The first invariant that fails.
+pub fn check_bridged_rings<'a>(
+    grid: &Grid,
+    outlines: &Outlines,
+    rings: impl IntoIterator<Item = &'a [Point]>,
+) -> Result<(), CheckError> {
+    let rings: Vec<&[Point]> = rings.into_iter().collect();
     ensure!(
-        bridged.num_rings() == outlines.num_polygons(),
+        rings.len() == outlines.num_polygons(),
         "{} bridged rings for {} polygons",
-        bridged.num_rings(),
+        rings.len(),
         outlines.num_polygons()
     );
     let all_edges: Vec<(Point, Point)> = outlines
@@ -275,7 +289,7 @@ pub fn check_bridged(
         .collect();
     let mut channels: Vec<(Point, Point)> = Vec::new();
     for (i, poly) in outlines.polygons().enumerate() {
-        let ring = bridged.ring(i);
+        let ring = rings[i];
         ensure!(
             ring[0] == poly.outer()[0],
             "ring {i} starts at {:?}",

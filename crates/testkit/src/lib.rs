@@ -10,10 +10,12 @@ mod gen;
 mod golden;
 mod reference;
 
-pub use check::{check_bridged, check_outlines, corner_vertex_count, rasterize, CheckError};
+pub use check::{
+    check_bridged, check_bridged_rings, check_outlines, corner_vertex_count, rasterize, CheckError,
+};
 pub use gen::{caves, checker, noise, platformer, solid, MapKind, Rng};
 pub use golden::golden_dir;
-pub use reference::{components, reference_outlines};
+pub use reference::{components, reference_bridged, reference_outlines};
 
 use tilepoly::Grid;
 

@@ -16,6 +16,8 @@
 //! 6. Give each hole to the polygon of the component its tiles belong to.
 //! 7. Canonical order: each ring from its smallest (y, x) point, holes and
 //!    polygons sorted by first point.
+//! 8. ([`reference_bridged`]) Join each polygon's holes by zero-width channels,
+//!    each hole by its shortest valid channel, found by brute force.
 
 use std::collections::{BTreeMap, BTreeSet, HashSet};
 use tilepoly::{signed_area2, Connectivity, Grid, Point, Polygon};
@@ -180,4 +182,99 @@ fn canonical_ring(mut ring: Vec<Point>) -> Vec<Point> {
     let i = (0..ring.len()).min_by_key(|&i| ring[i].yx()).unwrap();
     ring.rotate_left(i);
     ring
+}
+
+/// Step 8, the seed's last: join each polygon's holes to one ring by
+/// zero-width channels, plainly and slowly (for small grids). Holes are taken
+/// in order of their first vertex; each is joined by the shortest channel
+/// from one of its vertices to a vertex of the ring built so far that lies in
+/// the solid and meets no edge of any ring, nor any earlier channel, except
+/// at its two ends. It is spliced in at the occurrence of its end whose
+/// angular sector holds it. Returns one ring per polygon, in polygon order.
+pub fn reference_bridged(grid: &Grid, conn: Connectivity) -> Vec<Vec<Point>> {
+    let polys = reference_outlines(grid, conn);
+    let edges: Vec<(Point, Point)> = polys
+        .iter()
+        .flat_map(|p| std::iter::once(&p.outer).chain(&p.holes))
+        .flat_map(|r| (0..r.len()).map(move |i| (r[i], r[(i + 1) % r.len()])))
+        .collect();
+    let mut channels: Vec<(Point, Point)> = Vec::new();
+    let inside = |p: Point, q: Point| {
+        let cell = |m2: i64| if m2 % 2 != 0 { (m2 - 1) / 2 } else { m2 / 2 };
+        grid.get_i(cell((p.x + q.x) as i64), cell((p.y + q.y) as i64))
+    };
+    let mut out = Vec::new();
+    for poly in &polys {
+        let mut ring = poly.outer.clone();
+        for hole in &poly.holes {
+            let mut best: Option<(i64, Point, Point)> = None;
+            for &h in hole {
+                for &v in &ring {
+                    if h == v {
+                        continue; // A hole touching the ring there: no channel.
+                    }
+                    let d2 = ((h.x - v.x) as i64).pow(2) + ((h.y - v.y) as i64).pow(2);
+                    if best.is_some_and(|(b, bh, bv)| (b, bh.yx(), bv.yx()) <= (d2, h.yx(), v.yx()))
+                    {
+                        continue;
+                    }
+                    let ok = inside(h, v)
+                        && edges
+                            .iter()
+                            .all(|&(a, b)| crate::check::meet_only_at(h, v, a, b, &[h, v]))
+                        && channels.iter().all(|&(a, b)| {
+                            let shared: Vec<Point> =
+                                [h, v].into_iter().filter(|t| *t == a || *t == b).collect();
+                            crate::check::meet_only_at(h, v, a, b, &shared)
+                        });
+                    if ok {
+                        best = Some((d2, h, v));
+                    }
+                }
+            }
+            let (_, h, v) = best.expect("every hole sees a vertex of the ring built so far");
+            channels.push((h, v));
+            let iv = occurrence(&ring, v, h);
+            let ih = occurrence(hole, h, v);
+            let mut joined = ring[..=iv].to_vec();
+            joined.extend((0..hole.len()).map(|k| hole[(ih + k) % hole.len()]));
+            joined.push(h);
+            joined.push(v);
+            joined.extend_from_slice(&ring[iv + 1..]);
+            ring = joined;
+        }
+        out.push(ring);
+    }
+    out
+}
+
+/// The index in `ring` of the occurrence of `v` whose sector holds the
+/// direction towards `to`: of the occurrences whose interior wedge
+/// (counterclockwise from the outgoing edge to the incoming one) holds it, the
+/// one whose outgoing edge comes last before it counterclockwise.
+fn occurrence(ring: &[Point], v: Point, to: Point) -> usize {
+    let n = ring.len();
+    let dir = |a: Point, b: Point| ((b.x - a.x) as i64, (b.y - a.y) as i64);
+    let cross = |u: (i64, i64), w: (i64, i64)| u.0 * w.1 - u.1 * w.0;
+    // Orders directions by counterclockwise angle from `base`, exactly:
+    // first the half-turn [0, π), then [π, 2π), each by the cross product.
+    let ccw_less = |base: (i64, i64), u: (i64, i64), w: (i64, i64)| {
+        let half = |t: (i64, i64)| {
+            let c = cross(base, t);
+            !(c > 0 || (c == 0 && base.0 * t.0 + base.1 * t.1 > 0))
+        };
+        (half(u), 0) < (half(w), 0) || (half(u) == half(w) && cross(u, w) > 0)
+    };
+    let d = dir(v, to);
+    let mut best: Option<(usize, (i64, i64))> = None;
+    for i in (0..n).filter(|&i| ring[i] == v) {
+        let out = dir(v, ring[(i + 1) % n]);
+        let back = dir(v, ring[(i + n - 1) % n]);
+        let along_out = cross(out, d) == 0 && out.0 * d.0 + out.1 * d.1 > 0;
+        if !along_out && ccw_less(out, d, back) && best.is_none_or(|(_, bo)| ccw_less(d, bo, out)) {
+            best = Some((i, out));
+        }
+    }
+    best.map(|(i, _)| i)
+        .expect("the channel leaves v into the solid")
 }

@@ -2,7 +2,7 @@
 //! invariant of SPEC §2, on random grids of both connectivities.
 
 use proptest::prelude::*;
-use testkit::{check_bridged, check_outlines, reference_outlines};
+use testkit::{check_bridged, check_outlines, reference_bridged, reference_outlines};
 use tilepoly::{Connectivity, Grid, OutlineOptions, Tracer};
 
 /// Random grids up to `max` × `max` with solid density 0.1–0.9.
@@ -47,6 +47,7 @@ proptest! {
     #[test]
     fn small_grids_match_reference_and_invariants(grid in grids(12), conn in connectivity()) {
         check_all(&grid, conn)?;
+        check_reference_join(&grid, conn)?;
     }
 }
 
@@ -74,4 +75,21 @@ fn wide_and_tall_grids() {
             check_all(&grid, conn).unwrap();
         }
     }
+}
+
+/// The classic join (brute force, small grids): it meets the same invariants,
+/// and its rings have the fast path's first vertices and areas, ring by ring.
+fn check_reference_join(grid: &Grid, conn: Connectivity) -> Result<(), TestCaseError> {
+    let opts = OutlineOptions::default().with_connectivity(conn);
+    let out = tilepoly::outlines(grid, &opts);
+    let classic = reference_bridged(grid, conn);
+    let fast = tilepoly::bridged(grid, &opts);
+    prop_assert_eq!(classic.len(), fast.num_rings());
+    for (c, f) in classic.iter().zip(fast.rings()) {
+        prop_assert_eq!(tilepoly::signed_area2(c), tilepoly::signed_area2(f));
+        prop_assert_eq!(c[0], f[0]);
+    }
+    testkit::check_bridged_rings(grid, &out, classic.iter().map(Vec::as_slice))
+        .map_err(|e| TestCaseError::fail(format!("classic join: {e}\n{grid:?}")))?;
+    Ok(())
 }
