@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""Independent check of tilepoly's 4-connected outlines against GEOS.
+
+Runs the built CLI (target/release/tilepoly) and compares its polygons with
+shapely's unary_union of the solid cell squares: OGC validity, topological
+equality, polygon and hole counts, identical ring vertex sets (GEOS's
+collinear points dropped), and simple rings. Not part of CI (it needs
+`pip install shapely`).
+
+    cargo build --release -p tilepoly-cli
+    python3 tools/geos_check.py random 400 [SEED]   # random grids up to 24 x 24
+    python3 tools/geos_check.py real                # testdata/maps/grids/**/*.txt
+"""
+import glob
+import json
+import os
+import random
+import subprocess
+import sys
+
+from shapely.geometry import MultiPolygon, Polygon, box
+from shapely.ops import unary_union
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, "target", "release", "tilepoly")
+
+
+def canon(poly):
+    """The polygon's rings as sets of corner vertices (collinear points dropped)."""
+    rings = []
+    for ring in [poly.exterior] + list(poly.interiors):
+        pts = list(ring.coords)[:-1]
+        n = len(pts)
+
+        def corner(i):
+            a, b, c = pts[i - 1], pts[i], pts[(i + 1) % n]
+            return (b[0] - a[0]) * (c[1] - b[1]) != (b[1] - a[1]) * (c[0] - b[0])
+
+        rings.append(frozenset(pts[i] for i in range(n) if corner(i)))
+    return frozenset(rings)
+
+
+def check(rows, text, name):
+    args = [BIN, "-"] if text is not None else [BIN, name]
+    out = subprocess.run(args, input=text.encode() if text else None, capture_output=True, check=True).stdout
+    polys = [Polygon(p["outer"], p["holes"]) for p in json.loads(out)["classes"][0]["polygons"]]
+    ours = MultiPolygon(polys)
+    cells = [box(x, y, x + 1, y + 1) for y, r in enumerate(rows) for x, c in enumerate(r) if c == "#"]
+    geos = unary_union(cells) if cells else MultiPolygon()
+    theirs = [g for g in (geos.geoms if hasattr(geos, "geoms") else [geos]) if not g.is_empty]
+    problems = []
+    if not ours.is_valid:
+        problems.append("not OGC-valid")
+    if not (ours.is_empty and geos.is_empty) and not ours.equals(geos):
+        problems.append("covers a different area")
+    if len(polys) != len(theirs):
+        problems.append(f"{len(polys)} polygons, GEOS {len(theirs)}")
+    if sorted(len(p.interiors) for p in polys) != sorted(len(p.interiors) for p in theirs):
+        problems.append("hole counts differ")
+    if set(map(canon, polys)) != set(map(canon, theirs)):
+        problems.append("ring vertices differ")
+    if any(not r.is_simple for p in polys for r in [p.exterior] + list(p.interiors)):
+        problems.append("a ring is not simple")
+    return problems
+
+
+def main():
+    mode = sys.argv[1] if len(sys.argv) > 1 else "random"
+    bad = total = 0
+    if mode == "real":
+        for f in sorted(glob.glob(os.path.join(ROOT, "testdata/maps/grids/**/*.txt"), recursive=True)):
+            rows = [line for line in open(f).read().split("\n") if line]
+            problems = check(rows, None, f)
+            total += 1
+            if problems:
+                bad += 1
+                print("MISMATCH", f, problems)
+    else:
+        count = int(sys.argv[2]) if len(sys.argv) > 2 else 300
+        random.seed(int(sys.argv[3]) if len(sys.argv) > 3 else 1)
+        for _ in range(count):
+            w, h, p = random.randint(1, 24), random.randint(1, 24), random.uniform(0.1, 0.9)
+            rows = ["".join("#" if random.random() < p else "." for _ in range(w)) for _ in range(h)]
+            text = "\n".join(rows) + "\n"
+            problems = check(rows, text, "<stdin>")
+            total += 1
+            if problems:
+                bad += 1
+                if bad <= 3:
+                    print("MISMATCH", problems, "\n" + text)
+    print(f"{total} grids, {bad} mismatches")
+    sys.exit(1 if bad else 0)
+
+
+if __name__ == "__main__":
+    main()
