@@ -91,58 +91,107 @@ fn pt(x: u32, y: u32) -> Point {
     Point::new(x as i32, y as i32)
 }
 
-/// The first vertex, by angle from the leftward ray, on the side and top of the
-/// solid stack above and left of `q` (cell (qx-1, qy-1) is solid). With
-/// `bottom`, the stack starts at row qy (cells left of q below it are solid too),
-/// so the point at the stack's bottom-left corner counts.
-fn up_left(grid: &Grid, q: Point, bottom: bool) -> Point {
-    let (qx, qy) = (q.x as u32, q.y as u32);
-    let mut m = grid.run_start(qy - 1, qx - 1);
-    if bottom {
-        m = m.max(grid.run_start(qy, qx - 1));
-        if is_vertex(grid, m as i64, qy as i64) {
-            return pt(m, qy);
+/// A climb up the solid stack beside a hole vertex `q`, one row per step,
+/// looking for the first vertex by angle from the horizontal ray on the stack's
+/// side and top. Every point there is seen from `q` through the stack's
+/// interior, and one of them is a vertex: the climb always ends.
+///
+/// - `Left`: the stack above and left of `q` (cell (qx-1, qy-1) solid), over
+///   columns `edge..qx`; its side is the lattice line `edge`. With `bottom`,
+///   the cells left of `q` below it are solid too, so the stack's bottom-left
+///   corner (edge, qy) counts.
+/// - `Right`: mirrored, above and right of `q` (cell (qx, qy-1) solid), over
+///   columns `qx..=edge`; its side is the line `edge + 1`. No bottom row.
+struct Climb {
+    right: bool,
+    q: Point,
+    edge: u32,
+    /// The next row of the stack to look at (its top line is lattice row `j`).
+    j: u32,
+    bottom: bool,
+}
+
+impl Climb {
+    fn left(grid: &Grid, q: Point, bottom: bool) -> Climb {
+        let (qx, qy) = (q.x as u32, q.y as u32);
+        let mut edge = grid.run_start(qy - 1, qx - 1);
+        if bottom {
+            edge = edge.max(grid.run_start(qy, qx - 1));
+        }
+        Climb {
+            right: false,
+            q,
+            edge,
+            j: qy - 1,
+            bottom,
         }
     }
-    let mut j = qy - 1;
-    loop {
-        if is_vertex(grid, m as i64, j as i64) {
-            return pt(m, j);
+
+    fn right(grid: &Grid, q: Point) -> Climb {
+        let (qx, qy) = (q.x as u32, q.y as u32);
+        let edge = grid.run_end(qy - 1, qx);
+        Climb {
+            right: true,
+            q,
+            edge,
+            j: qy - 1,
+            bottom: false,
         }
-        if j == 0 || !grid.all_solid(j - 1, m, qx - 1) {
-            // The stack's top is lattice row j; the cells above it change somewhere in m..qx.
+    }
+
+    /// Looks at one more row; the vertex, if this row holds the first one.
+    fn step(&mut self, grid: &Grid) -> Option<Point> {
+        let (qx, qy) = (self.q.x as u32, self.q.y as u32);
+        let side = if self.right { self.edge + 1 } else { self.edge };
+        if self.bottom {
+            self.bottom = false;
+            if is_vertex(grid, side as i64, qy as i64) {
+                return Some(pt(side, qy));
+            }
+        }
+        let j = self.j;
+        if is_vertex(grid, side as i64, j as i64) {
+            return Some(pt(side, j));
+        }
+        let (lo, hi) = if self.right {
+            (qx, self.edge)
+        } else {
+            (self.edge, qx - 1)
+        };
+        if j == 0 || !grid.all_solid(j - 1, lo, hi) {
+            // The stack's top is lattice row j; the cells above it change
+            // somewhere over the stack: the first change from the side is a vertex.
             if j > 0 {
-                let t = grid.run_end(j - 1, m) + 1;
-                if t < qx {
-                    return pt(t, j);
+                if self.right {
+                    let t = grid.run_start(j - 1, self.edge);
+                    if t > qx {
+                        return Some(pt(t, j));
+                    }
+                } else {
+                    let t = grid.run_end(j - 1, self.edge) + 1;
+                    if t < qx {
+                        return Some(pt(t, j));
+                    }
                 }
             }
             unreachable!("a solid stack's side or top always holds a vertex");
         }
-        j -= 1;
+        self.j -= 1;
+        None
     }
 }
 
-/// As [`up_left`], mirrored: the stack above and right of `q` (cell (qx, qy-1)
-/// is solid), first vertex by angle from the rightward ray; no bottom row.
-fn up_right(grid: &Grid, q: Point) -> Point {
-    let (qx, qy) = (q.x as u32, q.y as u32);
-    let r = grid.run_end(qy - 1, qx);
-    let mut j = qy - 1;
+/// The first vertex found by climbing the given stacks in step (one row each
+/// in turn, the first listed winning a tie): the cost is that of the shortest climb.
+fn climb(grid: &Grid, first: Climb, second: Option<Climb>) -> Point {
+    let (mut first, mut second) = (first, second);
     loop {
-        if is_vertex(grid, r as i64 + 1, j as i64) {
-            return pt(r + 1, j);
+        if let Some(v) = first.step(grid) {
+            return v;
         }
-        if j == 0 || !grid.all_solid(j - 1, qx, r) {
-            if j > 0 {
-                let t = grid.run_start(j - 1, r);
-                if t > qx {
-                    return pt(t, j);
-                }
-            }
-            unreachable!("a solid stack's side or top always holds a vertex");
+        if let Some(v) = second.as_mut().and_then(|c| c.step(grid)) {
+            return v;
         }
-        j -= 1;
     }
 }
 
@@ -243,22 +292,32 @@ pub(crate) fn bridge(
         let (start, end) = (starts[r], starts[r + 1]);
         // h is the hole's smallest vertex, with the hole's cell below right.
         let h = pts[start as usize];
-        let (q, v) = match code(grid, h.x as i64, h.y as i64) {
-            0b0111 => (start, up_left(grid, h, true)),
+        let (q, first, second) = match code(grid, h.x as i64, h.y as i64) {
+            // Three solid cells: both stacks above h are solid at their foot.
+            0b0111 => (
+                start,
+                Climb::left(grid, h, true),
+                Some(Climb::right(grid, h)),
+            ),
             c => {
                 // A pinch (solid above right and below left): start from the
                 // right end of the hole's top edge, its last vertex, instead.
                 debug_assert_eq!(c, 0b0110);
                 let qp = pts[end as usize - 1];
                 match code(grid, qp.x as i64, qp.y as i64) {
-                    0b1011 => (end - 1, up_right(grid, qp)),
+                    0b1011 => (
+                        end - 1,
+                        Climb::left(grid, qp, false),
+                        Some(Climb::right(grid, qp)),
+                    ),
                     c => {
                         debug_assert_eq!(c, 0b1001);
-                        (end - 1, up_left(grid, qp, false))
+                        (end - 1, Climb::left(grid, qp, false), None)
                     }
                 }
             }
         };
+        let v = climb(grid, first, second);
         let qp = pts[q as usize];
         let d = sub(qp, v);
         // The occurrence of v whose sector holds d: of the nodes at v whose

@@ -83,6 +83,18 @@ fn every_real_map_grid() {
         check(&file.display().to_string(), &g);
         polygons += tilepoly::outlines(&g, &OutlineOptions::default()).num_polygons();
     }
+    // The golden and example inputs too: their bridged goldens must be valid.
+    let mut more = Vec::new();
+    for sub in ["golden", "examples"] {
+        text_files(&dir.join("../..").join(sub), &mut more);
+    }
+    assert!(more.len() >= 6);
+    for file in &more {
+        check(
+            &file.display().to_string(),
+            &grid(&std::fs::read_to_string(file).unwrap()),
+        );
+    }
     // The 119 grids hold 624 polygons in 4-connectivity: guard against tracing nothing.
     assert!(
         polygons >= 600,
