@@ -127,3 +127,21 @@ fn sides_of_a_million_cells() {
         }
     }
 }
+
+/// A staircase of one-cell holes under a solid block: every hole's up-left
+/// stack reaches the top row, the case that made bridging quadratic before
+/// both sides were climbed in step. Correctness only (speed is for benches).
+#[test]
+fn staircase_of_holes() {
+    let (w, h) = (120u32, 130u32);
+    let g = Grid::from_fn(w, h, |x, y| !(y >= 2 && y % 2 == 0 && x + y / 2 == 100)).unwrap();
+    check("staircase", &g);
+    let b = tilepoly::bridged(&g, &OutlineOptions::default());
+    // Every channel is short: it ends a row or two above its hole.
+    let ring = b.ring(0);
+    let long = ring
+        .windows(2)
+        .filter(|e| (e[0].y - e[1].y).abs() > 3 && e[0].x != e[1].x)
+        .count();
+    assert_eq!(long, 0, "long channels in {ring:?}");
+}
