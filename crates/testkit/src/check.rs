@@ -263,6 +263,12 @@ pub fn check_bridged(
     outlines: &Outlines,
     bridged: &Bridged,
 ) -> Result<(), CheckError> {
+    ensure!(
+        bridged.num_holes() == outlines.num_holes(),
+        "{} holes joined of {}",
+        bridged.num_holes(),
+        outlines.num_holes()
+    );
     check_bridged_rings(grid, outlines, bridged.rings())
 }
 

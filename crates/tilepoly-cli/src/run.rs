@@ -72,16 +72,18 @@ pub fn run(args: &Args) -> Result<()> {
         .classes
         .iter()
         .map(|class| {
-            let outlines = tracer.outlines(&class.grid, &opts);
-            stats.0 += outlines.num_polygons();
-            stats.1 += outlines.num_holes();
             let geometry = match args.mode {
                 ModeArg::Outlines => {
+                    let outlines = tracer.outlines(&class.grid, &opts);
+                    stats.0 += outlines.num_polygons();
+                    stats.1 += outlines.num_holes();
                     stats.2 += outlines.num_vertices();
                     Geometry::Outlines(outlines)
                 }
                 ModeArg::Bridged => {
                     let bridged = tracer.bridged(&class.grid, &opts);
+                    stats.0 += bridged.num_rings();
+                    stats.1 += bridged.num_holes();
                     stats.2 += bridged.num_vertices();
                     Geometry::Bridged(bridged)
                 }

@@ -379,6 +379,7 @@ pub(crate) fn bridge(
     out.flat.points.reserve(pts.len() + 2 * s.attach.len());
     out.flat.ring_starts.clear();
     out.flat.ring_starts.push(0);
+    out.holes = s.attach.len();
     s.expand.clear();
     s.expand.extend(rings.holes.iter().map(|&h| {
         let p = rings.polygon[h as usize] as usize;

@@ -256,12 +256,18 @@ impl<'a> PolygonRef<'a> {
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub struct Bridged {
     pub(crate) flat: FlatRings,
+    pub(crate) holes: usize,
 }
 
 impl Bridged {
     /// Number of rings (= polygons).
     pub fn num_rings(&self) -> usize {
         self.flat.len()
+    }
+
+    /// Number of holes joined (one channel each).
+    pub fn num_holes(&self) -> usize {
+        self.holes
     }
 
     /// Number of points over all rings, channel ends counted each time they occur.
