@@ -28,15 +28,17 @@ pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
         let (line, column) = line_col(bytes, e.valid_up_to());
         return Err(ReadError::NotUtf8 { line, column });
     }
-    let mut rows: Vec<(usize, &[u8])> = lines(bytes).collect();
-    while rows
+    // Blank lines at the end are not rows.
+    let blank = |l: &[u8]| l.iter().all(u8::is_ascii_whitespace);
+    let end = lines(bytes)
+        .filter(|(_, l)| !blank(l))
         .last()
-        .is_some_and(|(_, l)| l.iter().all(u8::is_ascii_whitespace))
-    {
-        rows.pop();
-    }
+        .map_or(0, |(start, l)| start + l.len());
+    let body = &bytes[..end];
+    // First pass: measure and check, so nothing is allocated for a bad or huge input.
     let mut width = None;
-    for &(start, line) in &rows {
+    let mut height = 0u64;
+    for (start, line) in lines(body) {
         let n = line.split(|&b| b == b',').count();
         let w = *width.get_or_insert(n);
         if n != w {
@@ -48,11 +50,12 @@ pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
                 found: n,
             });
         }
+        height += 1;
     }
     let width = width.unwrap_or(0) as u64;
-    options.check_size(width, rows.len() as u64)?;
-    let mut grid = Grid::new(width as u32, rows.len() as u32)?;
-    for (y, &(start, line)) in rows.iter().enumerate() {
+    options.check_size(width, height)?;
+    let mut grid = Grid::new(width as u32, height as u32)?;
+    for (y, (start, line)) in lines(body).enumerate() {
         let mut offset = 0;
         for (x, field) in line.split(|&b| b == b',').enumerate() {
             let text = std::str::from_utf8(field).unwrap_or_default();
@@ -97,6 +100,20 @@ mod tests {
         .unwrap();
         assert_eq!(only_five.classes[0].grid.count_solid(), 1);
         assert_eq!(read("").unwrap().width, 0);
+    }
+
+    #[test]
+    fn max_cells_is_checked_before_building() {
+        let many = "0\n".repeat(10);
+        let opts = ReadOptions::default().with_max_cells(5);
+        assert_eq!(
+            read_csv(many.as_bytes(), &opts).unwrap_err(),
+            ReadError::TooLarge {
+                width: 1,
+                height: 10,
+                max_cells: 5
+            }
+        );
     }
 
     #[test]
