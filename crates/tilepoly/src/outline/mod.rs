@@ -171,7 +171,7 @@ pub fn outlines(grid: &Grid, options: &OutlineOptions) -> Outlines {
 ///
 /// # Complexity
 ///
-/// As [`outlines`], plus, per hole, a climb up the solid above it that stops at
+/// As [`outlines`], plus, per hole, a climb up the solid stacks on both sides of it that stops at
 /// the first visible vertex (a few rows in practice).
 ///
 /// # Examples
