@@ -17,8 +17,6 @@ pub(crate) const VISITED: u32 = 1 << 31;
 /// What the walk learned about the rings, beyond their points.
 #[derive(Default, Debug)]
 pub(crate) struct Rings {
-    /// First (smallest) node of each ring, in canonical ring order.
-    pub first: Vec<u32>,
     /// Polygon of each ring.
     pub polygon: Vec<u32>,
     /// Number of polygons.
@@ -57,7 +55,6 @@ pub(crate) fn walk<const FOUR: bool>(
         ..
     } = trace;
     let len = *len;
-    rings.first.clear();
     rings.polygon.clear();
     rings.holes.clear();
     rings.num_polygons = 0;
@@ -77,14 +74,13 @@ pub(crate) fn walk<const FOUR: bool>(
         if next[f] & VISITED != 0 {
             continue;
         }
-        rings.first.push(f as u32);
         let start = pos[f];
         let is_outer = pos[next[f] as usize].y == start.y;
         let polygon = if is_outer {
             rings.num_polygons += 1;
             rings.num_polygons - 1
         } else {
-            rings.holes.push(rings.first.len() as u32 - 1);
+            rings.holes.push(rings.polygon.len() as u32);
             while cands[cand].0 < f as u32 {
                 cand += 1;
             }
