@@ -109,8 +109,14 @@ impl Trace {
                 while verts != 0 {
                     let i = verts.trailing_zeros();
                     verts &= verts - 1;
-                    let code =
-                        (a >> i & 1) | (b >> i & 1) << 1 | (c >> i & 1) << 2 | (d >> i & 1) << 3;
+                    // Bit i + 1 of a is bit i of b (a is b shifted by one), so one
+                    // shift gives both cells above, and one both below; but at
+                    // i = 63 the cell b is the top bit of b itself.
+                    let code = if i < 63 {
+                        (a >> i & 3) | (c >> i & 3) << 2
+                    } else {
+                        (a >> 63) | (b >> 63) << 1 | (c >> 63) << 2 | (d >> 63) << 3
+                    };
                     let x = k as u32 * 64 + i;
                     // Cells a = 1, b = 2, c = 4, d = 8. A node has an edge up if
                     // a != b (running up if b is solid), else down; one on the left
