@@ -13,7 +13,8 @@
 //! every point of the rectangle's side and top is seen from `q` through the
 //! rectangle's interior, and one of them is a vertex. Of those, `v` is the
 //! first in angle from the horizontal (earcut's minimum-angle choice), found by
-//! climbing the stack row by row.
+//! climbing the stack row by row. The stacks on both sides of `q` (up-left and
+//! up-right) are climbed in step, so the cost is that of the shorter climb.
 //!
 //! The rings come from [`crate::outlines`]' own walk, contiguous in one buffer.
 //! Each channel is an attachment (the index of `v` in its ring, the hole, the
@@ -320,9 +321,7 @@ pub(crate) fn bridge(
         let v = climb(grid, first, second);
         let qp = pts[q as usize];
         let d = sub(qp, v);
-        // The occurrence of v whose sector holds d: of the nodes at v whose
-        // wedge holds d, the one whose outgoing edge comes last before d
-        // counterclockwise.
+        // The node at v, and where its point went.
         let row =
             trace.row_start[v.y as usize] as usize..trace.row_start[v.y as usize + 1] as usize;
         let first = find_x(&trace.pos, row, v.x);
