@@ -6,7 +6,8 @@
 //! meets the rings in canonical order. At that first vertex an outer ring
 //! leaves to the right and a hole leaves downward. A hole's polygon is its
 //! witness's: a ring of the same solid component met earlier, whose polygon is
-//! already known. No search, no sort.
+//! already known (found by one binary search over the ring starts per hole;
+//! nothing searches or sorts edges).
 
 use super::scan::Trace;
 use crate::{Outlines, Point};
