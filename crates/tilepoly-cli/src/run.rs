@@ -67,26 +67,13 @@ pub fn run(args: &Args) -> Result<()> {
     let opts = OutlineOptions::default().with_connectivity(connectivity);
     let mut tracer = Tracer::new();
     let traced = Instant::now();
-    let mut stats = (0usize, 0usize, 0usize);
     let classes: Vec<(String, Geometry)> = map
         .classes
         .iter()
         .map(|class| {
             let geometry = match args.mode {
-                ModeArg::Outlines => {
-                    let outlines = tracer.outlines(&class.grid, &opts);
-                    stats.0 += outlines.num_polygons();
-                    stats.1 += outlines.num_holes();
-                    stats.2 += outlines.num_vertices();
-                    Geometry::Outlines(outlines)
-                }
-                ModeArg::Bridged => {
-                    let bridged = tracer.bridged(&class.grid, &opts);
-                    stats.0 += bridged.num_rings();
-                    stats.1 += bridged.num_holes();
-                    stats.2 += bridged.num_vertices();
-                    Geometry::Bridged(bridged)
-                }
+                ModeArg::Outlines => Geometry::Outlines(tracer.outlines(&class.grid, &opts)),
+                ModeArg::Bridged => Geometry::Bridged(tracer.bridged(&class.grid, &opts)),
             };
             (class.name.clone(), geometry)
         })
@@ -127,6 +114,11 @@ pub fn run(args: &Args) -> Result<()> {
         }
     }
     if args.stats {
+        let stats = doc
+            .classes
+            .iter()
+            .map(|(_, g)| g.counts())
+            .fold((0, 0, 0), |s, c| (s.0 + c.0, s.1 + c.1, s.2 + c.2));
         eprintln!(
             "tilepoly: {}: {} × {}, mode {}, connectivity {}: {} polygons, {} holes, {} vertices; traced in {:.3} ms, {:.3} ms in all",
             name,

@@ -53,6 +53,15 @@ impl Geometry {
             Geometry::Bridged(_) => Mode::Bridged,
         }
     }
+
+    /// Polygons, holes and vertices (points, in bridged mode channel ends
+    /// counted each time they occur).
+    pub fn counts(&self) -> (usize, usize, usize) {
+        match self {
+            Geometry::Outlines(o) => (o.num_polygons(), o.num_holes(), o.num_vertices()),
+            Geometry::Bridged(b) => (b.num_rings(), b.num_holes(), b.num_vertices()),
+        }
+    }
 }
 
 /// Everything a writer needs: the map's size, the transform, and per class its geometry.
