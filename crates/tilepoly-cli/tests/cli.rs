@@ -239,9 +239,11 @@ fn a_failure_leaves_the_output_untouched() {
     let o = run(&[bad.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous");
-    // Unwritable destination: the temporary file cannot be made, nothing is left.
+    // Unwritable destination (a good map, so the write is reached): the
+    // temporary file cannot be made, nothing is left.
+    let good = testdata("golden/cave.txt");
     let o = run(&[
-        bad.to_str().unwrap(),
+        good.to_str().unwrap(),
         "-o",
         dir.join("no/such/dir/x.json").to_str().unwrap(),
     ]);
