@@ -298,26 +298,7 @@ impl Grid {
 
     /// First column of the run of cells equal to cell `x` in row `y`.
     pub(crate) fn run_start(&self, y: u32, x: u32) -> u32 {
-        let flip = if self.get(x, y) { u64::MAX } else { 0 };
-        let row = self.row(y);
-        let mut k = (x / 64) as usize;
-        // Cells at or below x that differ from cell x, as set bits.
-        let below = if x % 64 == 63 {
-            u64::MAX
-        } else {
-            (1u64 << (x % 64 + 1)) - 1
-        };
-        let mut differ = (row[k] ^ flip) & below;
-        loop {
-            if differ != 0 {
-                return (k as u32) * 64 + (63 - differ.leading_zeros()) + 1;
-            }
-            if k == 0 {
-                return 0;
-            }
-            k -= 1;
-            differ = row[k] ^ flip;
-        }
+        run_start_in(self.row(y), x, self.get(x, y))
     }
 
     /// Last column of the run of cells equal to cell `x` in row `y`.
@@ -352,6 +333,24 @@ impl Grid {
         }
         row[k0] & lo == lo && row[k0 + 1..k1].iter().all(|&w| w == u64::MAX) && row[k1] & hi == hi
     }
+}
+
+/// First column of the run of cells equal to `solid` in the packed `row` that
+/// holds cell `x` (which must be `solid`).
+#[inline(always)]
+pub(crate) fn run_start_in(row: &[u64], x: u32, solid: bool) -> u32 {
+    let flip = if solid { u64::MAX } else { 0 };
+    let mut k = (x / 64) as usize;
+    // Cells at or below x that differ from cell x, as set bits.
+    let mut differ = (row[k] ^ flip) & (u64::MAX >> (63 - x % 64));
+    while differ == 0 {
+        if k == 0 {
+            return 0;
+        }
+        k -= 1;
+        differ = row[k] ^ flip;
+    }
+    k as u32 * 64 + 64 - differ.leading_zeros()
 }
 
 impl fmt::Debug for Grid {

@@ -15,6 +15,7 @@
 //! successor. That replaces the seed's edge list, edge cancelling and
 //! collinear merge: only corners ever become nodes.
 
+use crate::grid::run_start_in;
 use crate::{Grid, Point};
 
 /// No node.
@@ -143,22 +144,6 @@ impl Trace {
     }
 }
 
-/// First column of the run of solid cells in `row` that holds the solid cell `x`.
-#[inline(always)]
-fn run_start(row: &[u64], x: u32) -> u32 {
-    let mut k = (x / 64) as usize;
-    // Empty cells at or below x, as set bits (cell x itself is solid).
-    let mut empty = !row[k] & (u64::MAX >> (63 - x % 64));
-    while empty == 0 {
-        if k == 0 {
-            return 0;
-        }
-        k -= 1;
-        empty = !row[k];
-    }
-    k as u32 * 64 + 64 - empty.leading_zeros()
-}
-
 /// The sweep's state within one lattice row, borrowed from [`Trace`].
 struct Ctx<'a> {
     y: u32,
@@ -200,7 +185,7 @@ impl Ctx<'_> {
     /// Columns left of x are done for this row, so `open` already holds it.
     #[inline(always)]
     fn candidate(&mut self, x: u32, n: u32) {
-        let w = self.open[run_start(self.below, x - 1) as usize];
+        let w = self.open[run_start_in(self.below, x - 1, true) as usize];
         debug_assert_ne!(w, NONE);
         self.cands.push((n, w));
     }
