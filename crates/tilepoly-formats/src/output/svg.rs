@@ -59,7 +59,6 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
             r#"<g class="{}" fill="{fill}" stroke="{stroke}" stroke-width="{stroke_w}" stroke-linejoin="round">"#,
             escape(name)
         )?;
-        let mut vertices: Vec<Point> = Vec::new();
         match geometry {
             Geometry::Outlines(o) => {
                 for poly in o.polygons() {
@@ -69,7 +68,6 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                     }
                     out.write_all(b"\"/>\n")?;
                 }
-                vertices.extend_from_slice(o.points());
             }
             Geometry::Bridged(b) => {
                 for ring in b.rings() {
@@ -77,12 +75,15 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                     path(out, ring)?;
                     out.write_all(b"\"/>\n")?;
                 }
-                vertices.extend_from_slice(b.points());
             }
         }
         writeln!(out, r#"<g stroke="none" fill="{stroke}">"#)?;
         let r = unit * 0.11;
-        for p in vertices {
+        let vertices = match geometry {
+            Geometry::Outlines(o) => o.points(),
+            Geometry::Bridged(b) => b.points(),
+        };
+        for &p in vertices {
             let (x, y) = xy(p);
             writeln!(out, r#"<circle cx="{x}" cy="{y}" r="{r}"/>"#)?;
         }
