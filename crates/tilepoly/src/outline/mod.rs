@@ -144,7 +144,7 @@ impl Tracer {
 ///
 /// One pass over the rows, a 64-bit word of cells at a time, plus constant
 /// work per output vertex: O(W·H/64 + V). Working memory beyond the grid and
-/// the output is O(W + V).
+/// the output is O(W + H + V) (open edges per column, node starts per row, nodes).
 ///
 /// # Examples
 ///
