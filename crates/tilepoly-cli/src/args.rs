@@ -2,20 +2,21 @@
 
 use clap::{Parser, ValueEnum};
 use std::path::PathBuf;
-use tilepoly_formats::SolidValues;
+use tilepoly_formats::{ClassSpec, SolidRule};
 
 /// Collision geometry from tile maps: exact outlines, zero-width-channel rings.
 #[derive(Parser, Debug)]
 #[command(name = "tilepoly", version, about, max_term_width = 100)]
 pub struct Args {
-    /// The map: a text grid (.txt), or CSV (.csv). `-` reads a text grid from standard input.
+    /// The map: text grid (.txt), CSV (.csv), Tiled (.tmx, .tmj), LDtk (.ldtk) or PNG (.png).
+    /// `-` reads a text grid from standard input.
     pub input: PathBuf,
 
     /// Where to write; standard output if absent. Written atomically (a temporary file renamed into place).
     #[arg(short, long, value_name = "OUTPUT")]
     pub output: Option<PathBuf>,
 
-    /// Output format. Default: from the OUTPUT extension (.json, .geojson, .svg), else json.
+    /// Output format. Default: from the OUTPUT extension (.json, .geojson, .svg, .tmx/.tmj = tiled), else json.
     #[arg(long, value_enum)]
     pub format: Option<Format>,
 
@@ -43,9 +44,25 @@ pub struct Args {
     #[arg(long)]
     pub reverse: bool,
 
-    /// CSV: the values that are solid, e.g. `1,3`. Default: any non-zero value.
-    #[arg(long, value_name = "SPEC", value_parser = SolidValues::parse)]
-    pub solid: Option<SolidValues>,
+    /// Which cells are solid: `any` (default: non-empty tile, non-zero value, alpha ≥ 128),
+    /// a value list `1,3` (CSV, LDtk IntGrid), `gids:2,3`, `property:NAME[=VALUE]`, `shapes` (Tiled),
+    /// `alpha:N`, `color:#rrggbb` (PNG).
+    #[arg(long, value_name = "RULE", value_parser = SolidRule::parse, conflicts_with = "class")]
+    pub solid: Option<SolidRule>,
+
+    /// A collision class NAME=RULE, traced separately (repeatable; a cell goes to the first
+    /// class it matches), e.g. `--class solid=property:collides --class oneway=gids:12,13`.
+    #[arg(long, value_name = "NAME=RULE", value_parser = ClassSpec::parse)]
+    pub class: Vec<ClassSpec>,
+
+    /// Tiled/LDtk: read this tile/IntGrid layer (repeatable; `*` = all). Default: the layers named
+    /// like collision, collide, wall or solid.
+    #[arg(long, value_name = "NAME")]
+    pub layer: Vec<String>,
+
+    /// LDtk: read only this level (default: every level, each its own output map).
+    #[arg(long, value_name = "NAME")]
+    pub level: Option<String>,
 
     /// Read INPUT as this format, whatever its extension.
     #[arg(long, value_enum)]
@@ -60,6 +77,44 @@ pub struct Args {
     pub stats: bool,
 }
 
+impl Args {
+    /// Combinations clap cannot express: a usage error (exit 2) naming the options.
+    pub fn check(&self) -> Result<(), clap::Error> {
+        use clap::CommandFactory;
+        let tiled_out = self.format == Some(Format::Tiled)
+            || (self.format.is_none() && self.output.as_deref().is_some_and(is_tiled_path));
+        if tiled_out {
+            let world = [
+                (self.y_up, "--y-up"),
+                (self.reverse, "--reverse"),
+                (
+                    self.tile_size
+                        != TileSize {
+                            width: 1.0,
+                            height: 1.0,
+                        },
+                    "--tile-size",
+                ),
+                (self.origin != (0.0, 0.0), "--origin"),
+            ];
+            if let Some((_, flag)) = world.iter().find(|(on, _)| *on) {
+                return Err(Args::command().error(
+                    clap::error::ErrorKind::ArgumentConflict,
+                    format!("Tiled output is in the map's own pixels; {flag} cannot be combined with it"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether `path` names a Tiled map (`.tmx`, `.tmj`).
+pub fn is_tiled_path(path: &std::path::Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("tmx") || e.eq_ignore_ascii_case("tmj"))
+}
+
 /// `--format`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
@@ -69,6 +124,8 @@ pub enum Format {
     Geojson,
     /// SVG preview.
     Svg,
+    /// The input Tiled map with one object layer of polygons per class added.
+    Tiled,
 }
 
 /// `--mode`.
@@ -87,6 +144,14 @@ pub enum InputFormatArg {
     Text,
     /// Comma-separated integers.
     Csv,
+    /// Tiled XML map.
+    Tmx,
+    /// Tiled JSON map.
+    Tmj,
+    /// LDtk project.
+    Ldtk,
+    /// PNG image.
+    Png,
 }
 
 /// `--tile-size`.

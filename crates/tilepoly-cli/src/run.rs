@@ -1,14 +1,16 @@
 //! load → build → write. No geometry here: the core does it.
 
-use crate::args::{Args, Format, InputFormatArg, ModeArg};
+use crate::args::{is_tiled_path, Args, Format, InputFormatArg, ModeArg};
 use anyhow::{bail, Context, Result};
 use std::fs;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use tilepoly::{Connectivity, OutlineOptions, Tracer};
+use tilepoly_formats::output::{write_tiled, TiledForm};
 use tilepoly_formats::{
-    Document, Geometry, InputFormat, OutputFormat, ReadOptions, SolidValues, Transform,
+    ClassSpec, Document, FsResources, Geometry, InputFormat, MapGeometry, OutputFormat,
+    ReadOptions, Transform,
 };
 
 /// Runs the command. Errors carry their context (file, line, cause).
@@ -16,8 +18,15 @@ pub fn run(args: &Args) -> Result<()> {
     let started = Instant::now();
     let from_stdin = args.input.as_os_str() == "-";
     let format = match (args.input_format, from_stdin) {
-        (Some(InputFormatArg::Text), _) | (None, true) => InputFormat::Text,
-        (Some(InputFormatArg::Csv), _) => InputFormat::Csv,
+        (Some(f), _) => match f {
+            InputFormatArg::Text => InputFormat::Text,
+            InputFormatArg::Csv => InputFormat::Csv,
+            InputFormatArg::Tmx => InputFormat::Tiled,
+            InputFormatArg::Tmj => InputFormat::TiledJson,
+            InputFormatArg::Ldtk => InputFormat::Ldtk,
+            InputFormatArg::Png => InputFormat::Png,
+        },
+        (None, true) => InputFormat::Text,
         (None, false) => args
             .input
             .extension()
@@ -25,7 +34,7 @@ pub fn run(args: &Args) -> Result<()> {
             .and_then(InputFormat::from_extension)
             .with_context(|| {
                 format!(
-                    "{}: cannot tell the format from the extension (known: .txt, .csv); use --input-format",
+                    "{}: cannot tell the format from the extension (known: .txt, .csv, .tmx, .tmj, .ldtk, .png); use --input-format",
                     args.input.display()
                 )
             })?,
@@ -40,6 +49,29 @@ pub fn run(args: &Args) -> Result<()> {
             bail!("{}: the output would overwrite the input", out.display());
         }
     }
+    let out_format = match args.format {
+        Some(Format::Json) => Out::Plain(OutputFormat::Json),
+        Some(Format::Geojson) => Out::Plain(OutputFormat::GeoJson),
+        Some(Format::Svg) => Out::Plain(OutputFormat::Svg),
+        Some(Format::Tiled) => Out::Tiled,
+        None => match args.output.as_deref() {
+            Some(p) if is_tiled_path(p) => Out::Tiled,
+            p => Out::Plain(
+                p.and_then(Path::extension)
+                    .and_then(|e| e.to_str())
+                    .and_then(OutputFormat::from_extension)
+                    .unwrap_or(OutputFormat::Json),
+            ),
+        },
+    };
+    let tiled_form = match (out_format, format) {
+        (Out::Tiled, InputFormat::Tiled) => Some(TiledForm::Tmx),
+        (Out::Tiled, InputFormat::TiledJson) => Some(TiledForm::Tmj),
+        (Out::Tiled, _) => bail!(
+            "{name}: Tiled output adds object layers to the input map, so the input must be a Tiled map (.tmx or .tmj), not {format}"
+        ),
+        _ => None,
+    };
 
     let bytes = if from_stdin {
         let mut b = Vec::new();
@@ -50,14 +82,31 @@ pub fn run(args: &Args) -> Result<()> {
     } else {
         fs::read(&args.input).with_context(|| format!("{name}: cannot read"))?
     };
-    let solid = args.solid.clone().unwrap_or(SolidValues::NonZero);
+    let classes = if args.class.is_empty() {
+        vec![ClassSpec::new(
+            "solid",
+            args.solid.clone().unwrap_or_default(),
+        )]
+    } else {
+        args.class.clone()
+    };
     let options = ReadOptions::default()
-        .with_solid(solid)
+        .with_classes(classes)
+        .with_layers(args.layer.clone())
+        .with_level(args.level.clone())
         .with_max_cells(args.max_cells);
-    let map = format
-        .read(&bytes, &options)
+    let loaded = format
+        .read(&args.input, &bytes, &mut FsResources, &options)
         .map_err(|e| anyhow::anyhow!("{name}:{}{e}", sep(&e.to_string())))?;
-    drop(bytes);
+    for w in &loaded.warnings {
+        eprintln!("tilepoly: warning: {name}: {w}");
+    }
+    // Only Tiled output needs the input again.
+    let bytes = if tiled_form.is_some() {
+        bytes
+    } else {
+        Vec::new()
+    };
 
     let connectivity = if args.connectivity == 8 {
         Connectivity::Eight
@@ -67,15 +116,24 @@ pub fn run(args: &Args) -> Result<()> {
     let opts = OutlineOptions::default().with_connectivity(connectivity);
     let mut tracer = Tracer::new();
     let traced = Instant::now();
-    let classes: Vec<(String, Geometry)> = map
-        .classes
+    let maps: Vec<MapGeometry> = loaded
+        .maps
         .iter()
-        .map(|class| {
-            let geometry = match args.mode {
-                ModeArg::Outlines => Geometry::Outlines(tracer.outlines(&class.grid, &opts)),
-                ModeArg::Bridged => Geometry::Bridged(tracer.bridged(&class.grid, &opts)),
-            };
-            (class.name.clone(), geometry)
+        .map(|map| {
+            let classes = map
+                .classes
+                .iter()
+                .map(|class| {
+                    let geometry = match args.mode {
+                        ModeArg::Outlines => {
+                            Geometry::Outlines(tracer.outlines(&class.grid, &opts))
+                        }
+                        ModeArg::Bridged => Geometry::Bridged(tracer.bridged(&class.grid, &opts)),
+                    };
+                    (class.name.clone(), geometry)
+                })
+                .collect();
+            MapGeometry::new(map, classes)
         })
         .collect();
     let trace_time = traced.elapsed();
@@ -85,45 +143,49 @@ pub fn run(args: &Args) -> Result<()> {
         .with_origin(args.origin.0, args.origin.1)
         .with_reverse(args.reverse);
     if args.y_up {
-        transform = transform.with_y_up(map.height);
+        transform = transform.with_y_up(0);
     }
-    let doc = Document::new(&map, transform, classes).with_connectivity(connectivity);
-    let out_format = match args.format {
-        Some(Format::Json) => OutputFormat::Json,
-        Some(Format::Geojson) => OutputFormat::GeoJson,
-        Some(Format::Svg) => OutputFormat::Svg,
-        None => args
-            .output
-            .as_deref()
-            .and_then(Path::extension)
-            .and_then(|e| e.to_str())
-            .and_then(OutputFormat::from_extension)
-            .unwrap_or(OutputFormat::Json),
+    let doc = Document::of_maps(transform, maps).with_connectivity(connectivity);
+    if tiled_form.is_some() && doc.maps.len() != 1 {
+        bail!("{name}: Tiled output holds one map");
+    }
+    let write = |mut w: &mut dyn Write| -> io::Result<()> {
+        match (out_format, tiled_form) {
+            (_, Some(form)) => write_tiled(&mut w, &bytes, form, &doc),
+            (Out::Plain(f), None) => f.write(&mut w, &doc),
+            (Out::Tiled, None) => unreachable!("checked above"),
+        }
     };
     match &args.output {
-        Some(path) if path.as_os_str() != "-" => {
-            write_atomically(path, |w| out_format.write(w, &doc))?
-        }
+        Some(path) if path.as_os_str() != "-" => write_atomically(path, |w| write(w))?,
         _ => {
             let stdout = io::stdout();
             let mut w = BufWriter::with_capacity(1 << 16, stdout.lock());
-            out_format
-                .write(&mut w, &doc)
+            write(&mut w)
                 .and_then(|()| w.flush())
                 .context("<stdout>: cannot write")?;
         }
     }
     if args.stats {
         let stats = doc
-            .classes
+            .maps
             .iter()
+            .flat_map(|m| &m.classes)
             .map(|(_, g)| g.counts())
             .fold((0, 0, 0), |s, c| (s.0 + c.0, s.1 + c.1, s.2 + c.2));
+        let (w, h) = doc
+            .maps
+            .iter()
+            .fold((0, 0), |a, m| (a.0.max(m.width), a.1.max(m.height)));
         eprintln!(
-            "tilepoly: {}: {} × {}, mode {}, connectivity {}: {} polygons, {} holes, {} vertices; traced in {:.3} ms, {:.3} ms in all",
+            "tilepoly: {}: {} map{} up to {} × {}, {} class{}, mode {}, connectivity {}: {} polygons, {} holes, {} vertices; traced in {:.3} ms, {:.3} ms in all",
             name,
-            map.width,
-            map.height,
+            doc.maps.len(),
+            if doc.maps.len() == 1 { "" } else { "s" },
+            w,
+            h,
+            options.classes.len(),
+            if options.classes.len() == 1 { "" } else { "es" },
             doc.mode().name(),
             args.connectivity,
             stats.0,
@@ -134,6 +196,13 @@ pub fn run(args: &Args) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The output kind.
+#[derive(Clone, Copy)]
+enum Out {
+    Plain(OutputFormat),
+    Tiled,
 }
 
 /// `": "` before a message that does not start with a line:column, else `":"`.
@@ -157,7 +226,7 @@ fn same_file(a: &Path, b: &Path) -> bool {
 /// into place: a failure leaves `path` as it was and no temporary file behind.
 fn write_atomically(
     path: &Path,
-    write: impl FnOnce(&mut BufWriter<fs::File>) -> io::Result<()>,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),

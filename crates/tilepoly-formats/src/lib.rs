@@ -1,6 +1,7 @@
 //! Readers and writers for tilepoly: tile maps in, collision geometry out.
 //!
-//! - [`input`]: text grids and CSV (bytes in, a [`Map`] out; no files needed).
+//! - [`input`]: text grids, CSV, Tiled (`.tmx`, `.tmj`), LDtk and PNG images
+//!   (bytes in, [`Map`]s out; files a map refers to come through [`Resources`]).
 //! - [`output`]: JSON (tilepoly's versioned schema), GeoJSON and an SVG preview.
 //! - [`Transform`]: lattice coordinates to world units (tile size, origin, y-up).
 //!
@@ -23,8 +24,11 @@ pub mod input;
 pub mod output;
 mod transform;
 
-pub use input::{InputFormat, Map, MapClass, ReadError, ReadOptions, SolidValues};
-pub use output::{Document, Geometry, Mode, OutputFormat};
+pub use input::{
+    ClassSpec, FsResources, InputFormat, Loaded, Map, MapClass, NoResources, ReadError,
+    ReadOptions, Resources, SolidRule,
+};
+pub use output::{Document, Geometry, MapGeometry, Mode, OutputFormat};
 pub use transform::Transform;
 
 /// The top-level README's examples, compiled and run as doctests.

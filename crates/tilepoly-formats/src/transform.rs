@@ -2,8 +2,12 @@
 
 use tilepoly::Point;
 
-/// How lattice points become output coordinates: `x × tile_width + origin_x`,
-/// and `y × tile_height + origin_y`, or with `y_up`, `(height − y) × tile_height + origin_y`.
+/// How lattice points become output coordinates: `(x + ox) × tile_width + origin_x`,
+/// and `(y + oy) × tile_height + origin_y`, or with `y_up`,
+/// `(oy + height − y) × tile_height + origin_y`, where (ox, oy) is the map's
+/// own [`Transform::offset`] (the tile coordinates of its cell (0, 0); zero
+/// but for infinite Tiled maps). With `y_up` the map is mirrored within its
+/// own extent, so for offset 0 its bottom edge lies at y = 0.
 ///
 /// Flipping y mirrors the plane, which would turn every ring's orientation
 /// around; so with `y_up` rings are written in reverse, and the solid stays on
@@ -34,6 +38,8 @@ pub struct Transform {
     pub y_up: bool,
     /// Map height in cells (used by `y_up`). Default: 0.
     pub map_height: u32,
+    /// Tile coordinates of lattice point (0, 0). Default: (0, 0).
+    pub offset: (i64, i64),
     /// Reverse every ring. Default: false.
     pub reverse: bool,
 }
@@ -47,6 +53,7 @@ impl Default for Transform {
             origin_y: 0.0,
             y_up: false,
             map_height: 0,
+            offset: (0, 0),
             reverse: false,
         }
     }
@@ -74,6 +81,13 @@ impl Transform {
         self
     }
 
+    /// This transform for a map whose cell (0, 0) is tile `offset`, `height` cells high.
+    pub fn for_map(mut self, offset: (i64, i64), height: u32) -> Self {
+        self.offset = offset;
+        self.map_height = height;
+        self
+    }
+
     /// Sets [`Transform::reverse`].
     pub fn with_reverse(mut self, reverse: bool) -> Self {
         self.reverse = reverse;
@@ -82,15 +96,21 @@ impl Transform {
 
     /// World coordinates of a lattice point.
     pub fn apply(&self, p: Point) -> (f64, f64) {
-        let y = if self.y_up {
-            self.map_height as i64 - p.y as i64
-        } else {
-            p.y as i64
-        };
+        let (x, y) = self.tile(p);
         (
-            p.x as f64 * self.tile_width + self.origin_x,
+            x as f64 * self.tile_width + self.origin_x,
             y as f64 * self.tile_height + self.origin_y,
         )
+    }
+
+    /// Tile coordinates of a lattice point: the offset added, y flipped if `y_up`.
+    fn tile(&self, p: Point) -> (i64, i64) {
+        let y = if self.y_up {
+            self.offset.1 + self.map_height as i64 - p.y as i64
+        } else {
+            self.offset.1 + p.y as i64
+        };
+        (self.offset.0 + p.x as i64, y)
     }
 
     /// Whether all four parameters are integers small enough that world
@@ -104,17 +124,15 @@ impl Transform {
         ]
         .iter()
         .all(|v| v.fract() == 0.0 && v.abs() < (1u64 << 28) as f64)
+            && self.offset.0.abs() < 1 << 31
+            && self.offset.1.abs() < 1 << 31
     }
 
     /// World coordinates as integers, when [`Transform::is_integral`].
     pub fn apply_int(&self, p: Point) -> (i64, i64) {
-        let y = if self.y_up {
-            self.map_height as i64 - p.y as i64
-        } else {
-            p.y as i64
-        };
+        let (x, y) = self.tile(p);
         (
-            p.x as i64 * self.tile_width as i64 + self.origin_x as i64,
+            x * self.tile_width as i64 + self.origin_x as i64,
             y * self.tile_height as i64 + self.origin_y as i64,
         )
     }

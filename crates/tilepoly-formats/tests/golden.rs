@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use testkit::golden_dir;
 use tilepoly::{Connectivity, OutlineOptions, Tracer};
 use tilepoly_formats::{
-    Document, Geometry, InputFormat, OutputFormat, ReadOptions, SolidValues, Transform,
+    Document, Geometry, InputFormat, NoResources, OutputFormat, ReadOptions, SolidRule, Transform,
 };
 
 fn dir() -> PathBuf {
@@ -25,14 +25,21 @@ fn render(
     let ext = path.extension().unwrap().to_str().unwrap();
     // CSV goldens: the values 1 and 3 are solid, 0 and others empty.
     let solid = if ext == "csv" {
-        SolidValues::List(vec![1, 3])
+        SolidRule::Values(vec![1, 3])
     } else {
-        SolidValues::NonZero
+        SolidRule::Any
     };
     let map = InputFormat::from_extension(ext)
         .unwrap()
-        .read(&bytes, &ReadOptions::default().with_solid(solid))
-        .unwrap();
+        .read(
+            path,
+            &bytes,
+            &mut NoResources,
+            &ReadOptions::default().with_solid(solid),
+        )
+        .unwrap()
+        .maps
+        .remove(0);
     let opts = OutlineOptions::default().with_connectivity(conn);
     let mut tracer = Tracer::new();
     let classes = map

@@ -1,11 +1,14 @@
 //! CSV grids: integers separated by commas, one row per line.
 
-use super::{line_col, lines, Map, ReadError, ReadOptions};
-use tilepoly::Grid;
+use super::{line_col, lines, InputFormat, Map, ReadError, ReadOptions};
 
 /// Reads a CSV grid: integers separated by commas (spaces around them
-/// allowed), one row per line; blank lines at the end are ignored. A value is
-/// solid as `options.solid` says (default: non-zero).
+/// allowed), one row per line; blank lines at the end are ignored. A value
+/// belongs to the first class whose rule it matches ([`SolidRule::Any`]:
+/// non-zero; [`SolidRule::Values`]: in the list).
+///
+/// [`SolidRule::Any`]: crate::SolidRule::Any
+/// [`SolidRule::Values`]: crate::SolidRule::Values
 ///
 /// # Errors
 ///
@@ -15,8 +18,8 @@ use tilepoly::Grid;
 /// # Examples
 ///
 /// ```
-/// use tilepoly_formats::{input::read_csv, ReadOptions, SolidValues};
-/// let opts = ReadOptions::default().with_solid(SolidValues::List(vec![3]));
+/// use tilepoly_formats::{input::read_csv, ReadOptions, SolidRule};
+/// let opts = ReadOptions::default().with_solid(SolidRule::Values(vec![3]));
 /// let map = read_csv(b"0,3,1\n3, 3 ,0\n", &opts)?;
 /// assert_eq!(map.classes[0].grid.count_solid(), 3);
 /// let err = read_csv(b"0,1\n0,a\n", &opts).unwrap_err();
@@ -24,6 +27,11 @@ use tilepoly::Grid;
 /// # Ok::<(), tilepoly_formats::ReadError>(())
 /// ```
 pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
+    let matchers = options
+        .classes
+        .iter()
+        .map(|c| c.rule.value_matcher(InputFormat::Csv))
+        .collect::<Result<Vec<_>, _>>()?;
     if let Err(e) = std::str::from_utf8(bytes) {
         let (line, column) = line_col(bytes, e.valid_up_to());
         return Err(ReadError::NotUtf8 { line, column });
@@ -53,8 +61,7 @@ pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
         height += 1;
     }
     let width = width.unwrap_or(0) as u64;
-    options.check_size(width, height)?;
-    let mut grid = Grid::new(width as u32, height as u32)?;
+    let mut grids = options.grids(width, height)?;
     for (y, (start, line)) in lines(body).enumerate() {
         let mut offset = 0;
         for (x, field) in line.split(|&b| b == b',').enumerate() {
@@ -69,19 +76,19 @@ pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
                     field: trimmed.to_string(),
                 }
             })?;
-            if options.solid.is_solid(value) {
-                grid.set(x as u32, y as u32, true);
+            if let Some(k) = matchers.iter().position(|m| m(value)) {
+                grids[k].set(x as u32, y as u32, true);
             }
             offset += field.len() + 1;
         }
     }
-    Ok(Map::solid(grid))
+    Ok(options.map(grids))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SolidValues;
+    use crate::{ClassSpec, SolidRule};
 
     fn read(s: &str) -> Result<Map, ReadError> {
         read_csv(s.as_bytes(), &ReadOptions::default())
@@ -95,10 +102,23 @@ mod tests {
         assert_eq!((g.get(0, 0), g.get(1, 0), g.get(2, 0)), (false, true, true));
         let only_five = read_csv(
             b"0,5,-1\n",
-            &ReadOptions::default().with_solid(SolidValues::List(vec![5])),
+            &ReadOptions::default().with_solid(SolidRule::Values(vec![5])),
         )
         .unwrap();
         assert_eq!(only_five.classes[0].grid.count_solid(), 1);
+        // A cell goes to the first class whose rule it matches.
+        let classes = ReadOptions::default().with_classes(vec![
+            ClassSpec::new("five", SolidRule::Values(vec![5])),
+            ClassSpec::new("rest", SolidRule::Any),
+        ]);
+        let m = read_csv(b"0,5,-1,5\n", &classes).unwrap();
+        assert_eq!(m.classes[0].grid.count_solid(), 2);
+        assert_eq!(m.classes[1].grid.count_solid(), 1);
+        assert_eq!(m.classes[1].name, "rest");
+        assert!(matches!(
+            read_csv(b"1", &ReadOptions::default().with_solid(SolidRule::Shapes)),
+            Err(ReadError::Rule { .. })
+        ));
         assert_eq!(read("").unwrap().width, 0);
     }
 

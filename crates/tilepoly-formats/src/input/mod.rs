@@ -2,22 +2,49 @@
 //! and fuzzers feed them directly; the CLI adds the file name to errors.
 
 mod csv;
+#[cfg(feature = "png")]
+mod image;
+#[cfg(feature = "ldtk")]
+mod ldtk;
 mod text;
+#[cfg(feature = "tiled")]
+pub(crate) mod tiled;
 
 pub use csv::read_csv;
+#[cfg(feature = "png")]
+pub use image::read_png;
+#[cfg(feature = "ldtk")]
+pub use ldtk::read_ldtk;
 pub use text::read_text;
+#[cfg(feature = "tiled")]
+pub use tiled::{read_tmj, read_tmx};
 
+use std::collections::HashMap;
 use std::fmt;
+use std::io;
+use std::path::{Component, Path, PathBuf};
 use tilepoly::{Grid, GridError};
 
-/// A map read from a file: its size and, per collision class, a grid.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// A map read from a file (one level of an LDtk project): its size, where it
+/// lies, and per collision class a grid.
+#[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct Map {
+    /// The level's identifier (LDtk); empty for single-map formats.
+    pub name: String,
     /// Width in cells.
     pub width: u32,
     /// Height in cells.
     pub height: u32,
+    /// Tile coordinates of cell (0, 0) in the map's own frame: non-zero for
+    /// infinite Tiled maps whose chunks start left of or above tile (0, 0).
+    /// Writers add it to every point, so geometry lands where the tiles are.
+    pub origin: (i64, i64),
+    /// Where the level sits in its world, in tiles (LDtk's worldX/worldY
+    /// divided by the grid size); (0, 0) elsewhere. Written, not applied.
+    pub world: (f64, f64),
+    /// The size of one cell in the file's pixels, when the file says (Tiled, LDtk).
+    pub tile_pixels: Option<(u32, u32)>,
     /// The classes, each traced separately, in output order.
     pub classes: Vec<MapClass>,
 }
@@ -35,59 +62,258 @@ pub struct MapClass {
 impl Map {
     /// A map of one class called `solid`.
     pub fn solid(grid: Grid) -> Map {
-        Map {
-            width: grid.width(),
-            height: grid.height(),
-            classes: vec![MapClass {
-                name: "solid".into(),
-                grid,
-            }],
+        Map::new(vec![MapClass {
+            name: "solid".into(),
+            grid,
+        }])
+        .expect("one class")
+    }
+
+    /// A map of these classes (all the same size), at the origin, unnamed;
+    /// `None` if there is no class or the sizes differ.
+    pub fn new(classes: Vec<MapClass>) -> Option<Map> {
+        let first = classes.first()?;
+        let (width, height) = (first.grid.width(), first.grid.height());
+        if classes
+            .iter()
+            .any(|c| (c.grid.width(), c.grid.height()) != (width, height))
+        {
+            return None;
+        }
+        Some(Map {
+            name: String::new(),
+            width,
+            height,
+            origin: (0, 0),
+            world: (0.0, 0.0),
+            tile_pixels: None,
+            classes,
+        })
+    }
+}
+
+/// What a reader returns: the maps (several for an LDtk project, one
+/// otherwise) and warnings worth showing the user.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct Loaded {
+    /// The maps, in file order.
+    pub maps: Vec<Map>,
+    /// Things that are allowed but probably not what was meant, such as a
+    /// property that no tile has.
+    pub warnings: Vec<String>,
+}
+
+impl Loaded {
+    /// One map, no warnings.
+    pub fn one(map: Map) -> Loaded {
+        Loaded {
+            maps: vec![map],
+            warnings: Vec::new(),
         }
     }
 }
 
-/// Which CSV values are solid.
+/// Which cells are solid (`--solid`, and the rule of each `--class`).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
-pub enum SolidValues {
-    /// Any non-zero value.
+pub enum SolidRule {
+    /// The format's default: `#` (text), any non-zero value (CSV, LDtk
+    /// IntGrid), any non-empty tile (Tiled), alpha ≥ 128 (images).
     #[default]
-    NonZero,
-    /// Exactly these values.
-    List(Vec<i64>),
+    Any,
+    /// These values: CSV values, LDtk IntGrid values, Tiled global tile ids.
+    Values(Vec<i64>),
+    /// Tiled: these global tile ids, as stored in the layer data (flip flags masked).
+    Gids(Vec<u32>),
+    /// Tiled: tiles whose tileset gives them this property, equal to `value`
+    /// (`None`: a boolean `true`).
+    Property {
+        /// Property name.
+        name: String,
+        /// Its expected value, compared as text; `None` means `true`.
+        value: Option<String>,
+    },
+    /// Tiled: tiles with collision shapes in their tileset (the whole cell counts).
+    Shapes,
+    /// Images: alpha at least this.
+    Alpha(u8),
+    /// Images: exactly this colour (red, green, blue), alpha not zero.
+    Color([u8; 3]),
 }
 
-impl SolidValues {
-    /// Parses `--solid`: a comma-separated list of integers.
+impl SolidRule {
+    /// Parses a rule: `any`; a list `1,3` (or `values:1,3`); `gids:2,3`;
+    /// `property:NAME` or `property:NAME=VALUE`; `shapes`; `alpha:N`;
+    /// `color:#rrggbb`.
     ///
     /// # Errors
     ///
-    /// A message naming the entry that is not an integer.
+    /// A message saying what is wrong and what is expected.
     ///
     /// # Examples
     ///
     /// ```
-    /// use tilepoly_formats::SolidValues;
-    /// assert_eq!(SolidValues::parse("1, 3").unwrap(), SolidValues::List(vec![1, 3]));
-    /// assert!(SolidValues::parse("1,x").is_err());
+    /// use tilepoly_formats::SolidRule;
+    /// assert_eq!(SolidRule::parse("1, 3").unwrap(), SolidRule::Values(vec![1, 3]));
+    /// assert_eq!(SolidRule::parse("gids:2,3").unwrap(), SolidRule::Gids(vec![2, 3]));
+    /// assert_eq!(SolidRule::parse("color:#ff0080").unwrap(), SolidRule::Color([255, 0, 128]));
+    /// assert!(SolidRule::parse("1,x").is_err());
     /// ```
-    pub fn parse(spec: &str) -> Result<SolidValues, String> {
-        spec.split(',')
-            .map(|s| {
-                let s = s.trim();
-                s.parse::<i64>()
-                    .map_err(|_| format!("'{s}' is not an integer (expected a list such as 1,3)"))
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .map(SolidValues::List)
+    pub fn parse(spec: &str) -> Result<SolidRule, String> {
+        let spec = spec.trim();
+        let list = |s: &str| -> Result<Vec<i64>, String> {
+            s.split(',')
+                .map(|v| {
+                    let v = v.trim();
+                    v.parse::<i64>().map_err(|_| {
+                        format!("'{v}' is not an integer (expected a list such as 1,3)")
+                    })
+                })
+                .collect()
+        };
+        let (kind, arg) = match spec.split_once(':') {
+            Some((k, a)) => (k.trim().to_ascii_lowercase(), Some(a.trim())),
+            None => (spec.to_ascii_lowercase(), None),
+        };
+        match (kind.as_str(), arg) {
+            ("any" | "nonempty" | "non-empty", None) => Ok(SolidRule::Any),
+            ("shapes", None) => Ok(SolidRule::Shapes),
+            ("values", Some(a)) => list(a).map(SolidRule::Values),
+            ("gids", Some(a)) => list(a)?
+                .into_iter()
+                .map(|g| {
+                    u32::try_from(g)
+                        .ok()
+                        .filter(|&g| g > 0 && g < 1 << 29)
+                        .ok_or_else(|| format!("'{g}' is not a global tile id (1 to 2^29 - 1)"))
+                })
+                .collect::<Result<_, _>>()
+                .map(SolidRule::Gids),
+            ("property", Some(a)) if !a.is_empty() => Ok(match a.split_once('=') {
+                Some((n, v)) => SolidRule::Property {
+                    name: n.trim().to_string(),
+                    value: Some(v.trim().to_string()),
+                },
+                None => SolidRule::Property {
+                    name: a.to_string(),
+                    value: None,
+                },
+            }),
+            ("alpha", Some(a)) => a
+                .parse::<u8>()
+                .map(SolidRule::Alpha)
+                .map_err(|_| format!("'{a}' is not an alpha threshold (0 to 255)")),
+            ("color" | "colour", Some(a)) => parse_color(a).map(SolidRule::Color),
+            _ if arg.is_none() && spec.starts_with(|c: char| c.is_ascii_digit() || c == '-') => {
+                list(spec).map(SolidRule::Values)
+            }
+            _ => Err(format!(
+                "'{spec}' is not a rule (expected any, 1,3, gids:2,3, property:NAME[=VALUE], shapes, alpha:N or color:#rrggbb)"
+            )),
+        }
     }
 
-    /// Whether `value` is solid.
-    pub fn is_solid(&self, value: i64) -> bool {
+    /// The rule as written on the command line.
+    pub fn describe(&self) -> String {
+        let join = |v: &mut dyn Iterator<Item = String>| v.collect::<Vec<_>>().join(",");
         match self {
-            SolidValues::NonZero => value != 0,
-            SolidValues::List(v) => v.contains(&value),
+            SolidRule::Any => "any".into(),
+            SolidRule::Values(v) => join(&mut v.iter().map(i64::to_string)),
+            SolidRule::Gids(v) => format!("gids:{}", join(&mut v.iter().map(u32::to_string))),
+            SolidRule::Property { name, value: None } => format!("property:{name}"),
+            SolidRule::Property {
+                name,
+                value: Some(v),
+            } => format!("property:{name}={v}"),
+            SolidRule::Shapes => "shapes".into(),
+            SolidRule::Alpha(a) => format!("alpha:{a}"),
+            SolidRule::Color([r, g, b]) => format!("color:#{r:02x}{g:02x}{b:02x}"),
         }
+    }
+
+    /// For the value readers (CSV, LDtk): whether `value` is solid, or an
+    /// error if this rule does not apply to `format`.
+    pub(crate) fn value_matcher(
+        &self,
+        format: InputFormat,
+    ) -> Result<Box<dyn Fn(i64) -> bool + '_>, ReadError> {
+        match self {
+            SolidRule::Any => Ok(Box::new(|v| v != 0)),
+            SolidRule::Values(list) => Ok(Box::new(move |v| list.contains(&v))),
+            _ => Err(self.not_for(format)),
+        }
+    }
+
+    pub(crate) fn not_for(&self, format: InputFormat) -> ReadError {
+        let expected = match format {
+            InputFormat::Text => "a text grid has only '#' cells: no rule applies",
+            InputFormat::Csv | InputFormat::Ldtk => "expected any or a list of values such as 1,3",
+            InputFormat::Tiled | InputFormat::TiledJson => {
+                "expected any, gids:2,3, property:NAME[=VALUE] or shapes"
+            }
+            InputFormat::Png => "expected any, alpha:N or color:#rrggbb",
+        };
+        ReadError::Rule {
+            rule: self.describe(),
+            format,
+            expected,
+        }
+    }
+}
+
+fn parse_color(s: &str) -> Result<[u8; 3], String> {
+    let hex = s.strip_prefix('#').unwrap_or(s);
+    let bad = || format!("'{s}' is not a colour (expected #rrggbb)");
+    if hex.len() != 6 || !hex.is_ascii() {
+        return Err(bad());
+    }
+    let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|_| bad());
+    Ok([byte(0)?, byte(2)?, byte(4)?])
+}
+
+/// A collision class to read: its name and the rule for its cells. A cell
+/// belongs to the first class whose rule it matches.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct ClassSpec {
+    /// Name written to the output.
+    pub name: String,
+    /// Which cells.
+    pub rule: SolidRule,
+}
+
+impl ClassSpec {
+    /// A class.
+    pub fn new(name: impl Into<String>, rule: SolidRule) -> ClassSpec {
+        ClassSpec {
+            name: name.into(),
+            rule,
+        }
+    }
+
+    /// Parses `NAME=RULE` (`--class`).
+    ///
+    /// # Errors
+    ///
+    /// A message if there is no `=`, the name is empty, or the rule does not parse.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use tilepoly_formats::{ClassSpec, SolidRule};
+    /// let c = ClassSpec::parse("oneway=gids:12,13").unwrap();
+    /// assert_eq!((c.name.as_str(), c.rule), ("oneway", SolidRule::Gids(vec![12, 13])));
+    /// ```
+    pub fn parse(s: &str) -> Result<ClassSpec, String> {
+        let (name, rule) = s
+            .split_once('=')
+            .ok_or_else(|| format!("'{s}' is not NAME=RULE (e.g. solid=property:collides)"))?;
+        let name = name.trim();
+        if name.is_empty() {
+            return Err(format!("'{s}': the class name is empty"));
+        }
+        Ok(ClassSpec::new(name, SolidRule::parse(rule)?))
     }
 }
 
@@ -95,8 +321,15 @@ impl SolidValues {
 #[derive(Clone, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct ReadOptions {
-    /// Which values are solid (CSV). Default: [`SolidValues::NonZero`].
-    pub solid: SolidValues,
+    /// The classes to read, in output order. Default: one class `solid`
+    /// with [`SolidRule::Any`].
+    pub classes: Vec<ClassSpec>,
+    /// Tiled and LDtk: the layers to read (a name matches at any group
+    /// depth; the solid set is the union). Empty: every tile layer whose name
+    /// or class contains collision, collide, wall or solid (any case).
+    pub layers: Vec<String>,
+    /// LDtk: read only the level with this identifier.
+    pub level: Option<String>,
     /// Refuse maps with more cells than this, before allocating them.
     /// Default: 2^30 (also the core's [`Grid::MAX_CELLS`]).
     pub max_cells: u64,
@@ -105,16 +338,36 @@ pub struct ReadOptions {
 impl Default for ReadOptions {
     fn default() -> Self {
         ReadOptions {
-            solid: SolidValues::NonZero,
+            classes: vec![ClassSpec::new("solid", SolidRule::Any)],
+            layers: Vec::new(),
+            level: None,
             max_cells: Grid::MAX_CELLS,
         }
     }
 }
 
 impl ReadOptions {
-    /// Sets [`ReadOptions::solid`].
-    pub fn with_solid(mut self, solid: SolidValues) -> Self {
-        self.solid = solid;
+    /// One class `solid` with this rule.
+    pub fn with_solid(mut self, rule: SolidRule) -> Self {
+        self.classes = vec![ClassSpec::new("solid", rule)];
+        self
+    }
+
+    /// Sets [`ReadOptions::classes`].
+    pub fn with_classes(mut self, classes: Vec<ClassSpec>) -> Self {
+        self.classes = classes;
+        self
+    }
+
+    /// Sets [`ReadOptions::layers`].
+    pub fn with_layers(mut self, layers: Vec<String>) -> Self {
+        self.layers = layers;
+        self
+    }
+
+    /// Sets [`ReadOptions::level`].
+    pub fn with_level(mut self, level: Option<String>) -> Self {
+        self.level = level;
         self
     }
 
@@ -135,6 +388,108 @@ impl ReadOptions {
         }
         Grid::check_size(width, height).map_err(ReadError::Grid)
     }
+
+    /// Empty grids, one per class, after checking the size.
+    pub(crate) fn grids(&self, width: u64, height: u64) -> Result<Vec<Grid>, ReadError> {
+        self.check_size(width, height)?;
+        self.classes
+            .iter()
+            .map(|_| Grid::new(width as u32, height as u32).map_err(ReadError::Grid))
+            .collect()
+    }
+
+    /// The classes with these grids, as a map.
+    pub(crate) fn map(&self, grids: Vec<Grid>) -> Map {
+        let classes: Vec<MapClass> = self
+            .classes
+            .iter()
+            .zip(grids)
+            .map(|(c, grid)| MapClass {
+                name: c.name.clone(),
+                grid,
+            })
+            .collect();
+        Map::new(classes).expect("at least one class, all the same size")
+    }
+
+    /// Refuses an empty class list or a repeated class name.
+    pub(crate) fn check_classes(&self) -> Result<(), ReadError> {
+        if self.classes.is_empty() {
+            return Err(ReadError::Invalid("no class to read".into()));
+        }
+        for (i, c) in self.classes.iter().enumerate() {
+            if self.classes[..i].iter().any(|d| d.name == c.name) {
+                return Err(ReadError::Invalid(format!(
+                    "class '{}' is given twice",
+                    c.name
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Where readers find the files a map refers to (Tiled's external
+/// tilesets, LDtk's external levels). Paths come joined to the map's folder.
+pub trait Resources {
+    /// The bytes of `path`.
+    ///
+    /// # Errors
+    ///
+    /// Why it cannot be read.
+    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>>;
+}
+
+/// Reads resources from the file system.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FsResources;
+
+impl Resources for FsResources {
+    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>> {
+        std::fs::read(path)
+    }
+}
+
+/// No resources: every lookup fails with "not found".
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoResources;
+
+impl Resources for NoResources {
+    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>> {
+        Err(io::Error::new(
+            io::ErrorKind::NotFound,
+            format!("{}: no such resource", path.display()),
+        ))
+    }
+}
+
+/// In-memory resources (tests, fuzzers): paths are compared after removing
+/// `.` and resolving `..` lexically.
+impl Resources for HashMap<PathBuf, Vec<u8>> {
+    fn read(&mut self, path: &Path) -> io::Result<Vec<u8>> {
+        let want = normalize(path);
+        self.iter()
+            .find(|(k, _)| normalize(k) == want)
+            .map(|(_, v)| v.clone())
+            .ok_or_else(|| io::Error::new(io::ErrorKind::NotFound, "no such file"))
+    }
+}
+
+/// `path` with `.` removed and `..` applied lexically.
+pub(crate) fn normalize(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                if !out.pop() {
+                    out.push("..");
+                }
+            }
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// The input formats, chosen by file extension or `--input-format`.
@@ -145,27 +500,60 @@ pub enum InputFormat {
     Text,
     /// Comma-separated integers, one row per line.
     Csv,
+    /// Tiled's XML map (`.tmx`), through the `tiled` crate.
+    Tiled,
+    /// Tiled's JSON map (`.tmj`, `.json`).
+    TiledJson,
+    /// An LDtk project (`.ldtk`).
+    Ldtk,
+    /// A PNG image: one pixel per cell.
+    Png,
 }
 
 impl InputFormat {
-    /// The format of a file extension (`txt`, `csv`), case-insensitive.
+    /// The format of a file extension (`txt`, `csv`, `tmx`, `tmj`, `ldtk`,
+    /// `png`), case-insensitive. `json` is not guessed: Tiled and others use it.
     pub fn from_extension(ext: &str) -> Option<InputFormat> {
         match ext.to_ascii_lowercase().as_str() {
             "txt" => Some(InputFormat::Text),
             "csv" => Some(InputFormat::Csv),
+            "tmx" => Some(InputFormat::Tiled),
+            "tmj" => Some(InputFormat::TiledJson),
+            "ldtk" => Some(InputFormat::Ldtk),
+            "png" => Some(InputFormat::Png),
             _ => None,
         }
     }
 
-    /// Reads `bytes` in this format.
+    /// Reads `bytes` in this format. `source` is the file's path: Tiled and
+    /// LDtk resolve the files they refer to relative to it, through `resources`.
     ///
     /// # Errors
     ///
-    /// As the format's reader.
-    pub fn read(self, bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
+    /// As the format's reader; [`ReadError::NotBuilt`] for a format whose
+    /// cargo feature is off.
+    pub fn read(
+        self,
+        source: &Path,
+        bytes: &[u8],
+        resources: &mut dyn Resources,
+        options: &ReadOptions,
+    ) -> Result<Loaded, ReadError> {
+        options.check_classes()?;
+        let _ = (source, &resources);
         match self {
-            InputFormat::Text => read_text(bytes, options),
-            InputFormat::Csv => read_csv(bytes, options),
+            InputFormat::Text => read_text(bytes, options).map(Loaded::one),
+            InputFormat::Csv => read_csv(bytes, options).map(Loaded::one),
+            #[cfg(feature = "tiled")]
+            InputFormat::Tiled => read_tmx(source, bytes, resources, options),
+            #[cfg(feature = "tiled")]
+            InputFormat::TiledJson => read_tmj(source, bytes, resources, options),
+            #[cfg(feature = "ldtk")]
+            InputFormat::Ldtk => read_ldtk(source, bytes, resources, options),
+            #[cfg(feature = "png")]
+            InputFormat::Png => read_png(bytes, options).map(Loaded::one),
+            #[allow(unreachable_patterns)]
+            other => Err(ReadError::NotBuilt(other)),
         }
     }
 }
@@ -231,6 +619,114 @@ pub enum ReadError {
     /// The core refused the size.
     #[error("{0}")]
     Grid(GridError),
+    /// Malformed XML or JSON, or a structure the format does not allow.
+    #[error("{0}")]
+    Syntax(String),
+    /// Layer data that cannot be decoded (bad base64, corrupt or truncated
+    /// compression, an unknown encoding, too few tiles).
+    #[error("layer '{layer}': {message}")]
+    LayerData {
+        /// The layer's name.
+        layer: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A tile id that no tileset holds.
+    #[error("layer '{layer}': tile ({x}, {y}) has global tile id {gid}, which no tileset holds ({tilesets})")]
+    UnknownGid {
+        /// The layer's name.
+        layer: String,
+        /// Tile x.
+        x: i64,
+        /// Tile y.
+        y: i64,
+        /// The id, flip flags masked.
+        gid: u32,
+        /// The tilesets' id ranges.
+        tilesets: String,
+    },
+    /// A file the map refers to that cannot be read.
+    #[error("{path}: cannot read {what}: {message}")]
+    Resource {
+        /// Its path, joined to the map's folder.
+        path: String,
+        /// What it is (external tileset, external level).
+        what: &'static str,
+        /// Why.
+        message: String,
+    },
+    /// A layer, level or other name that does not exist, with the ones that do.
+    #[error("no {what} named '{name}' (there are: {available})")]
+    UnknownName {
+        /// What was looked for (layer, level).
+        what: &'static str,
+        /// The name asked for.
+        name: String,
+        /// The names there are, quoted and comma-separated.
+        available: String,
+    },
+    /// No `--layer` given and no layer looks like a collision layer.
+    #[error("no {what} is named like a collision layer (collision, collide, wall, solid); choose with --layer from: {available}")]
+    NoCollisionLayer {
+        /// tile layer (Tiled), IntGrid layer (LDtk).
+        what: &'static str,
+        /// The layers there are.
+        available: String,
+    },
+    /// A map kind tilepoly does not trace (isometric, hexagonal, …).
+    #[error("{0}")]
+    Unsupported(String),
+    /// A rule that does not apply to the format.
+    #[error("--solid/--class rule '{rule}' does not apply to {format} input ({expected})")]
+    Rule {
+        /// The rule.
+        rule: String,
+        /// The format.
+        format: InputFormat,
+        /// What is expected instead.
+        expected: &'static str,
+    },
+    /// Not an image, or a corrupt one.
+    #[error("not a readable PNG image: {0}")]
+    Image(String),
+    /// Any other inconsistency, described.
+    #[error("{0}")]
+    Invalid(String),
+    /// The format's cargo feature was not built in.
+    #[error("{0} input is not built into this tilepoly (cargo feature off)")]
+    NotBuilt(InputFormat),
+}
+
+/// Names quoted and joined for an error message (`'a', 'b'`), or `none`.
+pub(crate) fn quoted<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
+    let v: Vec<String> = names.into_iter().map(|n| format!("'{n}'")).collect();
+    if v.is_empty() {
+        "none".into()
+    } else {
+        v.join(", ")
+    }
+}
+
+/// A serde_json error as `line:column: cause`.
+#[cfg(any(feature = "tiled", feature = "ldtk"))]
+pub(crate) fn json_error(what: &str, e: &serde_json::Error) -> ReadError {
+    let msg = e.to_string();
+    // serde_json ends its message with " at line L column C".
+    let cause = msg.split(" at line ").next().unwrap_or(&msg);
+    let kind = if e.is_syntax() || e.is_eof() {
+        "malformed JSON: "
+    } else {
+        ""
+    };
+    ReadError::Syntax(format!("{}:{}: {what}{kind}{cause}", e.line(), e.column()))
+}
+
+/// Whether a layer name or class reads like a collision layer.
+pub(crate) fn looks_like_collision(name: &str) -> bool {
+    let n = name.to_ascii_lowercase();
+    ["collision", "collide", "wall", "solid"]
+        .iter()
+        .any(|w| n.contains(w))
 }
 
 impl From<GridError> for ReadError {
@@ -275,7 +771,11 @@ impl fmt::Display for InputFormat {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
             InputFormat::Text => "text",
-            InputFormat::Csv => "csv",
+            InputFormat::Csv => "CSV",
+            InputFormat::Tiled => "Tiled (.tmx)",
+            InputFormat::TiledJson => "Tiled JSON (.tmj)",
+            InputFormat::Ldtk => "LDtk",
+            InputFormat::Png => "PNG",
         })
     }
 }

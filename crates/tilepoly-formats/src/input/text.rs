@@ -1,6 +1,6 @@
 //! Text grids: one row per line, `#` solid, `.` empty.
 
-use super::{line_col, lines, Map, ReadError, ReadOptions};
+use super::{line_col, lines, InputFormat, Map, ReadError, ReadOptions, SolidRule};
 use tilepoly::Grid;
 
 /// Reads a text grid (SPEC §4): one row per line, `#` solid, `.` empty, a
@@ -22,6 +22,10 @@ use tilepoly::Grid;
 /// # Ok::<(), ReadError>(())
 /// ```
 pub fn read_text(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
+    // '#' cells belong to the first class; only the default rule applies.
+    if let Some(c) = options.classes.iter().find(|c| c.rule != SolidRule::Any) {
+        return Err(c.rule.not_for(InputFormat::Text));
+    }
     // First pass: validate and measure, so nothing is allocated for a bad or huge input.
     let mut width = None;
     let mut height = 0u64;
@@ -51,12 +55,12 @@ pub fn read_text(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> 
         height += 1;
     }
     let width = width.unwrap_or(0) as u64;
-    options.check_size(width, height)?;
+    let mut grids = options.grids(width, height)?;
     let rows: Vec<&[u8]> = lines(bytes).map(|(_, l)| l).collect();
-    let grid = Grid::from_fn(width as u32, height as u32, |x, y| {
+    grids[0] = Grid::from_fn(width as u32, height as u32, |x, y| {
         rows[y as usize][x as usize] == b'#'
     })?;
-    Ok(Map::solid(grid))
+    Ok(options.map(grids))
 }
 
 #[cfg(test)]

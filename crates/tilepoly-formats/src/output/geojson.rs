@@ -5,35 +5,39 @@ use std::io::{self, Write};
 
 /// Writes `doc` as a GeoJSON FeatureCollection: one Feature per polygon (per
 /// ring in bridged mode), `Polygon` geometry with closed rings, exterior first,
-/// and `properties` holding `class` and `mode`. One Feature per line.
+/// and `properties` holding `class`, `mode` and, for a named level (LDtk),
+/// `level`. Points are in the map's own frame (its origin added). One Feature per line.
 ///
 /// # Errors
 ///
 /// Whatever `out` returns.
 pub fn write_geojson(out: &mut impl Write, doc: &Document) -> io::Result<()> {
-    let c = Coords::new(doc.transform);
     out.write_all(b"{\"type\":\"FeatureCollection\",\"features\":[")?;
     let mut first = true;
     let mode = doc.mode().name();
-    for (name, geometry) in &doc.classes {
-        match geometry {
-            Geometry::Outlines(o) => {
-                for poly in o.polygons() {
-                    start_feature(out, &mut first, name, mode)?;
-                    for (j, ring) in poly.rings().enumerate() {
-                        if j > 0 {
-                            out.write_all(b",")?;
+    for map in &doc.maps {
+        let c = Coords::new(doc.transform_for(map));
+        let level = &map.name;
+        for (name, geometry) in &map.classes {
+            match geometry {
+                Geometry::Outlines(o) => {
+                    for poly in o.polygons() {
+                        start_feature(out, &mut first, name, mode, level)?;
+                        for (j, ring) in poly.rings().enumerate() {
+                            if j > 0 {
+                                out.write_all(b",")?;
+                            }
+                            c.ring(out, ring, true)?;
                         }
-                        c.ring(out, ring, true)?;
+                        out.write_all(b"]}}")?;
                     }
-                    out.write_all(b"]}}")?;
                 }
-            }
-            Geometry::Bridged(b) => {
-                for ring in b.rings() {
-                    start_feature(out, &mut first, name, mode)?;
-                    c.ring(out, ring, true)?;
-                    out.write_all(b"]}}")?;
+                Geometry::Bridged(b) => {
+                    for ring in b.rings() {
+                        start_feature(out, &mut first, name, mode, level)?;
+                        c.ring(out, ring, true)?;
+                        out.write_all(b"]}}")?;
+                    }
                 }
             }
         }
@@ -47,11 +51,16 @@ fn start_feature(
     first: &mut bool,
     class: &str,
     mode: &str,
+    level: &str,
 ) -> io::Result<()> {
     out.write_all(if *first { b"\n" } else { b",\n" })?;
     *first = false;
     out.write_all(b"{\"type\":\"Feature\",\"properties\":{\"class\":")?;
     json_str(out, class)?;
+    if !level.is_empty() {
+        out.write_all(b",\"level\":")?;
+        json_str(out, level)?;
+    }
     write!(
         out,
         ",\"mode\":\"{mode}\"}},\"geometry\":{{\"type\":\"Polygon\",\"coordinates\":["

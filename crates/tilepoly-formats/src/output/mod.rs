@@ -6,10 +6,14 @@
 mod geojson;
 mod json;
 mod svg;
+#[cfg(feature = "tiled")]
+mod tiled;
 
 pub use geojson::write_geojson;
 pub use json::{write_json, SCHEMA_VERSION};
 pub use svg::write_svg;
+#[cfg(feature = "tiled")]
+pub use tiled::{write_tiled, TiledForm};
 
 use crate::{Map, Transform};
 use std::io::{self, Write};
@@ -64,31 +68,66 @@ impl Geometry {
     }
 }
 
-/// Everything a writer needs: the map's size, the transform, and per class its geometry.
+/// Everything a writer needs: the transform, the connectivity, and per map
+/// (one, or one per LDtk level) its size, place and classes.
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct Document {
-    /// Map width in cells.
-    pub width: u32,
-    /// Map height in cells.
-    pub height: u32,
-    /// Lattice → world.
+    /// Lattice → world; each map's offset and height are filled in by the writers.
     pub transform: Transform,
     /// The connectivity the geometry was traced with. Default: 4.
     pub connectivity: Connectivity,
+    /// The maps, in output order.
+    pub maps: Vec<MapGeometry>,
+}
+
+/// One map of a [`Document`]: where it is and its classes' geometry.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct MapGeometry {
+    /// The level's identifier; empty for single maps.
+    pub name: String,
+    /// Width in cells.
+    pub width: u32,
+    /// Height in cells.
+    pub height: u32,
+    /// Tile coordinates of cell (0, 0), added to every point ([`Map::origin`]).
+    pub origin: (i64, i64),
+    /// Position in the world, in tiles ([`Map::world`]); written, not applied.
+    pub world: (f64, f64),
+    /// Pixels per cell, when the input says ([`Map::tile_pixels`]).
+    pub tile_pixels: Option<(u32, u32)>,
     /// Class name and geometry, in output order.
     pub classes: Vec<(String, Geometry)>,
 }
 
-impl Document {
-    /// A document for `map` (its size) with these classes.
-    pub fn new(map: &Map, transform: Transform, classes: Vec<(String, Geometry)>) -> Document {
-        Document {
+impl MapGeometry {
+    /// The place and size of `map`, with these classes.
+    pub fn new(map: &Map, classes: Vec<(String, Geometry)>) -> MapGeometry {
+        MapGeometry {
+            name: map.name.clone(),
             width: map.width,
             height: map.height,
+            origin: map.origin,
+            world: map.world,
+            tile_pixels: map.tile_pixels,
+            classes,
+        }
+    }
+}
+
+impl Document {
+    /// A document of one map (`map`'s size and place) with these classes.
+    pub fn new(map: &Map, transform: Transform, classes: Vec<(String, Geometry)>) -> Document {
+        Document::of_maps(transform, vec![MapGeometry::new(map, classes)])
+    }
+
+    /// A document of several maps.
+    pub fn of_maps(transform: Transform, maps: Vec<MapGeometry>) -> Document {
+        Document {
             transform,
             connectivity: Connectivity::Four,
-            classes,
+            maps,
         }
     }
 
@@ -100,9 +139,16 @@ impl Document {
 
     /// The mode of the geometry (of the first class; all classes share it).
     pub fn mode(&self) -> Mode {
-        self.classes
-            .first()
+        self.maps
+            .iter()
+            .flat_map(|m| m.classes.first())
+            .next()
             .map_or(Mode::Outlines, |(_, g)| g.mode())
+    }
+
+    /// The transform for one of its maps.
+    pub fn transform_for(&self, map: &MapGeometry) -> Transform {
+        self.transform.for_map(map.origin, map.height)
     }
 }
 
@@ -210,4 +256,12 @@ pub(crate) fn json_str(out: &mut impl Write, s: &str) -> io::Result<()> {
         }
     }
     out.write_all(b"\"")
+}
+
+/// `s` with XML's special characters escaped, for attribute values.
+pub(crate) fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }

@@ -1,0 +1,252 @@
+//! LDtk projects: IntGrid layers, one map per level, external `.ldtkl` level files.
+
+use super::{
+    json_error, looks_like_collision, quoted, InputFormat, Loaded, ReadError, ReadOptions,
+    Resources,
+};
+use serde::Deserialize;
+use std::path::Path;
+
+#[derive(Deserialize)]
+struct Project {
+    defs: Defs,
+    #[serde(default)]
+    levels: Vec<Level>,
+    #[serde(default)]
+    worlds: Vec<World>,
+}
+
+#[derive(Deserialize)]
+struct Defs {
+    #[serde(default)]
+    layers: Vec<LayerDef>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct LayerDef {
+    identifier: String,
+    #[serde(rename = "type")]
+    kind: String,
+    grid_size: u32,
+}
+
+#[derive(Deserialize)]
+struct World {
+    #[serde(default)]
+    levels: Vec<Level>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct Level {
+    identifier: String,
+    #[serde(default)]
+    world_x: i64,
+    #[serde(default)]
+    world_y: i64,
+    #[serde(default)]
+    px_wid: u64,
+    #[serde(default)]
+    px_hei: u64,
+    #[serde(default)]
+    external_rel_path: Option<String>,
+    #[serde(default)]
+    layer_instances: Option<Vec<LayerInstance>>,
+}
+
+#[derive(Deserialize)]
+struct LayerInstance {
+    #[serde(rename = "__identifier")]
+    identifier: String,
+    #[serde(rename = "__type")]
+    kind: String,
+    #[serde(rename = "__cWid")]
+    c_wid: u64,
+    #[serde(rename = "__cHei")]
+    c_hei: u64,
+    #[serde(rename = "__gridSize")]
+    grid_size: u32,
+    #[serde(rename = "intGridCsv", default)]
+    int_grid_csv: Vec<i64>,
+}
+
+/// Reads an LDtk project. Each level becomes one [`Map`](crate::Map), named by
+/// its identifier, with its world position in tiles; levels stored in
+/// separate `.ldtkl` files are read relative to `source` through
+/// `resources`. Cells come from the IntGrid layers [`ReadOptions::layers`]
+/// names (default: those named like collision layers), and a value belongs to
+/// the first class whose rule it matches ([`crate::SolidRule::Any`]: non-zero;
+/// [`crate::SolidRule::Values`]: in the list). [`ReadOptions::level`] keeps one level.
+///
+/// # Errors
+///
+/// Malformed JSON (line and column), a layer or level that does not exist
+/// (naming those that do), layers of different grid sizes, IntGrid data of
+/// the wrong length, an external level that cannot be read, a level over `max_cells`.
+///
+/// # Examples
+///
+/// ```
+/// use std::path::Path;
+/// use tilepoly_formats::{input::read_ldtk, NoResources, ReadOptions};
+/// let ldtk = br#"{"defs":{"layers":[{"identifier":"Walls","type":"IntGrid","gridSize":16}]},
+///   "levels":[{"identifier":"Start","worldX":32,"worldY":0,"pxWid":48,"pxHei":16,
+///     "layerInstances":[{"__identifier":"Walls","__type":"IntGrid","__cWid":3,"__cHei":1,
+///       "__gridSize":16,"intGridCsv":[1,0,2]}]}]}"#;
+/// let loaded = read_ldtk(Path::new("w.ldtk"), ldtk, &mut NoResources, &ReadOptions::default())?;
+/// let level = &loaded.maps[0];
+/// assert_eq!((level.name.as_str(), level.world), ("Start", (2.0, 0.0)));
+/// assert_eq!(level.classes[0].grid.count_solid(), 2);
+/// # Ok::<(), tilepoly_formats::ReadError>(())
+/// ```
+pub fn read_ldtk(
+    source: &Path,
+    bytes: &[u8],
+    resources: &mut dyn Resources,
+    options: &ReadOptions,
+) -> Result<Loaded, ReadError> {
+    options.check_classes()?;
+    let matchers = options
+        .classes
+        .iter()
+        .map(|c| c.rule.value_matcher(InputFormat::Ldtk))
+        .collect::<Result<Vec<_>, _>>()?;
+    let project: Project = serde_json::from_slice(bytes).map_err(|e| json_error("", &e))?;
+    let intgrid: Vec<&LayerDef> = project
+        .defs
+        .layers
+        .iter()
+        .filter(|l| l.kind == "IntGrid")
+        .collect();
+    let available = || quoted(intgrid.iter().map(|l| l.identifier.as_str()));
+    let chosen: Vec<&LayerDef> = if options.layers.is_empty() {
+        let found: Vec<&LayerDef> = intgrid
+            .iter()
+            .copied()
+            .filter(|l| looks_like_collision(&l.identifier))
+            .collect();
+        if found.is_empty() {
+            return Err(ReadError::NoCollisionLayer {
+                what: "IntGrid layer",
+                available: available(),
+            });
+        }
+        found
+    } else {
+        let mut out = Vec::new();
+        for want in &options.layers {
+            let matching: Vec<&LayerDef> = intgrid
+                .iter()
+                .copied()
+                .filter(|l| want == "*" || &l.identifier == want)
+                .collect();
+            if matching.is_empty() && want != "*" {
+                return Err(ReadError::UnknownName {
+                    what: "IntGrid layer",
+                    name: want.clone(),
+                    available: available(),
+                });
+            }
+            for l in matching {
+                if !out.iter().any(|o: &&LayerDef| o.identifier == l.identifier) {
+                    out.push(l);
+                }
+            }
+        }
+        out
+    };
+    let grid_size = chosen.first().map_or(1, |l| l.grid_size.max(1));
+    if let Some(other) = chosen.iter().find(|l| l.grid_size.max(1) != grid_size) {
+        return Err(ReadError::Invalid(format!(
+            "IntGrid layers '{}' ({} px) and '{}' ({} px) have different grid sizes; trace them separately",
+            chosen[0].identifier, grid_size, other.identifier, other.grid_size
+        )));
+    }
+
+    let mut levels: Vec<Level> = project.levels;
+    for w in project.worlds {
+        levels.extend(w.levels);
+    }
+    if let Some(want) = &options.level {
+        if !levels.iter().any(|l| &l.identifier == want) {
+            return Err(ReadError::UnknownName {
+                what: "level",
+                name: want.clone(),
+                available: quoted(levels.iter().map(|l| l.identifier.as_str())),
+            });
+        }
+        levels.retain(|l| &l.identifier == want);
+    }
+
+    let dir = source.parent().unwrap_or(Path::new(""));
+    let mut maps = Vec::with_capacity(levels.len());
+    for level in levels {
+        let level = match (&level.layer_instances, &level.external_rel_path) {
+            (None, Some(rel)) => {
+                let path = dir.join(rel);
+                let bytes = resources.read(&path).map_err(|e| ReadError::Resource {
+                    path: path.display().to_string(),
+                    what: "external level",
+                    message: e.to_string(),
+                })?;
+                serde_json::from_slice::<Level>(&bytes).map_err(|e| ReadError::Resource {
+                    path: path.display().to_string(),
+                    what: "external level",
+                    message: json_error("", &e).to_string(),
+                })?
+            }
+            _ => level,
+        };
+        let g = grid_size as u64;
+        let (w, h) = (level.px_wid.div_ceil(g), level.px_hei.div_ceil(g));
+        let mut grids = options.grids(w, h)?;
+        for inst in level.layer_instances.iter().flatten() {
+            if inst.kind != "IntGrid" || !chosen.iter().any(|l| l.identifier == inst.identifier) {
+                continue;
+            }
+            let context = |message: String| {
+                ReadError::Invalid(format!(
+                    "level '{}', layer '{}': {message}",
+                    level.identifier, inst.identifier
+                ))
+            };
+            if (inst.c_wid, inst.c_hei) != (w, h) || inst.grid_size != grid_size {
+                return Err(context(format!(
+                    "{} × {} cells of {} px, but the level is {w} × {h} cells of {grid_size} px",
+                    inst.c_wid, inst.c_hei, inst.grid_size
+                )));
+            }
+            if inst.int_grid_csv.len() as u64 != w * h {
+                return Err(context(format!(
+                    "intGridCsv holds {} values, but the layer has {} cells",
+                    inst.int_grid_csv.len(),
+                    w * h
+                )));
+            }
+            for (i, &v) in inst.int_grid_csv.iter().enumerate() {
+                if let Some(k) = matchers.iter().position(|m| m(v)) {
+                    let (x, y) = ((i as u64 % w) as u32, (i as u64 / w) as u32);
+                    if !grids[..k].iter().any(|g| g.get(x, y)) {
+                        grids[k].set(x, y, true);
+                        for g in &mut grids[k + 1..] {
+                            g.set(x, y, false);
+                        }
+                    }
+                }
+            }
+        }
+        let mut map = options.map(grids);
+        map.name = level.identifier;
+        map.world = (
+            level.world_x as f64 / grid_size as f64,
+            level.world_y as f64 / grid_size as f64,
+        );
+        map.tile_pixels = Some((grid_size, grid_size));
+        maps.push(map);
+    }
+    Ok(Loaded {
+        maps,
+        warnings: Vec::new(),
+    })
+}

@@ -1,0 +1,268 @@
+//! Tiled maps. Both of Tiled's forms, `.tmx` (XML, read through the `tiled`
+//! crate) and `.tmj` (JSON, read with serde structs of our own), become the
+//! same [`TileMap`]; from there one code path picks the layers, applies the
+//! rules and builds the grids.
+
+mod data;
+mod tmj;
+mod tmx;
+
+pub use tmj::read_tmj;
+pub use tmx::read_tmx;
+
+use super::{looks_like_collision, quoted, InputFormat, Loaded, ReadError, ReadOptions, SolidRule};
+use std::collections::HashMap;
+
+/// A Tiled map as far as collision needs it.
+#[derive(Debug, Default)]
+pub(crate) struct TileMap {
+    pub orientation: String,
+    pub width: u32,
+    pub height: u32,
+    pub tile_width: u32,
+    pub tile_height: u32,
+    pub infinite: bool,
+    pub tilesets: Vec<TilesetInfo>,
+    /// Tile layers at any group depth, in document order.
+    pub layers: Vec<TileLayer>,
+}
+
+/// One tileset: its first gid, its size and what its tiles say.
+#[derive(Debug, Default)]
+pub(crate) struct TilesetInfo {
+    pub firstgid: u32,
+    pub name: String,
+    pub tilecount: u32,
+    /// An image collection: its tile ids need not be contiguous (ids past
+    /// `tilecount` are held if the tileset defines them).
+    pub collection: bool,
+    /// The file does not say how many tiles it has (an old map whose image
+    /// has no size): it holds every id up to the next tileset.
+    pub unknown_size: bool,
+    /// Tiles with data, by local id.
+    pub tiles: HashMap<u32, TileInfo>,
+}
+
+/// What a tileset says of one tile.
+#[derive(Debug, Default)]
+pub(crate) struct TileInfo {
+    /// Custom properties, values as text (`true`, `12`, `lava`).
+    pub properties: Vec<(String, String)>,
+    /// Whether it has collision shapes (an object group with objects).
+    pub has_shapes: bool,
+}
+
+/// A tile layer: name, class, and its cells as chunks (one for a finite map).
+#[derive(Debug, Default)]
+pub(crate) struct TileLayer {
+    pub name: String,
+    pub class: String,
+    pub chunks: Vec<Chunk>,
+}
+
+/// A rectangle of cells, row by row; gids with flags (they are masked here).
+#[derive(Debug, Default)]
+pub(crate) struct Chunk {
+    pub x: i64,
+    pub y: i64,
+    pub width: u32,
+    pub height: u32,
+    pub gids: Vec<u32>,
+}
+
+impl TilesetInfo {
+    /// Whether local `id` is a tile of this tileset.
+    fn holds(&self, id: u32) -> bool {
+        id < self.tilecount || (self.collection && self.tiles.contains_key(&id))
+    }
+}
+
+impl TileMap {
+    /// The tileset and local id of a (masked, non-zero) gid, or an error naming the cell.
+    fn lookup(
+        &self,
+        gid: u32,
+        layer: &str,
+        x: i64,
+        y: i64,
+    ) -> Result<(&TilesetInfo, u32), ReadError> {
+        let ts = self.tilesets.iter().rev().find(|t| t.firstgid <= gid);
+        match ts {
+            Some(t) if t.unknown_size || t.holds(gid - t.firstgid) => Ok((t, gid - t.firstgid)),
+            _ => Err(ReadError::UnknownGid {
+                layer: layer.to_string(),
+                x,
+                y,
+                gid,
+                tilesets: if self.tilesets.is_empty() {
+                    "the map has no tileset".into()
+                } else {
+                    self.tilesets
+                        .iter()
+                        .map(|t| {
+                            format!(
+                                "'{}' has {} to {}",
+                                t.name,
+                                t.firstgid,
+                                t.firstgid as i64 + t.tilecount as i64 - 1
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                },
+            }),
+        }
+    }
+
+    /// The layers that `options` selects.
+    fn select(&self, options: &ReadOptions) -> Result<Vec<&TileLayer>, ReadError> {
+        let available = || quoted(self.layers.iter().map(|l| l.name.as_str()));
+        if options.layers.is_empty() {
+            let found: Vec<&TileLayer> = self
+                .layers
+                .iter()
+                .filter(|l| looks_like_collision(&l.name) || looks_like_collision(&l.class))
+                .collect();
+            if found.is_empty() {
+                return Err(ReadError::NoCollisionLayer {
+                    what: "tile layer",
+                    available: available(),
+                });
+            }
+            return Ok(found);
+        }
+        let mut out: Vec<&TileLayer> = Vec::new();
+        for want in &options.layers {
+            let matching: Vec<&TileLayer> = self
+                .layers
+                .iter()
+                .filter(|l| want == "*" || &l.name == want)
+                .collect();
+            if matching.is_empty() && want != "*" {
+                return Err(ReadError::UnknownName {
+                    what: "tile layer",
+                    name: want.clone(),
+                    available: available(),
+                });
+            }
+            for l in matching {
+                if !out.iter().any(|o| std::ptr::eq(*o, l)) {
+                    out.push(l);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The grids of `options`' classes over the selected layers.
+    pub(crate) fn to_loaded(&self, options: &ReadOptions) -> Result<Loaded, ReadError> {
+        if self.orientation != "orthogonal" {
+            return Err(ReadError::Unsupported(format!(
+                "the map is {}; tilepoly traces orthogonal maps only",
+                if self.orientation.is_empty() {
+                    "of no orientation"
+                } else {
+                    &self.orientation
+                }
+            )));
+        }
+        for c in &options.classes {
+            if matches!(c.rule, SolidRule::Alpha(_) | SolidRule::Color(_)) {
+                return Err(c.rule.not_for(InputFormat::Tiled));
+            }
+        }
+        let layers = self.select(options)?;
+        // The extent: the map for a finite map, the chunks' bounding box for an infinite one.
+        let (x0, y0, x1, y1) = if self.infinite {
+            let mut b = (i64::MAX, i64::MAX, i64::MIN, i64::MIN);
+            for c in layers.iter().flat_map(|l| &l.chunks) {
+                b = (
+                    b.0.min(c.x),
+                    b.1.min(c.y),
+                    b.2.max(c.x + c.width as i64),
+                    b.3.max(c.y + c.height as i64),
+                );
+            }
+            if b.0 > b.2 {
+                (0, 0, 0, 0)
+            } else {
+                b
+            }
+        } else {
+            (0, 0, self.width as i64, self.height as i64)
+        };
+        let mut grids = options.grids((x1 - x0) as u64, (y1 - y0) as u64)?;
+        let mut warnings = Vec::new();
+        for c in &options.classes {
+            if let SolidRule::Property { name, .. } = &c.rule {
+                let somewhere = self
+                    .tilesets
+                    .iter()
+                    .flat_map(|t| t.tiles.values())
+                    .any(|t| t.properties.iter().any(|(n, _)| n == name));
+                if !somewhere {
+                    warnings.push(format!(
+                        "no tile in any tileset has the property '{name}', so class '{}' is empty",
+                        c.name
+                    ));
+                }
+            }
+        }
+        // Each distinct gid is classified once.
+        let mut class_of: HashMap<u32, Option<usize>> = HashMap::new();
+        for layer in &layers {
+            for chunk in &layer.chunks {
+                let w = chunk.width as usize;
+                for (i, &raw) in chunk.gids.iter().enumerate() {
+                    let gid = raw & !data::FLAGS;
+                    if gid == 0 {
+                        continue;
+                    }
+                    let (x, y) = (chunk.x + (i % w) as i64, chunk.y + (i / w) as i64);
+                    if x < x0 || y < y0 || x >= x1 || y >= y1 {
+                        continue; // a finite layer larger than its map
+                    }
+                    let class = match class_of.get(&gid) {
+                        Some(&c) => c,
+                        None => {
+                            let (ts, id) = self.lookup(gid, &layer.name, x, y)?;
+                            let tile = ts.tiles.get(&id);
+                            let c = options.classes.iter().position(|c| match &c.rule {
+                                SolidRule::Any => true,
+                                SolidRule::Values(v) => v.contains(&(gid as i64)),
+                                SolidRule::Gids(v) => v.contains(&gid),
+                                SolidRule::Property { name, value } => tile.is_some_and(|t| {
+                                    t.properties.iter().any(|(n, v)| {
+                                        n == name && v == value.as_deref().unwrap_or("true")
+                                    })
+                                }),
+                                SolidRule::Shapes => tile.is_some_and(|t| t.has_shapes),
+                                SolidRule::Alpha(_) | SolidRule::Color(_) => false,
+                            });
+                            class_of.insert(gid, c);
+                            c
+                        }
+                    };
+                    if let Some(k) = class {
+                        // Earlier layers do not take a cell from a later class match:
+                        // a cell belongs to the first class any of its tiles matches.
+                        let (gx, gy) = ((x - x0) as u32, (y - y0) as u32);
+                        if !grids[..k].iter().any(|g| g.get(gx, gy)) {
+                            grids[k].set(gx, gy, true);
+                            for g in &mut grids[k + 1..] {
+                                g.set(gx, gy, false);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let mut map = options.map(grids);
+        map.origin = (x0, y0);
+        map.tile_pixels = Some((self.tile_width, self.tile_height));
+        Ok(Loaded {
+            maps: vec![map],
+            warnings,
+        })
+    }
+}

@@ -1,0 +1,373 @@
+//! `.tmj` maps (Tiled's JSON form, which the `tiled` crate does not read) and
+//! `.tsj` external tilesets, with serde structs of our own.
+
+use super::data;
+use super::{Chunk, TileInfo, TileLayer, TileMap, TilesetInfo};
+use crate::input::{json_error, Loaded, ReadError, ReadOptions, Resources};
+use serde::Deserialize;
+use std::path::Path;
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+struct JMap {
+    #[serde(default)]
+    orientation: String,
+    #[serde(default)]
+    width: u32,
+    #[serde(default)]
+    height: u32,
+    #[serde(default)]
+    tilewidth: u32,
+    #[serde(default)]
+    tileheight: u32,
+    #[serde(default)]
+    infinite: bool,
+    #[serde(default)]
+    layers: Vec<JLayer>,
+    #[serde(default)]
+    tilesets: Vec<JTileset>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+struct JLayer {
+    #[serde(rename = "type", default)]
+    kind: String,
+    #[serde(default)]
+    name: String,
+    #[serde(default, alias = "type_")]
+    class: String,
+    #[serde(default)]
+    width: u32,
+    #[serde(default)]
+    height: u32,
+    data: Option<JData>,
+    #[serde(default)]
+    encoding: Option<String>,
+    #[serde(default)]
+    compression: Option<String>,
+    #[serde(default)]
+    chunks: Vec<JChunk>,
+    #[serde(default)]
+    layers: Vec<JLayer>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum JData {
+    Gids(Vec<u32>),
+    Text(String),
+}
+
+#[derive(Deserialize)]
+struct JChunk {
+    #[serde(default)]
+    x: i64,
+    #[serde(default)]
+    y: i64,
+    #[serde(default)]
+    width: u32,
+    #[serde(default)]
+    height: u32,
+    data: JData,
+}
+
+#[derive(Deserialize)]
+struct JTileset {
+    #[serde(default)]
+    firstgid: u32,
+    source: Option<String>,
+    #[serde(flatten)]
+    body: JTilesetBody,
+}
+
+#[derive(Deserialize, Default)]
+struct JTilesetBody {
+    #[serde(default)]
+    name: String,
+    #[serde(default)]
+    tilecount: u32,
+    #[serde(default)]
+    image: Option<String>,
+    #[serde(default)]
+    tiles: Vec<JTile>,
+}
+
+#[derive(Deserialize)]
+struct JTile {
+    id: u32,
+    #[serde(default)]
+    properties: Vec<JProperty>,
+    #[serde(default)]
+    objectgroup: Option<JObjectGroup>,
+}
+
+#[derive(Deserialize)]
+struct JProperty {
+    name: String,
+    #[serde(default)]
+    value: serde_json::Value,
+}
+
+#[derive(Deserialize)]
+struct JObjectGroup {
+    #[serde(default)]
+    objects: Vec<serde_json::Value>,
+}
+
+/// Reads a Tiled JSON map (`.tmj`, or `.json` with `--input-format tmj`).
+/// External tilesets (`.tsj`/`.json`; a `.tsx` one goes through the `tiled`
+/// crate) are resolved relative to `source` through `resources`. Everything
+/// after parsing is shared with [`read_tmx`](crate::input::read_tmx), so the
+/// same map in both forms gives the same grids.
+///
+/// # Errors
+///
+/// As [`read_tmx`](crate::input::read_tmx); malformed JSON gives line and column.
+///
+/// # Examples
+///
+/// ```
+/// use std::path::Path;
+/// use tilepoly_formats::{input::read_tmj, NoResources, ReadOptions};
+/// let tmj = br#"{"orientation":"orthogonal","width":2,"height":1,"tilewidth":8,"tileheight":8,
+///   "tilesets":[{"firstgid":1,"name":"t","tilecount":2}],
+///   "layers":[{"type":"tilelayer","name":"Collision","width":2,"height":1,"data":[0,2]}]}"#;
+/// let loaded = read_tmj(Path::new("a.tmj"), tmj, &mut NoResources, &ReadOptions::default())?;
+/// assert_eq!(loaded.maps[0].classes[0].grid.count_solid(), 1);
+/// # Ok::<(), tilepoly_formats::ReadError>(())
+/// ```
+pub fn read_tmj(
+    source: &Path,
+    bytes: &[u8],
+    resources: &mut dyn Resources,
+    options: &ReadOptions,
+) -> Result<Loaded, ReadError> {
+    options.check_classes()?;
+    let map: JMap = serde_json::from_slice(bytes).map_err(|e| json_error("", &e))?;
+    if map.orientation != "orthogonal" {
+        return Err(ReadError::Unsupported(format!(
+            "the map is {}; tilepoly traces orthogonal maps only",
+            if map.orientation.is_empty() {
+                "of no orientation"
+            } else {
+                &map.orientation
+            }
+        )));
+    }
+    if !map.infinite {
+        options.check_size(map.width as u64, map.height as u64)?;
+    }
+    let dir = source.parent().unwrap_or(Path::new(""));
+    let mut tilesets = Vec::new();
+    for ts in map.tilesets {
+        if ts.firstgid == 0 || ts.firstgid & data::FLAGS != 0 {
+            return Err(ReadError::Syntax(format!(
+                "tileset firstgid {} is not a valid tile id",
+                ts.firstgid
+            )));
+        }
+        let body = match &ts.source {
+            None => ts.body,
+            Some(rel) => external_tileset(&dir.join(rel), resources)?,
+        };
+        tilesets.push(TilesetInfo {
+            firstgid: ts.firstgid,
+            name: body.name,
+            tilecount: body.tilecount,
+            collection: body.image.is_none(),
+            unknown_size: false,
+            tiles: body
+                .tiles
+                .into_iter()
+                .map(|t| {
+                    let properties = t
+                        .properties
+                        .into_iter()
+                        .filter_map(|p| value_text(&p.value).map(|v| (p.name, v)))
+                        .collect();
+                    let has_shapes = t.objectgroup.is_some_and(|g| !g.objects.is_empty());
+                    (
+                        t.id,
+                        TileInfo {
+                            properties,
+                            has_shapes,
+                        },
+                    )
+                })
+                .collect(),
+        });
+    }
+    let mut layers = Vec::new();
+    flatten(map.layers, map.infinite, options, &mut layers)?;
+    TileMap {
+        orientation: map.orientation,
+        width: map.width,
+        height: map.height,
+        tile_width: map.tilewidth,
+        tile_height: map.tileheight,
+        infinite: map.infinite,
+        tilesets,
+        layers,
+    }
+    .to_loaded(options)
+}
+
+/// Tile layers at any group depth, in document order, with their data decoded.
+fn flatten(
+    layers: Vec<JLayer>,
+    infinite: bool,
+    options: &ReadOptions,
+    out: &mut Vec<TileLayer>,
+) -> Result<(), ReadError> {
+    for l in layers {
+        match l.kind.as_str() {
+            "group" => flatten(l.layers, infinite, options, out)?,
+            "tilelayer" => {
+                let decode = |data: JData, w: u32, h: u32| -> Result<Vec<u32>, ReadError> {
+                    options.check_size(w as u64, h as u64)?;
+                    let expected = w as usize * h as usize;
+                    let gids = match data {
+                        JData::Gids(g) => g,
+                        JData::Text(t) => data::decode(
+                            Some(l.encoding.as_deref().unwrap_or("base64")),
+                            l.compression.as_deref(),
+                            &t,
+                            expected,
+                        )
+                        .map_err(|message| ReadError::LayerData {
+                            layer: l.name.clone(),
+                            message,
+                        })?,
+                    };
+                    if gids.len() != expected {
+                        return Err(ReadError::LayerData {
+                            layer: l.name.clone(),
+                            message: format!(
+                                "data holds {} tiles, but the layer has {expected}",
+                                gids.len()
+                            ),
+                        });
+                    }
+                    Ok(gids)
+                };
+                let mut chunks = Vec::new();
+                if infinite {
+                    for c in l.chunks {
+                        if c.x.abs() > 1 << 30 || c.y.abs() > 1 << 30 {
+                            return Err(ReadError::LayerData {
+                                layer: l.name.clone(),
+                                message: format!("chunk at ({}, {}) is too far out", c.x, c.y),
+                            });
+                        }
+                        let gids = decode(c.data, c.width, c.height)?;
+                        chunks.push(Chunk {
+                            x: c.x,
+                            y: c.y,
+                            width: c.width,
+                            height: c.height,
+                            gids,
+                        });
+                    }
+                } else {
+                    let data = l.data.ok_or_else(|| ReadError::LayerData {
+                        layer: l.name.clone(),
+                        message: "tile layer without data".into(),
+                    })?;
+                    let gids = decode(data, l.width, l.height)?;
+                    chunks.push(Chunk {
+                        x: 0,
+                        y: 0,
+                        width: l.width,
+                        height: l.height,
+                        gids,
+                    });
+                }
+                out.push(TileLayer {
+                    name: l.name,
+                    class: l.class,
+                    chunks,
+                });
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// An external tileset: JSON (`.tsj`, `.json`) here, XML (`.tsx`) through the `tiled` crate.
+fn external_tileset(path: &Path, resources: &mut dyn Resources) -> Result<JTilesetBody, ReadError> {
+    let what = "external tileset";
+    let bytes = resources.read(path).map_err(|e| ReadError::Resource {
+        path: path.display().to_string(),
+        what,
+        message: e.to_string(),
+    })?;
+    let is_xml = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("tsx"));
+    if !is_xml {
+        return serde_json::from_slice(&bytes).map_err(|e| ReadError::Resource {
+            path: path.display().to_string(),
+            what,
+            message: json_error("", &e).to_string(),
+        });
+    }
+    struct One(Vec<u8>);
+    impl tiled::ResourceReader for One {
+        type Resource = std::io::Cursor<Vec<u8>>;
+        type Error = std::io::Error;
+        fn read_from(&mut self, _: &Path) -> std::io::Result<Self::Resource> {
+            Ok(std::io::Cursor::new(std::mem::take(&mut self.0)))
+        }
+    }
+    let ts = tiled::Loader::with_reader(One(bytes))
+        .load_tsx_tileset(path)
+        .map_err(|e| ReadError::Resource {
+            path: path.display().to_string(),
+            what,
+            message: e.to_string(),
+        })?;
+    Ok(JTilesetBody {
+        name: ts.name.clone(),
+        tilecount: ts.tilecount,
+        image: ts.image.as_ref().map(|i| i.source.display().to_string()),
+        tiles: ts
+            .tiles()
+            .map(|(id, t)| JTile {
+                id,
+                properties: t
+                    .properties
+                    .iter()
+                    .filter_map(|(k, v)| {
+                        let value = match v {
+                            tiled::PropertyValue::BoolValue(b) => serde_json::Value::Bool(*b),
+                            tiled::PropertyValue::IntValue(i) => (*i).into(),
+                            tiled::PropertyValue::FloatValue(f) => (*f as f64).into(),
+                            tiled::PropertyValue::StringValue(s)
+                            | tiled::PropertyValue::FileValue(s) => s.clone().into(),
+                            tiled::PropertyValue::ObjectValue(o) => (*o).into(),
+                            _ => return None,
+                        };
+                        Some(JProperty {
+                            name: k.clone(),
+                            value,
+                        })
+                    })
+                    .collect(),
+                objectgroup: t.collision.as_ref().map(|c| JObjectGroup {
+                    objects: vec![serde_json::Value::Null; c.object_data().len()],
+                }),
+            })
+            .collect(),
+    })
+}
+
+fn value_text(v: &serde_json::Value) -> Option<String> {
+    match v {
+        serde_json::Value::Bool(b) => Some(b.to_string()),
+        serde_json::Value::Number(n) => Some(n.to_string()),
+        serde_json::Value::String(s) => Some(s.clone()),
+        _ => None,
+    }
+}
