@@ -136,6 +136,8 @@ pub enum SolidRule {
     },
     /// Tiled: tiles with collision shapes in their tileset (the whole cell counts).
     Shapes,
+    /// Tiled: tiles whose class (Tiled's tile "Class", formerly "Type") is this.
+    TileClass(String),
     /// Images: alpha at least this.
     Alpha(u8),
     /// Images: exactly this colour (red, green, blue), alpha not zero.
@@ -144,8 +146,8 @@ pub enum SolidRule {
 
 impl SolidRule {
     /// Parses a rule: `any`; a list `1,3` (or `values:1,3`); `gids:2,3`;
-    /// `property:NAME` or `property:NAME=VALUE`; `shapes`; `alpha:N`;
-    /// `color:#rrggbb`.
+    /// `property:NAME` or `property:NAME=VALUE`; `shapes`; `class:NAME`;
+    /// `alpha:N`; `color:#rrggbb`.
     ///
     /// # Errors
     ///
@@ -200,6 +202,7 @@ impl SolidRule {
                     value: None,
                 },
             }),
+            ("class", Some(a)) if !a.is_empty() => Ok(SolidRule::TileClass(a.to_string())),
             ("alpha", Some(a)) => a
                 .parse::<u8>()
                 .map(SolidRule::Alpha)
@@ -209,7 +212,7 @@ impl SolidRule {
                 list(spec).map(SolidRule::Values)
             }
             _ => Err(format!(
-                "'{spec}' is not a rule (expected any, 1,3, gids:2,3, property:NAME[=VALUE], shapes, alpha:N or color:#rrggbb)"
+                "'{spec}' is not a rule (expected any, 1,3, gids:2,3, property:NAME[=VALUE], shapes, class:NAME, alpha:N or color:#rrggbb)"
             )),
         }
     }
@@ -227,6 +230,7 @@ impl SolidRule {
                 value: Some(v),
             } => format!("property:{name}={v}"),
             SolidRule::Shapes => "shapes".into(),
+            SolidRule::TileClass(c) => format!("class:{c}"),
             SolidRule::Alpha(a) => format!("alpha:{a}"),
             SolidRule::Color([r, g, b]) => format!("color:#{r:02x}{g:02x}{b:02x}"),
         }
@@ -250,7 +254,7 @@ impl SolidRule {
             InputFormat::Text => "a text grid has only '#' cells: no rule applies",
             InputFormat::Csv | InputFormat::Ldtk => "expected any or a list of values such as 1,3",
             InputFormat::Tiled | InputFormat::TiledJson => {
-                "expected any, gids:2,3, property:NAME[=VALUE] or shapes"
+                "expected any, gids:2,3, property:NAME[=VALUE], shapes or class:NAME"
             }
             InputFormat::Png => "expected any, alpha:N or color:#rrggbb",
         };

@@ -50,6 +50,8 @@ pub(crate) struct TileInfo {
     pub properties: Vec<(String, String)>,
     /// Whether it has collision shapes (an object group with objects).
     pub has_shapes: bool,
+    /// Its class (Tiled's tile "Class", formerly "Type"); empty if none.
+    pub class: String,
 }
 
 /// A tile layer: name, class, and its cells as chunks (one for a finite map).
@@ -194,6 +196,24 @@ impl TileMap {
         let mut grids = options.grids((x1 - x0) as u64, (y1 - y0) as u64)?;
         let mut warnings = Vec::new();
         for c in &options.classes {
+            if let SolidRule::TileClass(want) = &c.rule {
+                let mut classes: Vec<&str> = self
+                    .tilesets
+                    .iter()
+                    .flat_map(|t| t.tiles.values())
+                    .map(|t| t.class.as_str())
+                    .filter(|c| !c.is_empty())
+                    .collect();
+                classes.sort_unstable();
+                classes.dedup();
+                if !classes.contains(&want.as_str()) {
+                    return Err(ReadError::UnknownName {
+                        what: "tile class",
+                        name: want.clone(),
+                        available: quoted(classes),
+                    });
+                }
+            }
             if let SolidRule::Property { name, .. } = &c.rule {
                 let somewhere = self
                     .tilesets
@@ -237,6 +257,9 @@ impl TileMap {
                                     })
                                 }),
                                 SolidRule::Shapes => tile.is_some_and(|t| t.has_shapes),
+                                SolidRule::TileClass(want) => {
+                                    tile.is_some_and(|t| &t.class == want)
+                                }
                                 SolidRule::Alpha(_) | SolidRule::Color(_) => false,
                             });
                             class_of.insert(gid, c);

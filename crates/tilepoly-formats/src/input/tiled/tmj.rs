@@ -96,6 +96,8 @@ struct JTilesetBody {
 #[derive(Deserialize)]
 struct JTile {
     id: u32,
+    #[serde(default, rename = "type", alias = "class")]
+    class: String,
     #[serde(default)]
     properties: Vec<JProperty>,
     #[serde(default)]
@@ -192,6 +194,7 @@ pub fn read_tmj(
                         TileInfo {
                             properties,
                             has_shapes,
+                            class: t.class,
                         },
                     )
                 })
@@ -336,6 +339,7 @@ fn external_tileset(path: &Path, resources: &mut dyn Resources) -> Result<JTiles
             .tiles()
             .map(|(id, t)| JTile {
                 id,
+                class: t.user_type.clone(),
                 properties: t
                     .properties
                     .iter()

@@ -106,6 +106,7 @@ pub fn read_tmx(
                         TileInfo {
                             properties,
                             has_shapes,
+                            class: tile.user_type.clone(),
                         },
                     )
                 })
@@ -488,7 +489,15 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
             .read_event()
             .map_err(|e| at(&reader, format!("malformed XML: {e}")))?;
         let (e, empty) = match event {
-            Event::Eof => break,
+            Event::Eof => {
+                if let Some(open) = stack.last() {
+                    return Err(at(
+                        &reader,
+                        format!("malformed XML: the file ends inside <{open}> (truncated?)"),
+                    ));
+                }
+                break;
+            }
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),
             Event::End(e) => {
