@@ -2,10 +2,10 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use tilepoly_formats::{input::read_csv, ReadOptions, SolidValues};
+use tilepoly_formats::{input::read_csv, ReadOptions, SolidRule};
 
 fuzz_target!(|data: &[u8]| {
-    let options = ReadOptions::default().with_max_cells(1 << 16).with_solid(SolidValues::List(vec![1, 7]));
+    let options = ReadOptions::default().with_max_cells(1 << 16).with_solid(SolidRule::Values(vec![1, 7]));
     if let Ok(map) = read_csv(data, &options) {
         let grid = &map.classes[0].grid;
         assert_eq!((grid.width(), grid.height()), (map.width, map.height));

@@ -480,6 +480,8 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
     let mut seen_map = false;
     let mut pending: Option<Pending> = None;
     let mut chunk_encoding: (Option<String>, Option<String>) = (None, None);
+    // The stack depth of the tile layer being read (a <layer> the crate reads too).
+    let mut layer_depth: Option<usize> = None;
     let at = |reader: &quick_xml::Reader<&[u8]>, message: String| {
         let (line, column) = line_col(text.as_bytes(), reader.buffer_position());
         ReadError::Syntax(format!("{line}:{column}: {message}"))
@@ -502,11 +504,13 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
             Event::Empty(e) => (e, true),
             Event::End(e) => {
                 let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
-                let parent_is_layer = stack.len() >= 2 && stack[stack.len() - 2] == "layer";
-                if (name == "data" && parent_is_layer && !infinite) || name == "chunk" {
+                if name == "data" || name == "chunk" {
                     finish(&mut out, pending.take()).map_err(|m| at(&reader, m))?;
                 }
                 stack.pop();
+                if layer_depth == Some(stack.len()) {
+                    layer_depth = None;
+                }
                 continue;
             }
             Event::Text(t) => {
@@ -555,6 +559,8 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
                 out.external.push(attr(&e, "source").is_some());
             }
             ("layer", Some("map" | "group")) => {
+                // A layer without data holds no chunk, so nothing of it is looked up.
+                layer_depth = (!empty).then_some(stack.len());
                 out.layers.push(ScannedLayer {
                     name: attr(&e, "name").unwrap_or_default(),
                     width: num(&e, "width", 0).map_err(err)?,
@@ -562,8 +568,10 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
                     rects: Vec::new(),
                 });
             }
-            ("data", Some("layer")) => {
-                let layer = out.layers.last().expect("inside a layer");
+            ("data", Some("layer")) if layer_depth == stack.len().checked_sub(1) => {
+                let Some(layer) = out.layers.last() else {
+                    return Err(at(&reader, "<data> outside a tile layer".into()));
+                };
                 let encoding = attr(&e, "encoding");
                 let compression = attr(&e, "compression");
                 if !infinite {
@@ -582,7 +590,7 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
                     chunk_encoding = (encoding, compression);
                 }
             }
-            ("chunk", Some("data")) => {
+            ("chunk", Some("data")) if infinite && layer_depth == stack.len().checked_sub(2) => {
                 let x: i64 = num(&e, "x", 0).map_err(err)?;
                 let y: i64 = num(&e, "y", 0).map_err(err)?;
                 let w: u32 = num(&e, "width", 0).map_err(err)?;
@@ -623,7 +631,9 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
 /// Checks one data block (a finite layer's, or a chunk) and records its rectangle.
 fn finish(out: &mut Scan, pending: Option<Pending>) -> Result<(), String> {
     let Some(p) = pending else { return Ok(()) };
-    let layer = out.layers.last_mut().expect("inside a layer");
+    let Some(layer) = out.layers.last_mut() else {
+        return Err("layer data outside a tile layer".into());
+    };
     let (x, y, w, h) = p.rect;
     let expected = w as usize * h as usize;
     let gids = match p.encoding.as_deref() {
@@ -660,4 +670,59 @@ fn finish(out: &mut Scan, pending: Option<Pending>) -> Result<(), String> {
     }
     layer.rects.push((x, y, w, h));
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::NoResources;
+
+    fn read(xml: &str) -> Result<Loaded, ReadError> {
+        let options = ReadOptions::default().with_layers(vec!["*".into()]);
+        read_tmx(
+            Path::new("m.tmx"),
+            xml.as_bytes(),
+            &mut NoResources,
+            &options,
+        )
+    }
+
+    const HEAD: &str = r#"<map version="1.10" orientation="orthogonal" width="2" height="1" tilewidth="8" tileheight="8">
+ <tileset firstgid="1" name="t" tilewidth="8" tileheight="8" tilecount="4" columns="4"/>"#;
+
+    #[test]
+    fn layers_where_the_crate_does_not_read_them_do_not_panic() {
+        // Found by the tmx_reader fuzzer: a layer inside an unclosed tileset.
+        let nested = r#"<map version="1.10" orientation="orthogonal" width="2" height="1" tilewidth="8" tileheight="8">
+ <tileset firstgid="1" name="t" tilewidth="8" tileheight="8" tilecount="4" columns="4">
+ <layer name="x" width="2" height="1"><data encoding="csv">1,2</data></layer>
+ </tileset></map>"#;
+        assert!(read(nested).is_ok_and(|l| l.maps[0].classes[0].grid.count_solid() == 0));
+        // A layer without data: read, and empty.
+        let empty = format!(r#"{HEAD}<layer name="x" width="2" height="1"/></map>"#);
+        assert_eq!(
+            read(&empty).unwrap().maps[0].classes[0].grid.count_solid(),
+            0
+        );
+        // Data that is short of the layer's size is an error, not an out-of-bounds index.
+        let short = format!(
+            r#"{HEAD}<layer name="x" width="2" height="1"><data encoding="csv">1</data></layer></map>"#
+        );
+        assert!(read(&short).unwrap_err().to_string().contains("truncated"));
+    }
+
+    #[test]
+    fn old_tilesets_and_xml_data_are_adapted_for_the_crate() {
+        let old = r#"<map version="0.9" orientation="orthogonal" width="3" height="1" tilewidth="8" tileheight="8">
+ <tileset firstgid="1" name="t" tilewidth="8" tileheight="8"><image source="t.png" width="16" height="8"/></tileset>
+ <layer name="x" width="3" height="1"><data><tile gid="1"/><tile/><tile gid="2"/></data></layer></map>"#;
+        let map = &read(old).unwrap().maps[0];
+        assert_eq!(map.classes[0].grid.count_solid(), 2);
+        // gid 3 is past the 2 tiles a 16 × 8 image of 8 × 8 tiles holds.
+        let past = old.replace(r#"<tile gid="2"/>"#, r#"<tile gid="3"/>"#);
+        assert!(matches!(
+            read(&past),
+            Err(ReadError::UnknownGid { gid: 3, .. })
+        ));
+    }
 }
