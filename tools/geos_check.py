@@ -10,6 +10,9 @@ collinear points dropped), and simple rings. Not part of CI (it needs
     cargo build --release -p tilepoly-cli
     python3 tools/geos_check.py random 400 [SEED]   # random grids up to 24 x 24
     python3 tools/geos_check.py real                # testdata/maps/grids/**/*.txt
+    python3 tools/geos_check.py maps                # the real maps themselves (Tiled, LDtk):
+        # each in-scope manifest target through the CLI with its layers and rule,
+        # against the cells of its expected grid, shifted by its origin
 """
 import glob
 import json
@@ -40,12 +43,15 @@ def canon(poly):
     return frozenset(rings)
 
 
-def check(rows, text, name):
-    args = [BIN, "-"] if text is not None else [BIN, name]
+def check(rows, text, name, extra=(), origin=(0, 0)):
+    args = ([BIN, "-"] if text is not None else [BIN, name]) + list(extra)
     out = subprocess.run(args, input=text.encode() if text else None, capture_output=True, check=True).stdout
-    polys = [Polygon(p["outer"], p["holes"]) for p in json.loads(out)["classes"][0]["polygons"]]
+    maps = json.loads(out)["maps"]
+    assert len(maps) == 1, name
+    polys = [Polygon(p["outer"], p["holes"]) for p in maps[0]["classes"][0]["polygons"]]
     ours = MultiPolygon(polys)
-    cells = [box(x, y, x + 1, y + 1) for y, r in enumerate(rows) for x, c in enumerate(r) if c == "#"]
+    ox, oy = origin
+    cells = [box(x + ox, y + oy, x + ox + 1, y + oy + 1) for y, r in enumerate(rows) for x, c in enumerate(r) if c == "#"]
     geos = unary_union(cells) if cells else MultiPolygon()
     theirs = [g for g in (geos.geoms if hasattr(geos, "geoms") else [geos]) if not g.is_empty]
     problems = []
@@ -67,7 +73,34 @@ def check(rows, text, name):
 def main():
     mode = sys.argv[1] if len(sys.argv) > 1 else "random"
     bad = total = 0
-    if mode == "real":
+    if mode == "maps":
+        manifest = json.load(open(os.path.join(ROOT, "testdata/maps/manifest.json")))
+        for m in manifest["maps"]:
+            if not m["in_scope"]:
+                continue
+            for t in m["targets"]:
+                layers = [t["layers"]] if isinstance(t["layers"], str) else t["layers"]
+                extra = [a for l in layers for a in ("--layer", l)]
+                r = t["rule"]
+                extra += ["--solid", {
+                    "any_nonempty": lambda: "any",
+                    "tile_property": lambda: f"property:{r['name']}={str(r['value']).lower()}",
+                    "tile_ids": lambda: "gids:" + ",".join(map(str, r["gids"])),
+                    "tile_objects": lambda: "shapes",
+                    "intgrid": lambda: ",".join(map(str, r["values"])),
+                }[r["kind"]]()]
+                if m["format"] == "ldtk":
+                    extra += ["--level", t["id"].rsplit("/", 1)[1].split(".")[0]]
+                if m["format"] == "tiled-json":
+                    extra += ["--input-format", "tmj"]
+                grid = os.path.join(ROOT, "testdata/maps", t["grid"])
+                rows = [line for line in open(grid).read().split("\n") if line]
+                problems = check(rows, None, os.path.join(ROOT, "testdata/maps", m["file"]), extra, tuple(t["origin"]))
+                total += 1
+                if problems:
+                    bad += 1
+                    print("MISMATCH", t["id"], problems)
+    elif mode == "real":
         for f in sorted(glob.glob(os.path.join(ROOT, "testdata/maps/grids/**/*.txt"), recursive=True)):
             rows = [line for line in open(f).read().split("\n") if line]
             problems = check(rows, None, f)
@@ -88,7 +121,7 @@ def main():
                 bad += 1
                 if bad <= 3:
                     print("MISMATCH", problems, "\n" + text)
-    print(f"{total} grids, {bad} mismatches")
+    print(f"{total} {'targets' if mode == 'maps' else 'grids'}, {bad} mismatches")
     sys.exit(1 if bad else 0)
 
 

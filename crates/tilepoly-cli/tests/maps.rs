@@ -133,6 +133,27 @@ fn tiled_ldtk_and_png_through_the_cli() {
     ]));
     assert_eq!(one["maps"].as_array().unwrap().len(), 1);
     assert_eq!(one["maps"][0], doc["maps"][1]);
+    // Levels in separate files; a linear layout places them one after another.
+    let sep = maps("ldtk-samples/SeparateLevelFiles.ldtk");
+    let doc = json(&run(&[
+        sep.as_os_str(),
+        "--layer".as_ref(),
+        "IntGrid".as_ref(),
+    ]));
+    let worlds: Vec<&Value> = doc["maps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| &m["world"])
+        .collect();
+    assert_eq!(
+        worlds,
+        [
+            &serde_json::json!([0, 0]),
+            &serde_json::json!([15, 0]),
+            &serde_json::json!([30, 0])
+        ]
+    );
     // GeoJSON features carry the class and the level.
     let o = run(&[
         ldtk.as_os_str(),

@@ -8,8 +8,11 @@ use serde::Deserialize;
 use std::path::Path;
 
 #[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
 struct Project {
     defs: Defs,
+    #[serde(default)]
+    world_layout: Option<String>,
     #[serde(default)]
     levels: Vec<Level>,
     #[serde(default)]
@@ -72,7 +75,8 @@ struct LayerInstance {
 }
 
 /// Reads an LDtk project. Each level becomes one [`Map`](crate::Map), named by
-/// its identifier, with its world position in tiles; levels stored in
+/// its identifier, with its world position in tiles (in the linear layouts,
+/// where LDtk writes -1, the levels are placed one after another); levels stored in
 /// separate `.ldtkl` files are read relative to `source` through
 /// `resources`. Cells come from the IntGrid layers [`ReadOptions::layers`]
 /// names (default: those named like collision layers), and a value belongs to
@@ -164,7 +168,20 @@ pub fn read_ldtk(
         )));
     }
 
+    // Linear layouts leave worldX/worldY at -1: the levels follow each other.
+    let linear = match project.world_layout.as_deref() {
+        Some("LinearHorizontal") => Some(true),
+        Some("LinearVertical") => Some(false),
+        _ => None,
+    };
     let mut levels: Vec<Level> = project.levels;
+    if let Some(horizontal) = linear {
+        let mut at = 0;
+        for l in &mut levels {
+            (l.world_x, l.world_y) = if horizontal { (at, 0) } else { (0, at) };
+            at += if horizontal { l.px_wid } else { l.px_hei } as i64;
+        }
+    }
     for w in project.worlds {
         levels.extend(w.levels);
     }
@@ -182,6 +199,8 @@ pub fn read_ldtk(
     let dir = source.parent().unwrap_or(Path::new(""));
     let mut maps = Vec::with_capacity(levels.len());
     for level in levels {
+        // The project's entry has the position (placed above for linear layouts).
+        let (world_x, world_y) = (level.world_x, level.world_y);
         let level = match (&level.layer_instances, &level.external_rel_path) {
             (None, Some(rel)) => {
                 let path = dir.join(rel);
@@ -239,8 +258,8 @@ pub fn read_ldtk(
         let mut map = options.map(grids);
         map.name = level.identifier;
         map.world = (
-            level.world_x as f64 / grid_size as f64,
-            level.world_y as f64 / grid_size as f64,
+            world_x as f64 / grid_size as f64,
+            world_y as f64 / grid_size as f64,
         );
         map.tile_pixels = Some((grid_size, grid_size));
         maps.push(map);

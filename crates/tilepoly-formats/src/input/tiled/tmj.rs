@@ -375,3 +375,42 @@ fn value_text(v: &serde_json::Value) -> Option<String> {
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+    use std::path::PathBuf;
+
+    #[test]
+    fn external_tilesets_in_json_and_xml() {
+        let map =
+            br#"{"orientation":"orthogonal","width":3,"height":1,"tilewidth":8,"tileheight":8,
+          "tilesets":[{"firstgid":1,"source":"ts/a.tsj"},{"firstgid":3,"source":"ts/b.tsx"}],
+          "layers":[{"type":"tilelayer","name":"walls","width":3,"height":1,"data":[1,2,4]}]}"#;
+        let tsj = br#"{"name":"a","tilecount":2,"image":"a.png",
+          "tiles":[{"id":1,"properties":[{"name":"collides","type":"bool","value":true}]}]}"#;
+        let tsx = br#"<tileset version="1.10" name="b" tilewidth="8" tileheight="8" tilecount="2" columns="2">
+          <image source="b.png" width="16" height="8"/>
+          <tile id="1"><properties><property name="collides" type="bool" value="true"/></properties></tile>
+        </tileset>"#;
+        let mut files: HashMap<PathBuf, Vec<u8>> = HashMap::new();
+        files.insert("maps/ts/a.tsj".into(), tsj.to_vec());
+        files.insert("maps/ts/b.tsx".into(), tsx.to_vec());
+        let options = ReadOptions::default().with_solid(crate::SolidRule::Property {
+            name: "collides".into(),
+            value: None,
+        });
+        let loaded = read_tmj(Path::new("maps/m.tmj"), map, &mut files, &options).unwrap();
+        let g = &loaded.maps[0].classes[0].grid;
+        // gid 2 is tile 1 of a.tsj, gid 4 tile 1 of b.tsx: both collide; gid 1 does not.
+        assert_eq!((g.get(0, 0), g.get(1, 0), g.get(2, 0)), (false, true, true));
+        let missing = read_tmj(
+            Path::new("maps/m.tmj"),
+            map,
+            &mut crate::NoResources,
+            &options,
+        );
+        assert!(matches!(missing, Err(ReadError::Resource { .. })));
+    }
+}
