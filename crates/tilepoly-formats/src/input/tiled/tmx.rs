@@ -1,12 +1,17 @@
 //! `.tmx` maps through the `tiled` crate.
 //!
-//! Before the crate parses the map, a quick pass of our own over the XML
-//! checks what the crate trusts: the orientation and declared sizes (refused
-//! before anything large is decoded), that every layer's data decodes to
-//! exactly its declared number of tiles (the crate indexes short data
-//! without checking), and that no gid lies below the first tileset (the crate
-//! reads those as empty). It also records what the crate does not expose:
-//! each tileset's first gid and each chunk's rectangle.
+//! The crate reads the map: its tilesets (embedded, or external `.tsx`
+//! through our [`Resources`]), their tiles' properties, classes and
+//! collision shapes, and the layer tree with names and classes. A pass of our
+//! own over the XML comes first and supplies the cells: the crate's tile
+//! lookup indexes its decoded data without checking its length (found by
+//! fuzzing: a malformed attribute made the two disagree, and the lookup
+//! panicked), so the cells come from our decoding, which checks every layer
+//! and chunk against its declared size, refuses absurd sizes before
+//! decoding, bounds decompression, and rejects gids below the first tileset
+//! (which the crate reads as empty). It also records what the crate does not
+//! expose: each tileset's first gid and each chunk's rectangle. The crate's
+//! tile layers must match ours in number, order and names.
 
 use super::data::{self, FLAGS};
 use super::{Chunk, TileInfo, TileLayer, TileMap, TilesetInfo};
@@ -124,41 +129,18 @@ pub fn read_tmx(
             crate_layers.len()
         )));
     }
-    let firstgids = &scan.firstgids;
     let mut layers = Vec::with_capacity(scan.layers.len());
-    for (scanned, (name, class, layer)) in scan.layers.iter().zip(crate_layers) {
+    for (scanned, (name, class)) in scan.layers.into_iter().zip(crate_layers) {
         if scanned.name != name {
             return Err(ReadError::Syntax(format!(
                 "tile layer '{}' read as '{name}'",
                 scanned.name
             )));
         }
-        let chunks = scanned
-            .rects
-            .iter()
-            .map(|&(x, y, w, h)| {
-                let mut gids = Vec::with_capacity(w as usize * h as usize);
-                for ty in y..y + h as i64 {
-                    for tx in x..x + w as i64 {
-                        let gid = layer
-                            .get_tile(tx as i32, ty as i32)
-                            .map_or(0, |t| firstgids[t.tileset_index()] + t.id());
-                        gids.push(gid);
-                    }
-                }
-                Chunk {
-                    x,
-                    y,
-                    width: w,
-                    height: h,
-                    gids,
-                }
-            })
-            .collect();
         layers.push(TileLayer {
             name,
             class,
-            chunks,
+            chunks: scanned.chunks,
         });
     }
     TileMap {
@@ -174,15 +156,12 @@ pub fn read_tmx(
     .to_loaded(options)
 }
 
-/// Tile layers at any depth, in document order: name, class, layer.
-fn collect<'m>(
-    layers: impl Iterator<Item = tiled::Layer<'m>>,
-    out: &mut Vec<(String, String, tiled::TileLayer<'m>)>,
-) {
+/// Tile layers at any depth, in document order: name and class.
+fn collect<'m>(layers: impl Iterator<Item = tiled::Layer<'m>>, out: &mut Vec<(String, String)>) {
     for layer in layers {
         let (name, class) = (layer.name.clone(), layer.user_type.clone());
         match layer.layer_type() {
-            tiled::LayerType::Tiles(t) => out.push((name, class, t)),
+            tiled::LayerType::Tiles(_) => out.push((name, class)),
             tiled::LayerType::Group(g) => collect(g.layers(), out),
             _ => {}
         }
@@ -438,8 +417,8 @@ struct ScannedLayer {
     name: String,
     width: u32,
     height: u32,
-    /// Chunk rectangles (x, y, width, height); one for a finite map.
-    rects: Vec<(i64, i64, u32, u32)>,
+    /// Its cells, checked: one chunk for a finite map.
+    chunks: Vec<Chunk>,
 }
 
 /// The data element being read.
@@ -565,7 +544,7 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
                     name: attr(&e, "name").unwrap_or_default(),
                     width: num(&e, "width", 0).map_err(err)?,
                     height: num(&e, "height", 0).map_err(err)?,
-                    rects: Vec::new(),
+                    chunks: Vec::new(),
                 });
             }
             ("data", Some("layer")) if layer_depth == stack.len().checked_sub(1) => {
@@ -668,7 +647,13 @@ fn finish(out: &mut Scan, pending: Option<Pending>) -> Result<(), String> {
             }
         ));
     }
-    layer.rects.push((x, y, w, h));
+    layer.chunks.push(Chunk {
+        x,
+        y,
+        width: w,
+        height: h,
+        gids,
+    });
     Ok(())
 }
 
@@ -709,6 +694,24 @@ mod tests {
             r#"{HEAD}<layer name="x" width="2" height="1"><data encoding="csv">1</data></layer></map>"#
         );
         assert!(read(&short).unwrap_err().to_string().contains("truncated"));
+    }
+
+    #[test]
+    fn fuzzer_regressions() {
+        // The crate's tile lookup disagreed with its data here and panicked;
+        // the cells now come from our checked decoding.
+        let map =
+            include_bytes!("../../../../../fuzz/seeds/tmx_reader/regression-crate-lookup.tmx");
+        let tsx = include_bytes!("../../../../../testdata/maps/rs-tiled/assets/tilesheet.tsx");
+        let mut files: std::collections::HashMap<PathBuf, Vec<u8>> = Default::default();
+        files.insert("tilesheet.tsx".into(), tsx.to_vec());
+        let options = ReadOptions::default().with_layers(vec!["*".into()]);
+        let loaded = read_tmx(Path::new("m.tmx"), map, &mut files, &options).unwrap();
+        assert_eq!((loaded.maps[0].width, loaded.maps[0].height), (6, 4));
+        let nested = include_bytes!(
+            "../../../../../fuzz/seeds/tmx_reader/regression-data-outside-layer.tmx"
+        );
+        let _ = read_tmx(Path::new("m.tmx"), nested, &mut files, &options);
     }
 
     #[test]
