@@ -8,6 +8,7 @@
 mod check;
 mod gen;
 mod golden;
+mod pieces;
 mod reference;
 
 pub use check::{
@@ -15,6 +16,10 @@ pub use check::{
 };
 pub use gen::{caves, checker, noise, platformer, solid, MapKind, Rng};
 pub use golden::golden_dir;
+pub use pieces::{
+    brute_min_rects, check_piece_modes, check_pieces, concave_vertices, interiors_disjoint,
+    polygon_counts, PieceKind,
+};
 pub use reference::{components, reference_bridged, reference_outlines};
 
 use tilepoly::Grid;

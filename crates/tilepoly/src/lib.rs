@@ -5,6 +5,7 @@ mod bridge;
 mod geom;
 mod grid;
 mod outline;
+pub mod pieces;
 
 #[doc(inline)]
 pub use geom::{signed_area2, Bridged, Outlines, Point, Polygon, PolygonRef};
@@ -12,3 +13,5 @@ pub use geom::{signed_area2, Bridged, Outlines, Point, Polygon, PolygonRef};
 pub use grid::{Grid, GridError};
 #[doc(inline)]
 pub use outline::{bridged, outlines, Connectivity, OutlineOptions, Tracer};
+#[doc(inline)]
+pub use pieces::Pieces;

@@ -45,6 +45,9 @@ fn check(name: &str, g: &Grid) {
         check_outlines(g, conn, &out).unwrap_or_else(|e| panic!("{name} ({conn:?}): {e}"));
         let b = tracer.bridged(g, &opts);
         check_bridged(g, &out, &b).unwrap_or_else(|e| panic!("{name} ({conn:?}) bridged: {e}"));
+        let small = g.width() as u64 * g.height() as u64 <= 400;
+        testkit::check_piece_modes(g, conn, &out, small)
+            .unwrap_or_else(|e| panic!("{name} ({conn:?}) {e}"));
     }
 }
 

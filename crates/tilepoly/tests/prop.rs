@@ -1,5 +1,7 @@
 //! Property tests: the fast tracer against the classic reference, and every
-//! invariant of SPEC §2, on random grids of both connectivities.
+//! invariant of SPEC §2 for every mode (outlines, bridged, triangles, convex,
+//! rects), on random grids of both connectivities. Rectangle counts are
+//! checked against the exhaustive minimum on grids of up to 36 cells.
 
 use proptest::prelude::*;
 use testkit::{check_bridged, check_outlines, reference_bridged, reference_outlines};
@@ -37,6 +39,10 @@ fn check_all(grid: &Grid, conn: Connectivity) -> Result<(), TestCaseError> {
     check_outlines(grid, conn, &out).map_err(|e| TestCaseError::fail(format!("{e}\n{grid:?}")))?;
     let bridged = tracer.bridged(grid, &opts);
     check_bridged(grid, &out, &bridged)
+        .map_err(|e| TestCaseError::fail(format!("{e}\n{grid:?}")))?;
+    // The piece modes, from the same outlines; all pairs on small grids.
+    let small = grid.width() as u64 * grid.height() as u64 <= 400;
+    testkit::check_piece_modes(grid, conn, &out, small)
         .map_err(|e| TestCaseError::fail(format!("{e}\n{grid:?}")))?;
     Ok(())
 }
