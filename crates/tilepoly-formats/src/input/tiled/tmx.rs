@@ -377,6 +377,11 @@ pub(crate) fn with_tilecounts(bytes: Vec<u8>) -> Result<Patched, String> {
         return Ok(Patched { bytes, unknown });
     }
     inserts.sort_by_key(|&(at, _, _)| at);
+    // Edits that overlap come only from malformed nesting: leave those
+    // files as they are, for the crate to report.
+    if inserts.windows(2).any(|w| w[1].0 < w[0].1) {
+        return Ok(Patched { bytes, unknown });
+    }
     let mut out = Vec::with_capacity(bytes.len() + 40 * inserts.len());
     let mut from = 0;
     for (at, to, text) in inserts {
