@@ -5,12 +5,14 @@
 //! one step after another, with sets and maps, so that it is easy to believe;
 //! property tests compare the fast tracer against it.
 
+mod baselines;
 mod check;
 mod gen;
 mod golden;
 mod pieces;
 mod reference;
 
+pub use baselines::{earclip, earclip_hm, greedy_rows, hertel_mehlhorn};
 pub use check::{
     check_bridged, check_bridged_rings, check_outlines, corner_vertex_count, rasterize, CheckError,
 };

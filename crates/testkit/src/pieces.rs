@@ -80,7 +80,7 @@ pub fn interiors_disjoint(a: &[Point], b: &[Point]) -> bool {
 
 /// Checks `pieces` of `grid` (traced with `conn`, outlines `out`): each
 /// piece positive, canonical and of its kind (convex within the cap, a
-/// triangle, an axis-aligned rectangle); canonical order; rasterising gives
+/// triangle, an axis-aligned rectangle); triangles constrained Delaunay; canonical order; rasterising gives
 /// exactly the solid cells; the areas sum to the solid cell count; the
 /// per-polygon triangle count; and, if `pairwise`, every two pieces have
 /// disjoint interiors.
@@ -146,6 +146,29 @@ pub fn check_pieces(
         }
     }
     if kind == PieceKind::Triangles {
+        // Constrained Delaunay: across every interior edge, the far vertex is
+        // not strictly inside the circumcircle (exact, in i128).
+        let mut far: HashMap<(Point, Point), Point> = HashMap::new();
+        for p in pieces.pieces() {
+            for k in 0..3 {
+                far.insert((p[k], p[(k + 1) % 3]), p[(k + 2) % 3]);
+            }
+        }
+        for (&(a, b), &c) in &far {
+            if let Some(&d) = far.get(&(b, a)) {
+                let m = |p: Point| {
+                    let (x, y) = (p.x as i128 - d.x as i128, p.y as i128 - d.y as i128);
+                    (x, y, x * x + y * y)
+                };
+                let (r0, r1, r2) = (m(a), m(b), m(c));
+                let det = r0.0 * (r1.1 * r2.2 - r1.2 * r2.1) - r0.1 * (r1.0 * r2.2 - r1.2 * r2.0)
+                    + r0.2 * (r1.0 * r2.1 - r1.1 * r2.0);
+                ensure!(
+                    det <= 0,
+                    "not Delaunay: {d:?} inside the circumcircle of {a:?} {b:?} {c:?}"
+                );
+            }
+        }
         // Group triangles by the component of the cell holding their centroid.
         let label = components(grid, conn);
         let counts = polygon_counts(out);
@@ -259,9 +282,28 @@ pub fn check_piece_modes(
     check_pieces(grid, conn, out, &tris, PieceKind::Triangles, pairwise)
         .map_err(tag("triangles".into()))?;
     for cap in [3, 4, 8] {
-        let c = convex(out, &ConvexOptions::default().with_max_vertices(cap));
+        let c = convex(grid, out, &ConvexOptions::default().with_max_vertices(cap));
         check_pieces(grid, conn, out, &c, PieceKind::Convex(cap), pairwise)
             .map_err(tag(format!("convex cap {cap}")))?;
+        let (hm, rects_n) = (
+            tilepoly::pieces::hertel_mehlhorn(
+                out,
+                &ConvexOptions::default().with_max_vertices(cap),
+            ),
+            rects(grid, out).0.num_pieces(),
+        );
+        check_pieces(grid, conn, out, &hm, PieceKind::Convex(cap), pairwise)
+            .map_err(tag(format!("hertel-mehlhorn cap {cap}")))?;
+        let best = if cap >= 4 {
+            hm.num_pieces().min(rects_n)
+        } else {
+            hm.num_pieces()
+        };
+        ensure!(
+            c.num_pieces() == best,
+            "convex cap {cap}: {} pieces, not the best of HM and rects {best}",
+            c.num_pieces()
+        );
         ensure!(
             c.num_pieces() <= tris.num_pieces(),
             "convex cap {cap}: {} pieces, more than {} triangles",

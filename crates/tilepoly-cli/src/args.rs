@@ -24,6 +24,10 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = ModeArg::Outlines)]
     pub mode: ModeArg,
 
+    /// convex: the most vertices a piece may have (Box2D: 8), at least 3.
+    #[arg(long, value_name = "N", value_parser = parse_max_vertices)]
+    pub max_vertices: Option<usize>,
+
     /// Which cells form one polygon: 4 (edges only) or 8 (corners too).
     #[arg(long, default_value = "4", value_parser = parse_connectivity)]
     pub connectivity: u8,
@@ -81,6 +85,17 @@ impl Args {
     /// Combinations clap cannot express: a usage error (exit 2) naming the options.
     pub fn check(&self) -> Result<(), clap::Error> {
         use clap::CommandFactory;
+        if self.max_vertices.is_some() && self.mode != ModeArg::Convex {
+            return Err(Args::command().error(
+                clap::error::ErrorKind::ArgumentConflict,
+                format!(
+                    "--max-vertices applies to --mode convex only, not --mode {}",
+                    self.mode
+                        .to_possible_value()
+                        .map_or("?".into(), |v| v.get_name().to_string())
+                ),
+            ));
+        }
         let tiled_out = self.format == Some(Format::Tiled)
             || (self.format.is_none() && self.output.as_deref().is_some_and(is_tiled_path));
         if tiled_out {
@@ -135,6 +150,12 @@ pub enum ModeArg {
     Outlines,
     /// One ring per polygon, holes joined by zero-width channels.
     Bridged,
+    /// Constrained Delaunay triangles of each polygon with its holes.
+    Triangles,
+    /// Convex pieces of at most --max-vertices vertices.
+    Convex,
+    /// The fewest axis-aligned rectangles.
+    Rects,
 }
 
 /// `--input-format`.
@@ -193,6 +214,14 @@ fn parse_origin(s: &str) -> Result<(f64, f64), String> {
             .ok_or_else(bad)
     };
     Ok((num(x)?, num(y)?))
+}
+
+fn parse_max_vertices(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n >= 3 => Ok(n),
+        Ok(n) => Err(format!("{n} is below 3 (a piece has at least 3 vertices)")),
+        Err(_) => Err(format!("'{s}' is not a number")),
+    }
 }
 
 fn parse_connectivity(s: &str) -> Result<u8, String> {

@@ -6,10 +6,11 @@ use std::fs;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use tilepoly::pieces::{self, ConvexOptions};
 use tilepoly::{Connectivity, OutlineOptions, Tracer};
 use tilepoly_formats::output::{write_tiled, TiledForm};
 use tilepoly_formats::{
-    ClassSpec, Document, FsResources, Geometry, InputFormat, MapGeometry, OutputFormat,
+    ClassSpec, Document, FsResources, Geometry, InputFormat, MapGeometry, Mode, OutputFormat,
     ReadOptions, Transform,
 };
 
@@ -124,11 +125,27 @@ pub fn run(args: &Args) -> Result<()> {
                 .classes
                 .iter()
                 .map(|class| {
+                    let grid = &class.grid;
                     let geometry = match args.mode {
-                        ModeArg::Outlines => {
-                            Geometry::Outlines(tracer.outlines(&class.grid, &opts))
+                        ModeArg::Outlines => Geometry::Outlines(tracer.outlines(grid, &opts)),
+                        ModeArg::Bridged => Geometry::Bridged(tracer.bridged(grid, &opts)),
+                        // Every piece mode starts from the outlines.
+                        ModeArg::Triangles => Geometry::Pieces(
+                            Mode::Triangles,
+                            pieces::triangles(&tracer.outlines(grid, &opts)),
+                        ),
+                        ModeArg::Convex => {
+                            let cap = ConvexOptions::default()
+                                .with_max_vertices(args.max_vertices.unwrap_or(8));
+                            Geometry::Pieces(
+                                Mode::Convex,
+                                pieces::convex(grid, &tracer.outlines(grid, &opts), &cap),
+                            )
                         }
-                        ModeArg::Bridged => Geometry::Bridged(tracer.bridged(&class.grid, &opts)),
+                        ModeArg::Rects => Geometry::Pieces(
+                            Mode::Rects,
+                            pieces::rects(grid, &tracer.outlines(grid, &opts)).0,
+                        ),
                     };
                     (class.name.clone(), geometry)
                 })
@@ -178,7 +195,7 @@ pub fn run(args: &Args) -> Result<()> {
             .iter()
             .fold((0, 0), |a, m| (a.0.max(m.width), a.1.max(m.height)));
         eprintln!(
-            "tilepoly: {}: {} map{} up to {} × {}, {} class{}, mode {}, connectivity {}: {} polygons, {} holes, {} vertices; traced in {:.3} ms, {:.3} ms in all",
+            "tilepoly: {}: {} map{} up to {} × {}, {} class{}, mode {}, connectivity {}: {} {}, {} holes, {} vertices; traced in {:.3} ms, {:.3} ms in all",
             name,
             doc.maps.len(),
             if doc.maps.len() == 1 { "" } else { "s" },
@@ -189,6 +206,10 @@ pub fn run(args: &Args) -> Result<()> {
             doc.mode().name(),
             args.connectivity,
             stats.0,
+            match doc.mode() {
+                Mode::Outlines | Mode::Bridged => "polygons",
+                _ => "pieces",
+            },
             stats.1,
             stats.2,
             trace_time.as_secs_f64() * 1e3,

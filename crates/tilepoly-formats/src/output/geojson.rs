@@ -4,7 +4,7 @@ use super::{json_str, Coords, Document, Geometry};
 use std::io::{self, Write};
 
 /// Writes `doc` as a GeoJSON FeatureCollection: one Feature per polygon (per
-/// ring in bridged mode), `Polygon` geometry with closed rings, exterior first,
+/// ring in bridged mode, per piece in the piece modes), `Polygon` geometry with closed rings, exterior first,
 /// and `properties` holding `class`, `mode` and, for a named level (LDtk),
 /// `level`. Points are in the map's own frame (its origin added). One Feature per line.
 ///
@@ -36,6 +36,13 @@ pub fn write_geojson(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                     for ring in b.rings() {
                         start_feature(out, &mut first, name, mode, level)?;
                         c.ring(out, ring, true)?;
+                        out.write_all(b"]}}")?;
+                    }
+                }
+                Geometry::Pieces(_, p) => {
+                    for piece in p.pieces() {
+                        start_feature(out, &mut first, name, mode, level)?;
+                        c.ring(out, piece, true)?;
                         out.write_all(b"]}}")?;
                     }
                 }

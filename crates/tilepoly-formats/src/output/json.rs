@@ -10,7 +10,8 @@ pub const SCHEMA_VERSION: u32 = 2;
 /// Writes `doc` as tilepoly JSON: one object with the tile size, offset and
 /// axis convention, and per map (one, or one per LDtk level) its name, size,
 /// origin and world position, and per class its polygons (`outer`, `holes`)
-/// or, in bridged mode, its `rings`. One polygon (or ring) per line.
+/// or, in bridged mode, its `rings`, or in the piece modes its `pieces`. One
+/// polygon (ring, piece) per line.
 ///
 /// # Errors
 ///
@@ -82,6 +83,13 @@ pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                     for (i, ring) in b.rings().enumerate() {
                         out.write_all(if i > 0 { b",\n" } else { b"\n" })?;
                         c.ring(out, ring, false)?;
+                    }
+                }
+                Geometry::Pieces(_, p) => {
+                    out.write_all(b",\"pieces\":[")?;
+                    for (i, piece) in p.pieces().enumerate() {
+                        out.write_all(if i > 0 { b",\n" } else { b"\n" })?;
+                        c.ring(out, piece, false)?;
                     }
                 }
             }

@@ -17,7 +17,7 @@ pub use tiled::{write_tiled, TiledForm};
 
 use crate::{Map, Transform};
 use std::io::{self, Write};
-use tilepoly::{Bridged, Connectivity, Outlines, Point};
+use tilepoly::{Bridged, Connectivity, Outlines, Pieces, Point};
 
 /// The output kinds ("modes") of SPEC §2 that tilepoly writes today.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -27,6 +27,12 @@ pub enum Mode {
     Outlines,
     /// One ring per polygon, holes joined by zero-width channels.
     Bridged,
+    /// Constrained Delaunay triangles.
+    Triangles,
+    /// Convex pieces under a vertex cap.
+    Convex,
+    /// The fewest axis-aligned rectangles.
+    Rects,
 }
 
 impl Mode {
@@ -35,6 +41,9 @@ impl Mode {
         match self {
             Mode::Outlines => "outlines",
             Mode::Bridged => "bridged",
+            Mode::Triangles => "triangles",
+            Mode::Convex => "convex",
+            Mode::Rects => "rects",
         }
     }
 }
@@ -47,6 +56,8 @@ pub enum Geometry {
     Outlines(Outlines),
     /// From [`tilepoly::bridged`].
     Bridged(Bridged),
+    /// From one of [`tilepoly::pieces`]: triangles, convex pieces or rectangles.
+    Pieces(Mode, Pieces),
 }
 
 impl Geometry {
@@ -55,15 +66,17 @@ impl Geometry {
         match self {
             Geometry::Outlines(_) => Mode::Outlines,
             Geometry::Bridged(_) => Mode::Bridged,
+            Geometry::Pieces(mode, _) => *mode,
         }
     }
 
-    /// Polygons, holes and vertices (points, in bridged mode channel ends
-    /// counted each time they occur).
+    /// Polygons (pieces in the piece modes), holes and vertices (points, in
+    /// bridged mode channel ends counted each time they occur).
     pub fn counts(&self) -> (usize, usize, usize) {
         match self {
             Geometry::Outlines(o) => (o.num_polygons(), o.num_holes(), o.num_vertices()),
             Geometry::Bridged(b) => (b.num_rings(), b.num_holes(), b.num_vertices()),
+            Geometry::Pieces(_, p) => (p.num_pieces(), 0, p.num_vertices()),
         }
     }
 }

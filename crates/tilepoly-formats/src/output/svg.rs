@@ -13,8 +13,8 @@ const STROKES: [&str; 6] = [
 ];
 
 /// Writes `doc` as SVG: each map's extent as a light frame, each class's
-/// solid area filled (holes left open, even-odd), every ring outlined, and
-/// every vertex marked. Drawn in tile units scaled by the tile size, y down
+/// solid area filled (holes left open, even-odd), every ring or piece
+/// outlined (pieces in alternating shades), and every vertex marked. Drawn in tile units scaled by the tile size, y down
 /// as on screen (the y-up option does not apply to the picture); several maps
 /// (LDtk levels) are drawn at their world positions. Classes take colours in
 /// order, the same class name the same colour in every map.
@@ -110,12 +110,23 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                         out.write_all(b"\"/>\n")?;
                     }
                 }
+                Geometry::Pieces(_, p) => {
+                    // Alternating fills (the class colour, then lighter), so
+                    // neighbouring pieces can be told apart.
+                    for (i, piece) in p.pieces().enumerate() {
+                        let shade = ["1", "0.6", "0.8"][i % 3];
+                        write!(out, r#"<path fill-opacity="{shade}" d=""#)?;
+                        path(out, piece)?;
+                        out.write_all(b"\"/>\n")?;
+                    }
+                }
             }
             writeln!(out, r#"<g stroke="none" fill="{stroke}">"#)?;
             let r = unit * 0.11;
             let vertices = match geometry {
                 Geometry::Outlines(o) => o.points(),
                 Geometry::Bridged(b) => b.points(),
+                Geometry::Pieces(_, p) => p.points(),
             };
             for &p in vertices {
                 let (x, y) = xy(p);

@@ -1,7 +1,7 @@
 //! Tiled write-back: the input map, unchanged, with one object layer per class
 //! holding the geometry as polygon objects in pixel coordinates.
 
-use super::{xml_escape, Document, Geometry, MapGeometry};
+use super::{xml_escape, Document, Geometry, MapGeometry, Mode};
 use std::io::{self, Write};
 use tilepoly::Point;
 
@@ -15,11 +15,13 @@ pub enum TiledForm {
     Tmj,
 }
 
-/// One object to add: a ring in pixels, its name and type.
+/// One object to add: a ring in pixels, its name and type; a rectangle
+/// object if `rect`, else a polygon.
 struct Object {
     kind: &'static str,
     name: String,
     points: Vec<(i64, i64)>,
+    rect: bool,
 }
 
 /// The object layers to add: (layer name, objects), one per class.
@@ -49,12 +51,14 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
                             kind: "outer",
                             name: format!("polygon {i}"),
                             points: ring(poly.outer()),
+                            rect: false,
                         });
                         for (j, hole) in poly.holes().enumerate() {
                             objects.push(Object {
                                 kind: "hole",
                                 name: format!("polygon {i} hole {j}"),
                                 points: ring(hole),
+                                rect: false,
                             });
                         }
                     }
@@ -65,6 +69,22 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
                             kind: "bridged",
                             name: format!("polygon {i}"),
                             points: ring(r),
+                            rect: false,
+                        });
+                    }
+                }
+                Geometry::Pieces(mode, p) => {
+                    let kind = match mode {
+                        Mode::Rects => "rect",
+                        Mode::Triangles => "triangle",
+                        _ => "convex",
+                    };
+                    for (i, piece) in p.pieces().enumerate() {
+                        objects.push(Object {
+                            kind,
+                            name: format!("piece {i}"),
+                            points: ring(piece),
+                            rect: *mode == Mode::Rects,
                         });
                     }
                 }
@@ -83,7 +103,9 @@ fn invalid(message: &str) -> io::Error {
 /// polygon is a Tiled polygon object in pixel coordinates: in outlines mode
 /// the outer ring has type `outer` and each hole is its own object of type
 /// `hole` (Tiled polygons have no holes); in bridged mode each ring is one
-/// object of type `bridged`. The map's `nextlayerid` and `nextobjectid` are
+/// object of type `bridged`; in the piece modes each piece is one object of
+/// type `triangle` or `convex` (polygons) or `rect` (Tiled rectangle
+/// objects, x/y/width/height). The map's `nextlayerid` and `nextobjectid` are
 /// advanced; nothing else of the original changes (in `.tmx` not a byte
 /// outside the `<map>` tag).
 ///
@@ -157,6 +179,19 @@ fn write_tmx(
         layer_id += 1;
         for o in objects {
             let (x0, y0) = o.points[0];
+            if o.rect {
+                let (x1, y1) = o.points[2];
+                writeln!(
+                    added,
+                    "  <object id=\"{object_id}\" name=\"{}\" type=\"{}\" x=\"{x0}\" y=\"{y0}\" width=\"{}\" height=\"{}\"/>",
+                    xml_escape(&o.name),
+                    o.kind,
+                    x1 - x0,
+                    y1 - y0
+                )?;
+                object_id += 1;
+                continue;
+            }
             write!(
                 added,
                 "  <object id=\"{object_id}\" name=\"{}\" type=\"{}\" x=\"{x0}\" y=\"{y0}\">\n   <polygon points=\"",
@@ -229,6 +264,13 @@ fn write_tmj(
                 let (x0, y0) = o.points[0];
                 let id = object_id;
                 object_id += 1;
+                if o.rect {
+                    let (x1, y1) = o.points[2];
+                    return json!({
+                        "id": id, "name": o.name, "type": o.kind,
+                        "x": x0, "y": y0, "width": x1 - x0, "height": y1 - y0, "rotation": 0, "visible": true,
+                    });
+                }
                 json!({
                     "id": id, "name": o.name, "type": o.kind,
                     "x": x0, "y": y0, "width": 0, "height": 0, "rotation": 0, "visible": true,

@@ -13,7 +13,7 @@ mod triangulate;
 
 pub use rects::{rects, RectStats};
 #[cfg(feature = "triangulate")]
-pub use triangulate::{convex, triangles, ConvexOptions};
+pub use triangulate::{convex, hertel_mehlhorn, triangles, ConvexOptions};
 
 use crate::{geom::FlatRings, Point};
 

@@ -1,10 +1,11 @@
-//! Triangles (constrained Delaunay, by spade) and convex pieces (Hertel–Mehlhorn
+//! Triangles (constrained Delaunay, by i_triangle) and convex pieces (Hertel–Mehlhorn
 //! over those triangles, longest diagonals first, under a vertex cap).
 
 use super::Pieces;
-use crate::{Outlines, Point, PolygonRef};
-use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
-use std::collections::HashMap;
+use crate::{Grid, Outlines, Point, PolygonRef};
+use i_triangle::advanced::delaunay::IntDelaunay;
+use i_triangle::i_overlay::i_float::int::point::IntPoint;
+use i_triangle::int::triangulator::IntTriangulator;
 
 const NONE: u32 = u32::MAX;
 
@@ -40,92 +41,59 @@ pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated) {
         out.across.extend([[NONE, NONE, 1], [0, NONE, NONE]]);
         return;
     }
-    // Distinct vertices (a pinch point is one vertex of two rings, or twice
-    // in one ring) and the boundary edges as constraints.
-    let mut index: HashMap<Point, u32> = HashMap::new();
-    let mut edges: Vec<[usize; 2]> = Vec::new();
-    for ring in poly.rings() {
-        let first = edges.len();
-        for &p in ring {
-            let next = out.verts.len() as u32;
-            let i = *index.entry(p).or_insert_with(|| {
-                out.verts.push(p);
-                next
-            });
-            edges.push([i as usize, 0]);
-        }
-        let n = edges.len() - first;
-        for k in 0..n {
-            edges[first + k][1] = edges[first + (k + 1) % n][0];
-        }
-    }
-    let vertices: Vec<Point2<f64>> = out
-        .verts
-        .iter()
-        .map(|p| Point2::new(p.x as f64, p.y as f64))
+    // The rings as they are: outer counterclockwise, holes clockwise in the
+    // standard orientation (solid on the left), which is what i_triangle's
+    // unchecked path expects; outline rings never cross.
+    let shape: Vec<Vec<IntPoint<i32>>> = poly
+        .rings()
+        .map(|r| r.iter().map(|p| IntPoint::new(p.x, p.y)).collect())
         .collect();
-    // Lattice coordinates are exact in f64 and spade's predicates are exact;
-    // outline edges never cross or overlap, so this cannot fail.
-    let cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::bulk_load_cdt(vertices, edges)
-        .expect("outline rings never cross");
-    // spade keeps vertex order when there are no duplicates.
-    debug_assert_eq!(cdt.num_vertices(), out.verts.len());
-
-    // Inside or outside, face by face: start at the hull, flip across constraints.
-    let nf = cdt.num_all_faces();
-    let mut inside = vec![u8::MAX; nf];
-    let mut stack = Vec::new();
-    for e in cdt.convex_hull() {
-        let f = e.rev().face();
-        if let Some(inner) = f.as_inner() {
-            let i = inner.fix().index();
-            if inside[i] == u8::MAX {
-                inside[i] = cdt.is_constraint_edge(e.as_undirected().fix()) as u8;
-                stack.push(inner.fix());
+    SOLVER.with(|cell| {
+        let (solver, mesh) = &mut *cell.borrow_mut();
+        solver.uncheck_delaunay_shape_into(&shape, mesh);
+        out.verts
+            .extend(mesh.points.iter().map(|p| Point::new(p.x, p.y)));
+        for tri in &mesh.triangles {
+            let mut v = tri.vertices.map(|iv| iv.index as u32);
+            let (a, b, c) = (
+                out.verts[v[0] as usize],
+                out.verts[v[1] as usize],
+                out.verts[v[2] as usize],
+            );
+            if turn(a, b, c) < 0 {
+                v.swap(1, 2);
             }
-        }
-    }
-    while let Some(fh) = stack.pop() {
-        let f = cdt.face(fh);
-        let mine = inside[fh.index()];
-        for e in f.adjacent_edges() {
-            if let Some(g) = e.rev().face().as_inner() {
-                let gi = g.fix().index();
-                if inside[gi] == u8::MAX {
-                    let flip = cdt.is_constraint_edge(e.as_undirected().fix()) as u8;
-                    inside[gi] = mine ^ flip;
-                    stack.push(g.fix());
-                }
-            }
-        }
-    }
-    let mut tri_of = vec![NONE; nf];
-    for f in cdt.inner_faces() {
-        let i = f.fix().index();
-        if inside[i] == 1 {
-            tri_of[i] = out.tris.len() as u32;
-            let v = f.vertices().map(|v| v.fix().index() as u32);
             out.tris.push(v);
         }
-    }
-    for f in cdt.inner_faces() {
-        let i = f.fix().index();
-        if tri_of[i] == NONE {
-            continue;
-        }
-        let v = out.tris[tri_of[i] as usize];
-        let mut across = [NONE; 3];
-        for e in f.adjacent_edges() {
-            let from = e.from().fix().index() as u32;
-            let k = v.iter().position(|&x| x == from).expect("edge of the face");
-            if !cdt.is_constraint_edge(e.as_undirected().fix()) {
-                if let Some(g) = e.rev().face().as_inner() {
-                    across[k] = tri_of[g.fix().index()];
+        // Neighbours: the triangle across each edge (v[k], v[k+1]).
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            let v = out.tris[t];
+            let mut across = [NONE; 3];
+            for &nb in &tri.neighbors {
+                if nb >= mesh.triangles.len() {
+                    continue;
+                }
+                let w = out.tris[nb];
+                for k in 0..3 {
+                    let (a, b) = (v[k], v[(k + 1) % 3]);
+                    if w.contains(&a) && w.contains(&b) {
+                        across[k] = nb as u32;
+                    }
                 }
             }
+            out.across.push(across);
         }
-        out.across.push(across);
-    }
+    });
+}
+
+type Solver = (IntTriangulator<i32, u32>, IntDelaunay<i32>);
+
+thread_local! {
+    /// i_triangle's buffers, reused across polygons and calls.
+    static SOLVER: std::cell::RefCell<Solver> = std::cell::RefCell::new((
+        IntTriangulator::default(),
+        IntDelaunay { triangles: Vec::new(), points: Vec::new() },
+    ));
 }
 
 /// A constrained Delaunay triangulation of each polygon with its holes, over
@@ -178,11 +146,16 @@ impl ConvexOptions {
 }
 
 /// Convex pieces of at most `max_vertices` vertices covering each polygon
-/// exactly, interiors disjoint. Hertel–Mehlhorn over the constrained
-/// Delaunay triangles, which never fails (every triangle is already a valid
-/// piece): diagonals are removed longest first while the merged piece stays
-/// convex and under the cap; a vertex where a piece's boundary runs straight
-/// on is not a corner, so it is neither counted nor written.
+/// of `grid` (whose outlines are `outlines`) exactly, interiors disjoint.
+///
+/// Hertel–Mehlhorn over the constrained Delaunay triangles, which never
+/// fails (every triangle is already a valid piece): diagonals are removed
+/// longest first while the merged piece stays convex and under the cap; a
+/// vertex where a piece's boundary runs straight on is not a corner, so it
+/// is neither counted nor written. On tile maps the fewest rectangles
+/// ([`rects`](super::rects), 4 vertices each) are often fewer still: with a
+/// cap of at least 4, whichever of the two has fewer pieces over the map is
+/// returned.
 ///
 /// # Examples
 ///
@@ -190,11 +163,23 @@ impl ConvexOptions {
 /// use tilepoly::{outlines, pieces::{convex, ConvexOptions}, Grid, OutlineOptions};
 /// // A plus sign: 12 vertices, concave, so more than one piece.
 /// let grid = Grid::from_fn(3, 3, |x, y| x == 1 || y == 1)?;
-/// let pieces = convex(&outlines(&grid, &OutlineOptions::default()), &ConvexOptions::default());
-/// assert_eq!(pieces.num_pieces(), 3);
+/// let out = outlines(&grid, &OutlineOptions::default());
+/// assert_eq!(convex(&grid, &out, &ConvexOptions::default()).num_pieces(), 3);
 /// # Ok::<(), tilepoly::GridError>(())
 /// ```
-pub fn convex(outlines: &Outlines, options: &ConvexOptions) -> Pieces {
+pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Pieces {
+    let hm = hertel_mehlhorn(outlines, options);
+    if options.max_vertices >= 4 {
+        let (r, _) = super::rects(grid, outlines);
+        if r.num_pieces() < hm.num_pieces() {
+            return r;
+        }
+    }
+    hm
+}
+
+/// Hertel–Mehlhorn over the constrained Delaunay triangles alone (see [`convex`]).
+pub fn hertel_mehlhorn(outlines: &Outlines, options: &ConvexOptions) -> Pieces {
     let cap = options.max_vertices.max(3);
     let mut t = Triangulated::default();
     let mut rings = Vec::new();
