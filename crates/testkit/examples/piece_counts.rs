@@ -10,7 +10,7 @@ fn row(name: &str, g: &Grid, totals: &mut [usize; 7]) -> String {
     let opts = OutlineOptions::default();
     let out = outlines(g, &opts);
     let t = triangles(&out).num_pieces();
-    let c = convex(g, &out, &ConvexOptions::default()).num_pieces();
+    let c = convex(g, &out, &ConvexOptions::default()).num_pieces(); // 4-connected outlines
     let hm = hertel_mehlhorn(&out, &ConvexOptions::default()).num_pieces();
     let r = rects(g, &out).0.num_pieces();
     let ec = testkit::earclip_hm(&bridged(g, &opts), 8);

@@ -282,7 +282,13 @@ pub fn check_piece_modes(
     check_pieces(grid, conn, out, &tris, PieceKind::Triangles, pairwise)
         .map_err(tag("triangles".into()))?;
     for cap in [3, 4, 8] {
-        let c = convex(grid, out, &ConvexOptions::default().with_max_vertices(cap));
+        let c = convex(
+            grid,
+            out,
+            &ConvexOptions::default()
+                .with_max_vertices(cap)
+                .with_connectivity(conn),
+        );
         check_pieces(grid, conn, out, &c, PieceKind::Convex(cap), pairwise)
             .map_err(tag(format!("convex cap {cap}")))?;
         let (hm, rects_n) = (
@@ -300,8 +306,8 @@ pub fn check_piece_modes(
             hm.num_pieces()
         };
         ensure!(
-            c.num_pieces() == best,
-            "convex cap {cap}: {} pieces, not the best of HM and rects {best}",
+            c.num_pieces() <= best,
+            "convex cap {cap}: {} pieces, more than HM or rects over the map ({best})",
             c.num_pieces()
         );
         ensure!(

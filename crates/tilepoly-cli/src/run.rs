@@ -136,7 +136,8 @@ pub fn run(args: &Args) -> Result<()> {
                         ),
                         ModeArg::Convex => {
                             let cap = ConvexOptions::default()
-                                .with_max_vertices(args.max_vertices.unwrap_or(8));
+                                .with_max_vertices(args.max_vertices.unwrap_or(8))
+                                .with_connectivity(connectivity);
                             Geometry::Pieces(
                                 Mode::Convex,
                                 pieces::convex(grid, &tracer.outlines(grid, &opts), &cap),

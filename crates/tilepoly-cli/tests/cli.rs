@@ -258,8 +258,20 @@ fn usage_errors_exit_2() {
     for (args, message) in [
         (vec![cave, "--connectivity", "5"], "'5' is not 4 or 8"),
         (
-            vec![cave, "--mode", "rects"],
-            "invalid value 'rects' for '--mode <MODE>'",
+            vec![cave, "--mode", "wedges"],
+            "invalid value 'wedges' for '--mode <MODE>'",
+        ),
+        (
+            vec![cave, "--mode", "convex", "--max-vertices", "2"],
+            "invalid value '2' for '--max-vertices <N>': 2 is below 3",
+        ),
+        (
+            vec![cave, "--mode", "convex", "--max-vertices", "eight"],
+            "invalid value 'eight' for '--max-vertices <N>': 'eight' is not a number",
+        ),
+        (
+            vec![cave, "--mode", "rects", "--max-vertices", "6"],
+            "--max-vertices applies to --mode convex only, not --mode rects",
         ),
         (
             vec![cave, "--tile-size", "0"],

@@ -4,9 +4,10 @@
 
 use std::path::{Path, PathBuf};
 use testkit::golden_dir;
-use tilepoly::{Connectivity, OutlineOptions, Tracer};
+use tilepoly::{pieces, Connectivity, OutlineOptions, Tracer};
 use tilepoly_formats::{
-    Document, Geometry, InputFormat, NoResources, OutputFormat, ReadOptions, SolidRule, Transform,
+    Document, Geometry, InputFormat, Mode, NoResources, OutputFormat, ReadOptions, SolidRule,
+    Transform,
 };
 
 fn dir() -> PathBuf {
@@ -16,7 +17,7 @@ fn dir() -> PathBuf {
 /// Reads `path`, traces it and writes it; `transform` gets the map height.
 fn render(
     path: &Path,
-    bridged: bool,
+    mode: &str,
     conn: Connectivity,
     format: OutputFormat,
     transform: impl Fn(u32) -> Transform,
@@ -46,10 +47,20 @@ fn render(
         .classes
         .iter()
         .map(|c| {
-            let g = if bridged {
-                Geometry::Bridged(tracer.bridged(&c.grid, &opts))
-            } else {
-                Geometry::Outlines(tracer.outlines(&c.grid, &opts))
+            let out = tracer.outlines(&c.grid, &opts);
+            let g = match mode {
+                "bridged" => Geometry::Bridged(tracer.bridged(&c.grid, &opts)),
+                "triangles" => Geometry::Pieces(Mode::Triangles, pieces::triangles(&out)),
+                "convex" => Geometry::Pieces(
+                    Mode::Convex,
+                    pieces::convex(
+                        &c.grid,
+                        &out,
+                        &pieces::ConvexOptions::default().with_connectivity(conn),
+                    ),
+                ),
+                "rects" => Geometry::Pieces(Mode::Rects, pieces::rects(&c.grid, &out).0),
+                _ => Geometry::Outlines(out),
             };
             (c.name.clone(), g)
         })
@@ -65,33 +76,64 @@ fn golden_outputs() {
     let (four, eight) = (Connectivity::Four, Connectivity::Eight);
     let plain = |_| Transform::default();
     for input in [".txt", ".csv"] {
-        let golden = |suffix: &str, bridged, conn, format, t: &dyn Fn(u32) -> Transform| {
+        let golden = |suffix: &str, mode, conn, format, t: &dyn Fn(u32) -> Transform| {
             golden_dir(&dir(), input, &format!("{input}{suffix}"), |p| {
-                render(p, bridged, conn, format, t)
+                render(p, mode, conn, format, t)
             })
         };
-        golden(".outlines.json", false, four, OutputFormat::Json, &plain);
-        golden(".outlines8.json", false, eight, OutputFormat::Json, &plain);
-        golden(".bridged.json", true, four, OutputFormat::Json, &plain);
-        golden(".geojson", false, four, OutputFormat::GeoJson, &plain);
+        golden(
+            ".outlines.json",
+            "outlines",
+            four,
+            OutputFormat::Json,
+            &plain,
+        );
+        golden(
+            ".outlines8.json",
+            "outlines",
+            eight,
+            OutputFormat::Json,
+            &plain,
+        );
+        golden(".bridged.json", "bridged", four, OutputFormat::Json, &plain);
+        golden(".geojson", "outlines", four, OutputFormat::GeoJson, &plain);
         golden(
             ".bridged.geojson",
-            true,
+            "bridged",
             eight,
             OutputFormat::GeoJson,
             &plain,
         );
-        golden(".yup16.json", false, four, OutputFormat::Json, &|h| {
+        golden(
+            ".triangles.json",
+            "triangles",
+            four,
+            OutputFormat::Json,
+            &plain,
+        );
+        golden(".convex8.json", "convex", eight, OutputFormat::Json, &plain);
+        golden(
+            ".rects.geojson",
+            "rects",
+            four,
+            OutputFormat::GeoJson,
+            &plain,
+        );
+        golden(".yup16.json", "outlines", four, OutputFormat::Json, &|h| {
             Transform::default()
                 .with_tile_size(16.0, 16.0)
                 .with_origin(8.0, -4.0)
                 .with_y_up(h)
         });
     }
-    golden_dir(&dir(), "cave.txt", "cave.txt.svg", |p| {
-        render(p, false, four, OutputFormat::Svg, plain)
-    });
-    golden_dir(&dir(), "cave.txt", "cave.txt.bridged.svg", |p| {
-        render(p, true, four, OutputFormat::Svg, plain)
-    });
+    for mode in ["outlines", "bridged", "triangles", "convex", "rects"] {
+        let name = if mode == "outlines" {
+            "cave.txt.svg".to_string()
+        } else {
+            format!("cave.txt.{mode}.svg")
+        };
+        golden_dir(&dir(), "cave.txt", &name, |p| {
+            render(p, mode, four, OutputFormat::Svg, plain)
+        });
+    }
 }

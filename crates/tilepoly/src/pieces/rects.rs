@@ -97,6 +97,13 @@ impl Bits {
 /// # Ok::<(), tilepoly::GridError>(())
 /// ```
 pub fn rects(grid: &Grid, outlines: &Outlines) -> (Pieces, RectStats) {
+    let (rings, stats) = rect_rings(grid, outlines);
+    // Raster order of top-left corners is already the canonical order.
+    (Pieces::from_rings(rings), stats)
+}
+
+/// The rectangles of [`rects`], in raster order of their top-left corners.
+pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (Vec<Vec<Point>>, RectStats) {
     let (w, h) = (grid.width() as usize, grid.height() as usize);
     let solid = |x: i64, y: i64| grid.get_i(x, y);
 
@@ -280,8 +287,112 @@ pub fn rects(grid: &Grid, outlines: &Outlines) -> (Pieces, RectStats) {
         chosen,
         rectangles: rings.len(),
     };
-    // Raster order of top-left corners is already the canonical order.
-    (Pieces::from_rings(rings), stats)
+    (rings, stats)
+}
+
+/// Which polygon each cell belongs to: the solid runs of each row, joined
+/// with the runs they touch in the row above (sharing an edge, or with
+/// 8-connectivity a corner), each component named by its polygon (its
+/// first cell is its polygon's first vertex, and polygons are sorted by that).
+pub(crate) struct CellPolygons {
+    /// Runs `[x0, x1)` row after row; row `y` is `runs[row[y]..row[y + 1]]`.
+    runs: Vec<(u32, u32)>,
+    row: Vec<usize>,
+    polygon: Vec<u32>,
+}
+
+impl CellPolygons {
+    pub(crate) fn new(grid: &Grid, outlines: &Outlines, eight: bool) -> CellPolygons {
+        let (w, h) = (grid.width(), grid.height());
+        let mut runs = Vec::new();
+        let mut row = Vec::with_capacity(h as usize + 1);
+        for y in 0..h {
+            row.push(runs.len());
+            let bits = grid.row(y);
+            let mut x = 0u32;
+            while x < w {
+                // Next solid cell at or after x, then the next empty one.
+                let find = |from: u32, solid: bool| -> u32 {
+                    let mut k = (from / 64) as usize;
+                    let flip = if solid { 0 } else { u64::MAX };
+                    let mut word = (bits[k] ^ flip) & (u64::MAX << (from % 64));
+                    loop {
+                        if word != 0 {
+                            return (k as u32 * 64 + word.trailing_zeros()).min(w);
+                        }
+                        k += 1;
+                        if k == bits.len() {
+                            return w;
+                        }
+                        word = bits[k] ^ flip;
+                    }
+                };
+                let x0 = find(x, true);
+                if x0 >= w {
+                    break;
+                }
+                let x1 = find(x0, false);
+                runs.push((x0, x1));
+                x = x1;
+            }
+        }
+        row.push(runs.len());
+        let mut parent: Vec<u32> = (0..runs.len() as u32).collect();
+        fn find(p: &mut [u32], mut x: u32) -> u32 {
+            while p[x as usize] != x {
+                p[x as usize] = p[p[x as usize] as usize];
+                x = p[x as usize];
+            }
+            x
+        }
+        let touch = eight as u32;
+        for y in 1..h as usize {
+            let (mut i, mut j) = (row[y - 1], row[y]);
+            while i < row[y] && j < row[y + 1] {
+                let (a, b) = (runs[i], runs[j]);
+                if a.0 < b.1 + touch && b.0 < a.1 + touch {
+                    let (ra, rb) = (find(&mut parent, i as u32), find(&mut parent, j as u32));
+                    if ra != rb {
+                        parent[ra.max(rb) as usize] = ra.min(rb);
+                    }
+                }
+                if a.1 < b.1 {
+                    i += 1;
+                } else {
+                    j += 1;
+                }
+            }
+        }
+        let mut cp = CellPolygons {
+            polygon: vec![u32::MAX; runs.len()],
+            runs,
+            row,
+        };
+        for (p, poly) in outlines.polygons().enumerate() {
+            let q = poly.outer()[0];
+            if let Some(r) = cp.run_of(q.x as u32, q.y as u32) {
+                let root = find(&mut parent, r as u32);
+                cp.polygon[root as usize] = p as u32;
+            }
+        }
+        for r in 0..cp.runs.len() {
+            let root = find(&mut parent, r as u32);
+            cp.polygon[r] = cp.polygon[root as usize];
+        }
+        cp
+    }
+
+    fn run_of(&self, x: u32, y: u32) -> Option<usize> {
+        let rs = &self.runs[self.row[y as usize]..self.row[y as usize + 1]];
+        let k = rs.partition_point(|r| r.1 <= x);
+        (k < rs.len() && rs[k].0 <= x).then_some(self.row[y as usize] + k)
+    }
+
+    /// The polygon of solid cell (x, y).
+    pub(crate) fn of(&self, x: u32, y: u32) -> usize {
+        self.run_of(x, y)
+            .map_or(usize::MAX, |r| self.polygon[r] as usize)
+    }
 }
 
 /// A maximum independent set of the bipartite graph with `nl` left and `nr`

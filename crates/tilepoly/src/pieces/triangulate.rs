@@ -2,7 +2,7 @@
 //! over those triangles, longest diagonals first, under a vertex cap).
 
 use super::Pieces;
-use crate::{Grid, Outlines, Point, PolygonRef};
+use crate::{Connectivity, Grid, Outlines, Point, PolygonRef};
 use i_triangle::advanced::delaunay::IntDelaunay;
 use i_triangle::i_overlay::i_float::int::point::IntPoint;
 use i_triangle::int::triangulator::IntTriangulator;
@@ -129,15 +129,26 @@ pub fn triangles(outlines: &Outlines) -> Pieces {
 pub struct ConvexOptions {
     /// The most vertices a piece may have (Box2D: 8). At least 3.
     pub max_vertices: usize,
+    /// The connectivity the outlines were traced with. Default: 4.
+    pub connectivity: Connectivity,
 }
 
 impl Default for ConvexOptions {
     fn default() -> Self {
-        ConvexOptions { max_vertices: 8 }
+        ConvexOptions {
+            max_vertices: 8,
+            connectivity: Connectivity::Four,
+        }
     }
 }
 
 impl ConvexOptions {
+    /// Sets [`ConvexOptions::connectivity`].
+    pub fn with_connectivity(mut self, connectivity: Connectivity) -> Self {
+        self.connectivity = connectivity;
+        self
+    }
+
     /// Sets [`ConvexOptions::max_vertices`] (values below 3 count as 3).
     pub fn with_max_vertices(mut self, n: usize) -> Self {
         self.max_vertices = n.max(3);
@@ -154,8 +165,9 @@ impl ConvexOptions {
 /// vertex where a piece's boundary runs straight on is not a corner, so it
 /// is neither counted nor written. On tile maps the fewest rectangles
 /// ([`rects`](super::rects), 4 vertices each) are often fewer still: with a
-/// cap of at least 4, whichever of the two has fewer pieces over the map is
-/// returned.
+/// cap of at least 4, each polygon gets whichever of the two has fewer
+/// pieces (the rectangles on a tie). [`ConvexOptions::connectivity`] must
+/// be the one the outlines were traced with.
 ///
 /// # Examples
 ///
@@ -168,14 +180,35 @@ impl ConvexOptions {
 /// # Ok::<(), tilepoly::GridError>(())
 /// ```
 pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Pieces {
-    let hm = hertel_mehlhorn(outlines, options);
-    if options.max_vertices >= 4 {
-        let (r, _) = super::rects(grid, outlines);
-        if r.num_pieces() < hm.num_pieces() {
-            return r;
+    let cap = options.max_vertices.max(3);
+    // Per polygon: its Hertel–Mehlhorn pieces, and (cap ≥ 4) its rectangles.
+    let mut hm: Vec<Vec<Vec<Point>>> = Vec::with_capacity(outlines.num_polygons());
+    let mut t = Triangulated::default();
+    for poly in outlines.polygons() {
+        triangulate(poly, &mut t);
+        let mut pieces = Vec::new();
+        merge(&t, cap, true, &mut pieces);
+        hm.push(pieces);
+    }
+    if cap >= 4 {
+        let (rects, _) = super::rects::rect_rings(grid, outlines);
+        let cells = super::rects::CellPolygons::new(
+            grid,
+            outlines,
+            options.connectivity == Connectivity::Eight,
+        );
+        let mut by_polygon: Vec<Vec<Vec<Point>>> = vec![Vec::new(); outlines.num_polygons()];
+        for r in rects {
+            let p = cells.of(r[0].x as u32, r[0].y as u32);
+            by_polygon[p].push(r);
+        }
+        for (h, r) in hm.iter_mut().zip(by_polygon) {
+            if r.len() <= h.len() {
+                *h = r;
+            }
         }
     }
-    hm
+    Pieces::from_rings(hm.into_iter().flatten().collect())
 }
 
 /// Hertel–Mehlhorn over the constrained Delaunay triangles alone (see [`convex`]).
