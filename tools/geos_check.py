@@ -10,6 +10,7 @@ collinear points dropped), and simple rings. Not part of CI (it needs
     cargo build --release -p tilepoly-cli
     python3 tools/geos_check.py random 400 [SEED]   # random grids up to 24 x 24
     python3 tools/geos_check.py real                # testdata/maps/grids/**/*.txt
+    python3 tools/geos_check.py pieces [N] [SEED]   # piece modes on the real grids and N random grids
     python3 tools/geos_check.py maps                # the real maps themselves (Tiled, LDtk):
         # each in-scope manifest target through the CLI with its layers and rule,
         # against the cells of its expected grid, shifted by its origin
@@ -70,10 +71,58 @@ def check(rows, text, name, extra=(), origin=(0, 0)):
     return problems
 
 
+def check_pieces(rows, name, conn):
+    """Each piece mode: every piece OGC-valid, convex, under its cap; pieces
+    pairwise disjoint (their areas add up to the union's) and their union
+    equal to the cells' union."""
+    text = "\n".join(rows) + "\n"
+    cells = [box(x, y, x + 1, y + 1) for y, r in enumerate(rows) for x, c in enumerate(r) if c == "#"]
+    geos = unary_union(cells) if cells else MultiPolygon()
+    problems = []
+    for mode, cap in (("triangles", 3), ("convex", 8), ("rects", 4)):
+        args = [BIN, "-", "--mode", mode, "--connectivity", conn]
+        out = subprocess.run(args, input=text.encode(), capture_output=True, check=True).stdout
+        pieces = [Polygon(p) for p in json.loads(out)["maps"][0]["classes"][0]["pieces"]]
+        for p in pieces:
+            if not p.is_valid or p.area == 0:
+                problems.append(f"{mode}: invalid piece {p.wkt}")
+            elif not p.convex_hull.equals(p):
+                problems.append(f"{mode}: not convex {p.wkt}")
+            if len(p.exterior.coords) - 1 > cap:
+                problems.append(f"{mode}: {len(p.exterior.coords) - 1} vertices > {cap}")
+            if mode == "rects" and not p.equals(p.envelope):
+                problems.append(f"{mode}: not a rectangle {p.wkt}")
+        union = unary_union(pieces) if pieces else MultiPolygon()
+        if abs(sum(p.area for p in pieces) - union.area) > 0:
+            problems.append(f"{mode}: pieces overlap")
+        if not (union.is_empty and geos.is_empty) and not union.equals(geos):
+            problems.append(f"{mode}: union differs from the cells")
+        if problems:
+            break
+    return problems
+
+
 def main():
     mode = sys.argv[1] if len(sys.argv) > 1 else "random"
     bad = total = 0
-    if mode == "maps":
+    if mode == "pieces":
+        count = int(sys.argv[2]) if len(sys.argv) > 2 else 200
+        random.seed(int(sys.argv[3]) if len(sys.argv) > 3 else 1)
+        grids = []
+        for f in sorted(glob.glob(os.path.join(ROOT, "testdata/maps/grids/**/*.txt"), recursive=True)):
+            grids.append((f, [line for line in open(f).read().split("\n") if line]))
+        for i in range(count):
+            w, h, p = random.randint(1, 20), random.randint(1, 20), random.uniform(0.2, 0.9)
+            grids.append((f"random {i}", ["".join("#" if random.random() < p else "." for _ in range(w)) for _ in range(h)]))
+        for name, rows in grids:
+            for conn in ("4", "8"):
+                problems = check_pieces(rows, name, conn)
+                total += 1
+                if problems:
+                    bad += 1
+                    if bad <= 5:
+                        print("MISMATCH", name, conn, problems[:3])
+    elif mode == "maps":
         manifest = json.load(open(os.path.join(ROOT, "testdata/maps/manifest.json")))
         for m in manifest["maps"]:
             if not m["in_scope"]:
@@ -121,7 +170,8 @@ def main():
                 bad += 1
                 if bad <= 3:
                     print("MISMATCH", problems, "\n" + text)
-    print(f"{total} {'targets' if mode == 'maps' else 'grids'}, {bad} mismatches")
+    what = {"maps": "targets", "pieces": "grid × connectivity runs (3 modes each)"}.get(mode, "grids")
+    print(f"{total} {what}, {bad} mismatches")
     sys.exit(1 if bad else 0)
 
 

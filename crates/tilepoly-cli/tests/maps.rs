@@ -668,3 +668,110 @@ fn png_input() {
     ])));
     assert_eq!(red, [("lava".to_string(), 2), ("rest".to_string(), 2)]);
 }
+
+#[test]
+fn piece_modes_in_every_format() {
+    let cave = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/examples/cave.txt");
+    let solid = std::fs::read_to_string(&cave).unwrap().matches('#').count() as i64;
+    for (mode, corners) in [("triangles", 3..=3), ("convex", 3..=8), ("rects", 4..=4)] {
+        let doc = json(&run(&[cave.as_os_str(), "--mode".as_ref(), mode.as_ref()]));
+        assert_eq!(doc["mode"], mode);
+        let pieces = doc["maps"][0]["classes"][0]["pieces"].as_array().unwrap();
+        let area: i64 = pieces.iter().map(area2).sum();
+        assert_eq!(area, 2 * solid, "{mode}: pieces cover the solid cells once");
+        assert!(
+            pieces
+                .iter()
+                .all(|p| corners.contains(&p.as_array().unwrap().len())),
+            "{mode}"
+        );
+        let gj: Value = serde_json::from_slice(
+            &run(&[
+                cave.as_os_str(),
+                "--mode".as_ref(),
+                mode.as_ref(),
+                "--format".as_ref(),
+                "geojson".as_ref(),
+            ])
+            .stdout,
+        )
+        .unwrap();
+        assert_eq!(
+            gj["features"].as_array().unwrap().len(),
+            pieces.len(),
+            "{mode}: a feature per piece"
+        );
+        let svg = String::from_utf8(
+            run(&[
+                cave.as_os_str(),
+                "--mode".as_ref(),
+                mode.as_ref(),
+                "--format".as_ref(),
+                "svg".as_ref(),
+            ])
+            .stdout,
+        )
+        .unwrap();
+        assert_eq!(
+            svg.matches("<path fill-opacity=").count(),
+            pieces.len(),
+            "{mode}: a path per piece"
+        );
+        assert!(
+            svg.contains(r#"fill-opacity="0.6""#),
+            "{mode}: alternating shades"
+        );
+    }
+    // Convex pieces under a smaller cap; never more than the triangles.
+    let count = |args: &[&str]| {
+        let mut all = vec![cave.as_os_str()];
+        all.extend(args.iter().map(std::ffi::OsStr::new));
+        json(&run(&all))["maps"][0]["classes"][0]["pieces"]
+            .as_array()
+            .unwrap()
+            .len()
+    };
+    let (tri, four, eight) = (
+        count(&["--mode", "triangles"]),
+        count(&["--mode", "convex", "--max-vertices", "4"]),
+        count(&["--mode", "convex"]),
+    );
+    assert!(eight <= four && four < tri, "{eight} {four} {tri}");
+    // Tiled write-back of rects: rectangle objects, in pixels.
+    let dir = scratch();
+    for f in ["tiled_base64_external.tmx", "tilesheet.tsx"] {
+        std::fs::copy(maps(&format!("rs-tiled/assets/{f}")), dir.join(f)).unwrap();
+    }
+    let input = dir.join("tiled_base64_external.tmx");
+    let out = dir.join("rects.tmx");
+    let o = run(&[
+        input.as_os_str(),
+        "--layer".as_ref(),
+        "Tile Layer 1".as_ref(),
+        "--mode".as_ref(),
+        "rects".as_ref(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let map = tiled::Loader::new().load_tmx_map(&out).unwrap();
+    let layer = map.layers().last().unwrap().as_object_layer().unwrap();
+    let mut area = 0.0;
+    for obj in layer.objects() {
+        let tiled::ObjectShape::Rect { width, height } = obj.shape else {
+            panic!("a rectangle object")
+        };
+        assert_eq!(obj.user_type, "rect");
+        area += width * height;
+    }
+    let doc = json(&run(&[
+        input.as_os_str(),
+        "--layer".as_ref(),
+        "Tile Layer 1".as_ref(),
+    ]));
+    assert_eq!(
+        area as i64,
+        class_areas(&doc)[0].1 * 32 * 32,
+        "rectangles cover the solid tiles, in pixels"
+    );
+}
