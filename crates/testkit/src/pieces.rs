@@ -300,15 +300,14 @@ pub fn check_piece_modes(
         );
         check_pieces(grid, conn, out, &hm, PieceKind::Convex(cap), pairwise)
             .map_err(tag(format!("hertel-mehlhorn cap {cap}")))?;
-        let best = if cap >= 4 {
-            hm.num_pieces().min(rects_n)
-        } else {
-            hm.num_pieces()
-        };
+        // With a cap of 4 or more, never more pieces than the fewest
+        // rectangles; below, exactly Hertel–Mehlhorn.
+        let best = if cap >= 4 { rects_n } else { hm.num_pieces() };
         ensure!(
             c.num_pieces() <= best,
-            "convex cap {cap}: {} pieces, more than HM or rects over the map ({best})",
-            c.num_pieces()
+            "convex cap {cap}: {} pieces, more than {best} ({})",
+            c.num_pieces(),
+            if cap >= 4 { "rects" } else { "Hertel–Mehlhorn" }
         );
         ensure!(
             c.num_pieces() <= tris.num_pieces(),

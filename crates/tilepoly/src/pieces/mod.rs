@@ -13,7 +13,7 @@ mod triangulate;
 
 pub use rects::{rects, RectStats};
 #[cfg(feature = "triangulate")]
-pub use triangulate::{convex, hertel_mehlhorn, triangles, ConvexOptions};
+pub use triangulate::{convex, hertel_mehlhorn, triangles, ConvexOptions, HM_MAX_VERTICES};
 
 use crate::{geom::FlatRings, Point};
 
@@ -50,24 +50,100 @@ impl Pieces {
         &self.flat.points
     }
 
-    /// Builds pieces from rings: each rotated to start at its smallest vertex
-    /// by (y, x), then sorted by that vertex (ties by the following vertices).
-    pub(crate) fn from_rings(mut rings: Vec<Vec<Point>>) -> Pieces {
-        for r in &mut rings {
-            if let Some(k) = (0..r.len()).min_by_key(|&i| r[i].yx()) {
+    /// Builds pieces from rings in `flat`: each rotated to start at its
+    /// smallest vertex by (y, x), then sorted by that vertex (ties by the
+    /// following vertices).
+    pub(crate) fn from_flat(mut flat: FlatRings) -> Pieces {
+        let n = flat.ring_starts.len().saturating_sub(1);
+        for i in 0..n {
+            let (a, b) = (
+                flat.ring_starts[i] as usize,
+                flat.ring_starts[i + 1] as usize,
+            );
+            let r = &mut flat.points[a..b];
+            if let Some(k) = (0..r.len()).min_by_key(|&j| r[j].yx()) {
                 r.rotate_left(k);
             }
         }
-        rings.sort_unstable_by(|a, b| a.iter().map(|p| p.yx()).cmp(b.iter().map(|p| p.yx())));
-        let mut flat = FlatRings {
-            points: Vec::with_capacity(rings.iter().map(Vec::len).sum()),
-            ring_starts: Vec::with_capacity(rings.len() + 1),
+        let ring =
+            |i: usize| &flat.points[flat.ring_starts[i] as usize..flat.ring_starts[i + 1] as usize];
+        // By first vertex (lattice points are not negative), ties by the whole ring.
+        let key = |i: usize| {
+            let p = flat.points[flat.ring_starts[i] as usize];
+            (p.y as u32 as u64) << 32 | p.x as u32 as u64
         };
-        flat.ring_starts.push(0);
-        for r in rings {
-            flat.points.extend_from_slice(&r);
-            flat.ring_starts.push(flat.points.len() as u32);
+        let mut order: Vec<(u64, u32)> = (0..n).map(|i| (key(i), i as u32)).collect();
+        if !order.windows(2).all(|w| w[0].0 < w[1].0) {
+            order.sort_unstable_by(|a, b| {
+                a.0.cmp(&b.0).then_with(|| {
+                    ring(a.1 as usize)
+                        .iter()
+                        .map(|p| p.yx())
+                        .cmp(ring(b.1 as usize).iter().map(|p| p.yx()))
+                })
+            });
         }
-        Pieces { flat }
+        let mut out = FlatRings {
+            points: Vec::with_capacity(flat.points.len()),
+            ring_starts: Vec::with_capacity(n + 1),
+        };
+        out.ring_starts.push(0);
+        for (_, i) in order {
+            out.points.extend_from_slice(ring(i as usize));
+            out.ring_starts.push(out.points.len() as u32);
+        }
+        Pieces { flat: out }
     }
 }
+
+impl FlatRings {
+    /// An empty buffer.
+    pub(crate) fn empty() -> FlatRings {
+        FlatRings {
+            points: Vec::new(),
+            ring_starts: vec![0],
+        }
+    }
+
+    /// Appends a ring.
+    pub(crate) fn push_ring(&mut self, ring: impl IntoIterator<Item = Point>) {
+        self.points.extend(ring);
+        self.ring_starts.push(self.points.len() as u32);
+    }
+
+    /// Number of rings.
+    pub(crate) fn count(&self) -> usize {
+        self.ring_starts.len() - 1
+    }
+
+    /// Ring `i`.
+    pub(crate) fn get(&self, i: usize) -> &[Point] {
+        &self.points[self.ring_starts[i] as usize..self.ring_starts[i + 1] as usize]
+    }
+}
+
+/// A fast hash for small integer keys (Fx-style multiply and rotate).
+#[derive(Default, Clone, Copy)]
+pub(crate) struct FastHasher(u64);
+
+impl std::hash::Hasher for FastHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u32(&mut self, n: u32) {
+        self.write_u64(n as u64);
+    }
+    fn write_i32(&mut self, n: i32) {
+        self.write_u64(n as u32 as u64);
+    }
+    fn write_u64(&mut self, n: u64) {
+        self.0 = (self.0.rotate_left(5) ^ n).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+pub(crate) type Fast = std::hash::BuildHasherDefault<FastHasher>;

@@ -20,7 +20,7 @@
 //! Rays and walls live on the cell grid, as bit rows, so the work is linear
 //! in the cells plus the chords' lengths and the matching.
 
-use crate::{Grid, Outlines, Point};
+use crate::{geom::FlatRings, Grid, Outlines, Point};
 use std::collections::HashMap;
 
 use super::Pieces;
@@ -75,10 +75,72 @@ impl Bits {
     }
     /// Sets bits `c0..c1` of row `r`.
     fn set_range(&mut self, r: usize, c0: usize, c1: usize) {
-        for c in c0..c1 {
-            self.set(r, c);
+        if c0 >= c1 {
+            return;
+        }
+        let row = &mut self.bits[r * self.words..(r + 1) * self.words];
+        let (k0, k1) = (c0 / 64, (c1 - 1) / 64);
+        let lo = u64::MAX << (c0 % 64);
+        let hi = u64::MAX >> (63 - (c1 - 1) % 64);
+        if k0 == k1 {
+            row[k0] |= lo & hi;
+        } else {
+            row[k0] |= lo;
+            row[k0 + 1..k1].iter_mut().for_each(|w| *w = u64::MAX);
+            row[k1] |= hi;
         }
     }
+    fn row(&self, r: usize) -> &[u64] {
+        &self.bits[r * self.words..(r + 1) * self.words]
+    }
+}
+
+/// The first `i` in `from..limit` where `a` and `b` are not both set, else `limit`.
+fn first_gap(a: &[u64], b: &[u64], from: usize, limit: usize) -> usize {
+    if from >= limit {
+        return limit;
+    }
+    let mut k = from / 64;
+    let mut gap = !(a[k] & b[k]) & (u64::MAX << (from % 64));
+    loop {
+        if gap != 0 {
+            return (k * 64 + gap.trailing_zeros() as usize).min(limit);
+        }
+        k += 1;
+        if k * 64 >= limit || k >= a.len() {
+            return limit;
+        }
+        gap = !(a[k] & b[k]);
+    }
+}
+
+/// The last `i` below `pos` where `a` and `b` are not both set.
+fn last_gap(a: &[u64], b: &[u64], pos: usize) -> Option<usize> {
+    if pos == 0 {
+        return None;
+    }
+    let mut k = (pos - 1) / 64;
+    let mut gap = !(a[k] & b[k]) & (u64::MAX >> (63 - (pos - 1) % 64));
+    loop {
+        if gap != 0 {
+            return Some(k * 64 + 63 - gap.leading_zeros() as usize);
+        }
+        if k == 0 {
+            return None;
+        }
+        k -= 1;
+        gap = !(a[k] & b[k]);
+    }
+}
+
+/// The first set bit of `a` in `from..to`.
+fn first_set(a: &[u64], from: usize, to: usize) -> Option<usize> {
+    (from..to).find(|&i| a[i / 64] >> (i % 64) & 1 == 1)
+}
+
+/// The last set bit of `a` in `from..to`.
+fn last_set(a: &[u64], from: usize, to: usize) -> Option<usize> {
+    (from..to).rev().find(|&i| a[i / 64] >> (i % 64) & 1 == 1)
 }
 
 /// The fewest axis-aligned rectangles covering exactly the solid cells of
@@ -99,11 +161,11 @@ impl Bits {
 pub fn rects(grid: &Grid, outlines: &Outlines) -> (Pieces, RectStats) {
     let (rings, stats) = rect_rings(grid, outlines);
     // Raster order of top-left corners is already the canonical order.
-    (Pieces::from_rings(rings), stats)
+    (Pieces::from_flat(rings), stats)
 }
 
 /// The rectangles of [`rects`], in raster order of their top-left corners.
-pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (Vec<Vec<Point>>, RectStats) {
+pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (FlatRings, RectStats) {
     let (w, h) = (grid.width() as usize, grid.height() as usize);
     let solid = |x: i64, y: i64| grid.get_i(x, y);
 
@@ -131,15 +193,41 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (Vec<Vec<Point>>, 
             }
         }
     }
-    let index: HashMap<(i32, i32), u32> = reflex
+    let index: HashMap<(i32, i32), u32, super::Fast> = reflex
         .iter()
         .enumerate()
         .map(|(i, r)| ((r.p.x, r.p.y), i as u32))
         .collect();
 
-    // Interior tests for unit segments on lattice lines.
-    let h_interior = |x: i64, y: i64| solid(x, y - 1) && solid(x, y); // segment [x, x+1] on line y
-    let v_interior = |x: i64, y: i64| solid(x - 1, y) && solid(x, y); // segment [y, y+1] on column x
+    // Columns as bit rows, so vertical rays scan words as horizontal ones do.
+    let mut columns = Bits::new(w, h);
+    for y in 0..h {
+        for (k, &word) in grid.row(y as u32).iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                let x = k * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                columns.set(x, y);
+            }
+        }
+    }
+    // How far a ray runs inside: along line y from x rightwards (the segment
+    // [c, c + 1] is inside while cells (c, y − 1) and (c, y) are solid), or
+    // along column x from y downwards (cells (x − 1, r) and (x, r)).
+    let run_right = |x: usize, y: usize| {
+        if y == 0 || y >= h {
+            x
+        } else {
+            first_gap(grid.row(y as u32 - 1), grid.row(y as u32), x, w)
+        }
+    };
+    let run_down = |x: usize, y: usize| {
+        if x == 0 || x >= w {
+            y
+        } else {
+            first_gap(columns.row(x - 1), columns.row(x), y, h)
+        }
+    };
 
     // Chords, each found from its left (top) end.
     let mut hchords: Vec<Chord> = Vec::new();
@@ -147,10 +235,7 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (Vec<Vec<Point>>, 
     for (i, r) in reflex.iter().enumerate() {
         let (x, y) = (r.p.x as i64, r.p.y as i64);
         if r.hx > 0 {
-            let mut e = x;
-            while h_interior(e, y) {
-                e += 1;
-            }
+            let e = run_right(x as usize, y as usize) as i64;
             if let Some(&j) = index.get(&(e as i32, y as i32)) {
                 if reflex[j as usize].hx < 0 && e > x {
                     hchords.push(Chord {
@@ -163,10 +248,7 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (Vec<Vec<Point>>, 
             }
         }
         if r.vy > 0 {
-            let mut e = y;
-            while v_interior(x, e) {
-                e += 1;
-            }
+            let e = run_down(x as usize, y as usize) as i64;
             if let Some(&j) = index.get(&(x as i32, e as i32)) {
                 if reflex[j as usize].vy < 0 && e > y {
                     vchords.push(Chord {
@@ -182,17 +264,26 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (Vec<Vec<Point>>, 
 
     // The crossing graph: horizontal chords on each line are disjoint, so a
     // vertical chord meets at most one per line it spans.
-    hchords.sort_unstable_by_key(|c| (c.at, c.lo));
+    hchords.sort_unstable_by_key(|c| (c.at as u32 as u64) << 32 | c.lo as u32 as u64);
+    // Horizontal chords by line: those on line y are hchords[line[y]..line[y + 1]].
+    let mut line = vec![0u32; h + 2];
+    for c in &hchords {
+        line[c.at as usize + 1] += 1;
+    }
+    for y in 0..=h {
+        line[y + 1] += line[y];
+    }
     let mut adj_start = vec![0u32; hchords.len() + 1];
     let mut edges: Vec<(u32, u32)> = Vec::new();
     for (v, vc) in vchords.iter().enumerate() {
         for y in vc.lo..=vc.hi {
-            let k = hchords.partition_point(|c| (c.at, c.lo) <= (y, vc.at));
-            if k > 0 {
-                let c = &hchords[k - 1];
-                if c.at == y && c.lo <= vc.at && vc.at <= c.hi {
-                    edges.push((k as u32 - 1, v as u32));
-                }
+            let on = &hchords[line[y as usize] as usize..line[y as usize + 1] as usize];
+            if on.is_empty() {
+                continue;
+            }
+            let k = on.partition_point(|c| c.lo <= vc.at);
+            if k > 0 && vc.at <= on[k - 1].hi {
+                edges.push((line[y as usize] + k as u32 - 1, v as u32));
             }
         }
     }
@@ -210,82 +301,86 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (Vec<Vec<Point>>, 
     }
     let (keep_h, keep_v) = max_independent_set(hchords.len(), vchords.len(), &adj_start, &adj);
 
-    // Walls between cells: `vwall` bit (y, x) between cells x−1 and x of row
-    // y; `hwall` bit (y, x) between cells (x, y−1) and (x, y); `hpoint` the
-    // lattice points covered by chosen horizontal chords.
-    let mut vwall = Bits::new(h, w + 1);
+    // Walls between cells: `vwall` bit (x, y) between cells x−1 and x of row
+    // y (by column); `hwall` bit (y, x) between cells (x, y−1) and (x, y);
+    // `hpoint` bit (x, y) for lattice points on chosen horizontal chords.
+    let mut vwall = Bits::new(w + 1, h);
     let mut hwall = Bits::new(h + 1, w);
-    let mut hpoint = Bits::new(h + 1, w + 1);
+    let mut hpoint = Bits::new(w + 1, h + 1);
     let mut resolved = vec![false; reflex.len()];
     let mut chosen = 0;
     for (c, _) in hchords.iter().zip(&keep_h).filter(|(_, &k)| k) {
         hwall.set_range(c.at as usize, c.lo as usize, c.hi as usize);
         for x in c.lo..=c.hi {
-            hpoint.set(c.at as usize, x as usize);
+            hpoint.set(x as usize, c.at as usize);
         }
         resolved[c.ends[0] as usize] = true;
         resolved[c.ends[1] as usize] = true;
         chosen += 1;
     }
     for (c, _) in vchords.iter().zip(&keep_v).filter(|(_, &k)| k) {
-        for y in c.lo..c.hi {
-            vwall.set(y as usize, c.at as usize);
-        }
+        vwall.set_range(c.at as usize, c.lo as usize, c.hi as usize);
         resolved[c.ends[0] as usize] = true;
         resolved[c.ends[1] as usize] = true;
         chosen += 1;
     }
-    // Every concave vertex still unresolved: one vertical cut.
+    // Every concave vertex still unresolved: one vertical cut, up to the
+    // boundary or the first chosen horizontal chord.
     for (r, _) in reflex.iter().zip(&resolved).filter(|(_, &done)| !done) {
-        let (x, mut y) = (r.p.x as i64, r.p.y as i64);
-        loop {
-            // Going down the segment [y, y+1], going up [y−1, y].
-            let seg = if r.vy > 0 { y } else { y - 1 };
-            if !v_interior(x, seg) {
-                break;
-            }
-            vwall.set(seg as usize, x as usize);
-            y += r.vy as i64;
-            if hpoint.get(y as usize, x as usize) {
-                break;
-            }
+        let (x, y) = (r.p.x as usize, r.p.y as usize);
+        if x == 0 || x >= w {
+            continue;
+        }
+        let (left, right) = (columns.row(x - 1), columns.row(x));
+        if r.vy > 0 {
+            let end = first_gap(left, right, y, h);
+            let end = first_set(hpoint.row(x), y + 1, end + 1).unwrap_or(end);
+            vwall.set_range(x, y, end);
+        } else {
+            let end = last_gap(left, right, y).map_or(0, |g| g + 1);
+            let end = last_set(hpoint.row(x), end, y).unwrap_or(end);
+            vwall.set_range(x, end, y);
         }
     }
 
     // The faces are rectangles: each uncovered solid cell met in raster
     // order is a top-left corner.
     let mut covered = Bits::new(h, w);
-    let mut rings = Vec::new();
+    let mut rings = FlatRings::empty();
     for y in 0..h {
-        for x in 0..w {
-            if covered.get(y, x) || !grid.get(x as u32, y as u32) {
-                continue;
+        for k in 0..grid.row(y as u32).len() {
+            loop {
+                let free = grid.row(y as u32)[k] & !covered.row(y)[k];
+                if free == 0 {
+                    break;
+                }
+                let x = k * 64 + free.trailing_zeros() as usize;
+                let mut x1 = x + 1;
+                while x1 < w && grid.get(x1 as u32, y as u32) && !vwall.get(x1, y) {
+                    x1 += 1;
+                }
+                let mut y1 = y + 1;
+                while y1 < h && grid.get(x as u32, y1 as u32) && !hwall.get(y1, x) {
+                    y1 += 1;
+                }
+                for yy in y..y1 {
+                    covered.set_range(yy, x, x1);
+                }
+                let (a, b) = ((x as i32, y as i32), (x1 as i32, y1 as i32));
+                rings.push_ring([
+                    Point::new(a.0, a.1),
+                    Point::new(b.0, a.1),
+                    Point::new(b.0, b.1),
+                    Point::new(a.0, b.1),
+                ]);
             }
-            let mut x1 = x + 1;
-            while x1 < w && grid.get(x1 as u32, y as u32) && !vwall.get(y, x1) {
-                x1 += 1;
-            }
-            let mut y1 = y + 1;
-            while y1 < h && grid.get(x as u32, y1 as u32) && !hwall.get(y1, x) {
-                y1 += 1;
-            }
-            for yy in y..y1 {
-                covered.set_range(yy, x, x1);
-            }
-            let (a, b) = ((x as i32, y as i32), (x1 as i32, y1 as i32));
-            rings.push(vec![
-                Point::new(a.0, a.1),
-                Point::new(b.0, a.1),
-                Point::new(b.0, b.1),
-                Point::new(a.0, b.1),
-            ]);
         }
     }
     let stats = RectStats {
         concave: reflex.len(),
         chords: hchords.len() + vchords.len(),
         chosen,
-        rectangles: rings.len(),
+        rectangles: rings.count(),
     };
     (rings, stats)
 }

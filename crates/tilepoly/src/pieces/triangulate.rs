@@ -2,10 +2,13 @@
 //! over those triangles, longest diagonals first, under a vertex cap).
 
 use super::Pieces;
+use crate::geom::FlatRings;
 use crate::{Connectivity, Grid, Outlines, Point, PolygonRef};
 use i_triangle::advanced::delaunay::IntDelaunay;
 use i_triangle::i_overlay::i_float::int::point::IntPoint;
+use i_triangle::int::triangulation::IntTriangulation;
 use i_triangle::int::triangulator::IntTriangulator;
+use i_triangle::int::unchecked::IntUncheckedTriangulatable;
 
 const NONE: u32 = u32::MAX;
 
@@ -26,8 +29,10 @@ fn turn(a: Point, b: Point, c: Point) -> i64 {
         - (b.y as i64 - a.y as i64) * (c.x as i64 - b.x as i64)
 }
 
-/// Triangulates one polygon with its holes over its own vertices.
-pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated) {
+/// Triangulates one polygon with its holes over its own vertices:
+/// constrained Delaunay if `delaunay`, else i_triangle's monotone sweep
+/// (about three times faster; [`convex`] merges its triangles anyway).
+pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated, delaunay: bool) {
     out.verts.clear();
     out.tris.clear();
     out.across.clear();
@@ -49,7 +54,45 @@ pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated) {
         .map(|r| r.iter().map(|p| IntPoint::new(p.x, p.y)).collect())
         .collect();
     SOLVER.with(|cell| {
-        let (solver, mesh) = &mut *cell.borrow_mut();
+        let (solver, mesh, raw) = &mut *cell.borrow_mut();
+        if !delaunay {
+            let _ = raw;
+            let tri = shape.uncheck_triangulate();
+            out.verts
+                .extend(tri.points().iter().map(|p| Point::new(p.x, p.y)));
+            let indices = tri.triangle_indices::<u32>();
+            let neighbors = tri.triangle_neighbors();
+            for v in indices.chunks_exact(3) {
+                let mut v = [v[0], v[1], v[2]];
+                let (a, b, c) = (
+                    out.verts[v[0] as usize],
+                    out.verts[v[1] as usize],
+                    out.verts[v[2] as usize],
+                );
+                if turn(a, b, c) < 0 {
+                    v.swap(1, 2);
+                }
+                out.tris.push(v);
+            }
+            for (t, nb) in neighbors.iter().enumerate() {
+                let v = out.tris[t];
+                let mut across = [NONE; 3];
+                for &u in nb {
+                    if u >= out.tris.len() {
+                        continue;
+                    }
+                    let w = out.tris[u];
+                    // The edge of t that u shares: the one whose far vertex u lacks.
+                    for k in 0..3 {
+                        if !w.contains(&v[(k + 2) % 3]) {
+                            across[k] = u as u32;
+                        }
+                    }
+                }
+                out.across.push(across);
+            }
+            return;
+        }
         solver.uncheck_delaunay_shape_into(&shape, mesh);
         out.verts
             .extend(mesh.points.iter().map(|p| Point::new(p.x, p.y)));
@@ -86,13 +129,18 @@ pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated) {
     });
 }
 
-type Solver = (IntTriangulator<i32, u32>, IntDelaunay<i32>);
+type Solver = (
+    IntTriangulator<i32, u32>,
+    IntDelaunay<i32>,
+    IntTriangulation<i32, u32>,
+);
 
 thread_local! {
     /// i_triangle's buffers, reused across polygons and calls.
     static SOLVER: std::cell::RefCell<Solver> = std::cell::RefCell::new((
         IntTriangulator::default(),
         IntDelaunay { triangles: Vec::new(), points: Vec::new() },
+        IntTriangulation::default(),
     ));
 }
 
@@ -113,15 +161,24 @@ thread_local! {
 /// ```
 pub fn triangles(outlines: &Outlines) -> Pieces {
     let mut t = Triangulated::default();
-    let mut rings = Vec::new();
+    let mut rings = FlatRings::empty();
     for poly in outlines.polygons() {
-        triangulate(poly, &mut t);
+        triangulate(poly, &mut t, true);
         for tri in &t.tris {
-            rings.push(tri.iter().map(|&i| t.verts[i as usize]).collect());
+            rings.push_ring(tri.iter().map(|&i| t.verts[i as usize]));
         }
     }
-    Pieces::from_rings(rings)
+    Pieces::from_flat(rings)
 }
+
+/// [`convex`] tries Hertel–Mehlhorn on polygons of at most this many
+/// vertices (with a cap of at least 4; larger ones take their fewest
+/// rectangles). On the generated maps (512², every kind; `cargo run -p
+/// testkit --example hm_wins`) it beat the rectangles on 35 of about 150,000
+/// polygons, nearly all of at most 32 vertices (the largest had 102), while
+/// trying it on every polygon cost most of the time: 2 pieces more in 13,887
+/// on noise 256², none on caves, platformer or the real grids.
+pub const HM_MAX_VERTICES: usize = 32;
 
 /// Options of [`convex`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -164,9 +221,10 @@ impl ConvexOptions {
 /// longest first while the merged piece stays convex and under the cap; a
 /// vertex where a piece's boundary runs straight on is not a corner, so it
 /// is neither counted nor written. On tile maps the fewest rectangles
-/// ([`rects`](super::rects), 4 vertices each) are often fewer still: with a
+/// ([`rects`](super::rects), 4 vertices each) are usually fewer still: with a
 /// cap of at least 4, each polygon gets whichever of the two has fewer
-/// pieces (the rectangles on a tie). [`ConvexOptions::connectivity`] must
+/// pieces (the rectangles on a tie), Hertel–Mehlhorn being tried only on
+/// polygons of at most [`HM_MAX_VERTICES`] vertices. [`ConvexOptions::connectivity`] must
 /// be the one the outlines were traced with.
 ///
 /// # Examples
@@ -182,14 +240,23 @@ impl ConvexOptions {
 pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Pieces {
     let cap = options.max_vertices.max(3);
     // Per polygon: its Hertel–Mehlhorn pieces, and (cap ≥ 4) its rectangles.
-    let mut hm: Vec<Vec<Vec<Point>>> = Vec::with_capacity(outlines.num_polygons());
+    let np = outlines.num_polygons();
+    let mut hm = FlatRings::empty();
+    let mut hm_end = Vec::with_capacity(np);
     let mut t = Triangulated::default();
-    for poly in outlines.polygons() {
-        triangulate(poly, &mut t);
-        let mut pieces = Vec::new();
-        merge(&t, cap, true, &mut pieces);
-        hm.push(pieces);
+    let mut tried = vec![false; np];
+    for (p, poly) in outlines.polygons().enumerate() {
+        let n: usize = poly.rings().map(<[Point]>::len).sum();
+        if cap < 4 || n <= HM_MAX_VERTICES {
+            triangulate(poly, &mut t, false);
+            merge(&t, cap, true, &mut hm);
+            tried[p] = true;
+        }
+        hm_end.push(hm.count());
     }
+    let mut use_rects = vec![false; np];
+    let mut rect_poly = Vec::new();
+    let mut rect_buf = FlatRings::empty();
     if cap >= 4 {
         let (rects, _) = super::rects::rect_rings(grid, outlines);
         let cells = super::rects::CellPolygons::new(
@@ -197,114 +264,160 @@ pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Piec
             outlines,
             options.connectivity == Connectivity::Eight,
         );
-        let mut by_polygon: Vec<Vec<Vec<Point>>> = vec![Vec::new(); outlines.num_polygons()];
-        for r in rects {
-            let p = cells.of(r[0].x as u32, r[0].y as u32);
-            by_polygon[p].push(r);
+        let mut per = vec![0usize; np];
+        rect_poly = (0..rects.count())
+            .map(|i| {
+                let q = rects.get(i)[0];
+                let p = cells.of(q.x as u32, q.y as u32);
+                per[p] += 1;
+                p
+            })
+            .collect();
+        for p in 0..np {
+            let start = if p == 0 { 0 } else { hm_end[p - 1] };
+            use_rects[p] = !tried[p] || per[p] <= hm_end[p] - start;
         }
-        for (h, r) in hm.iter_mut().zip(by_polygon) {
-            if r.len() <= h.len() {
-                *h = r;
+        rect_buf = rects;
+    }
+    let mut chosen = FlatRings::empty();
+    for p in 0..np {
+        if !use_rects[p] {
+            let start = if p == 0 { 0 } else { hm_end[p - 1] };
+            for i in start..hm_end[p] {
+                chosen.push_ring(hm.get(i).iter().copied());
             }
         }
     }
-    Pieces::from_rings(hm.into_iter().flatten().collect())
+    for (i, &p) in rect_poly.iter().enumerate() {
+        if use_rects[p] {
+            chosen.push_ring(rect_buf.get(i).iter().copied());
+        }
+    }
+    Pieces::from_flat(chosen)
 }
 
 /// Hertel–Mehlhorn over the constrained Delaunay triangles alone (see [`convex`]).
 pub fn hertel_mehlhorn(outlines: &Outlines, options: &ConvexOptions) -> Pieces {
     let cap = options.max_vertices.max(3);
     let mut t = Triangulated::default();
-    let mut rings = Vec::new();
+    let mut rings = FlatRings::empty();
     for poly in outlines.polygons() {
-        triangulate(poly, &mut t);
+        triangulate(poly, &mut t, false);
         merge(&t, cap, true, &mut rings);
     }
-    Pieces::from_rings(rings)
+    Pieces::from_flat(rings)
 }
 
 /// Hertel–Mehlhorn: merges the triangles of `t` across diagonals, longest
 /// first if `longest_first` (else in triangle order), while the piece stays
 /// convex with at most `cap` corners. Appends the pieces, corners only.
-pub(crate) fn merge(t: &Triangulated, cap: usize, longest_first: bool, out: &mut Vec<Vec<Point>>) {
+///
+/// Each piece is a cycle of slots, one per triangle corner (slot `3t + k` is
+/// vertex `k` of triangle `t` and the edge leaving it), so a merge is O(1):
+/// two slots leave, two links change, and the slots that left hand their
+/// outgoing edges to the survivors.
+pub(crate) fn merge(t: &Triangulated, cap: usize, longest_first: bool, out: &mut FlatRings) {
     let n = t.tris.len();
-    let mut piece: Vec<Vec<u32>> = t.tris.iter().map(|v| v.to_vec()).collect();
+    let slots = 3 * n;
+    let pts: Vec<Point> = t
+        .tris
+        .iter()
+        .flat_map(|v| v.map(|i| t.verts[i as usize]))
+        .collect();
+    let vert = |s: u32| pts[s as usize];
+    let mut next: Vec<u32> = (0..slots as u32)
+        .map(|s| s - s % 3 + (s % 3 + 1) % 3)
+        .collect();
+    let mut prev: Vec<u32> = (0..slots as u32)
+        .map(|s| s - s % 3 + (s % 3 + 2) % 3)
+        .collect();
+    // A slot that left names the slot that now holds its outgoing edge.
+    let mut moved: Vec<u32> = (0..slots as u32).collect();
     let mut owner: Vec<u32> = (0..n as u32).collect();
-    // Union-find over triangles: find(t) = the piece holding t.
-    fn find(owner: &mut [u32], mut x: u32) -> u32 {
-        while owner[x as usize] != x {
-            owner[x as usize] = owner[owner[x as usize] as usize];
-            x = owner[x as usize];
+    let mut corners: Vec<u32> = vec![3; n];
+    fn root(p: &mut [u32], mut x: u32) -> u32 {
+        while p[x as usize] != x {
+            p[x as usize] = p[p[x as usize] as usize];
+            x = p[x as usize];
         }
         x
     }
-    let mut diagonals: Vec<(i64, u32, u32, u32, u32)> = Vec::new();
+    // Diagonals: (−length², slot of a → b in one triangle, slot of b → a in the other).
+    let mut diagonals: Vec<(i64, u32, u32)> = Vec::with_capacity(3 * n / 2);
     for (i, (v, across)) in t.tris.iter().zip(&t.across).enumerate() {
         for k in 0..3 {
             let j = across[k];
             if j != NONE && (i as u32) < j {
-                let (a, b) = (t.verts[v[k] as usize], t.verts[v[(k + 1) % 3] as usize]);
-                let len = (a.x as i64 - b.x as i64).pow(2) + (a.y as i64 - b.y as i64).pow(2);
-                diagonals.push((-len, v[k], v[(k + 1) % 3], i as u32, j));
+                let (a, b) = (v[k], v[(k + 1) % 3]);
+                let w = t.tris[j as usize];
+                let Some(kj) = (0..3).find(|&q| w[q] == b && w[(q + 1) % 3] == a) else {
+                    continue;
+                };
+                let (pa, pb) = (t.verts[a as usize], t.verts[b as usize]);
+                let len = (pa.x as i64 - pb.x as i64).pow(2) + (pa.y as i64 - pb.y as i64).pow(2);
+                diagonals.push((-len, 3 * i as u32 + k as u32, 3 * j + kj as u32));
             }
         }
     }
     if longest_first {
-        diagonals.sort_unstable();
+        // By length only, stably: ties keep the fixed order the list was built in.
+        diagonals.sort_by_key(|d| d.0);
     }
-    let p = |i: u32| t.verts[i as usize];
-    let corners = |ring: &[u32]| {
-        let m = ring.len();
-        (0..m)
-            .filter(|&i| turn(p(ring[(i + m - 1) % m]), p(ring[i]), p(ring[(i + 1) % m])) != 0)
-            .count()
-    };
-    for &(_, a, b, ti, tj) in &diagonals {
-        let (pi, pj) = (find(&mut owner, ti), find(&mut owner, tj));
-        if pi == pj {
+    for &(_, si, sj) in &diagonals {
+        let (ti, tj) = (root(&mut owner, si / 3), root(&mut owner, sj / 3));
+        if ti == tj {
             continue;
         }
-        // pi runs a → b, pj runs b → a. Rotate pi to start at a (so [a, b, …])
-        // and pj to start at b ([b, a, …]); the union is [a, pj[2..], b, pi[2..]].
-        let (pa, pb) = (&piece[pi as usize], &piece[pj as usize]);
-        let (Some(ia), Some(ib)) = (
-            (0..pa.len()).find(|&k| pa[k] == a && pa[(k + 1) % pa.len()] == b),
-            (0..pb.len()).find(|&k| pb[k] == b && pb[(k + 1) % pb.len()] == a),
-        ) else {
-            continue;
-        };
-        let ra: Vec<u32> = (0..pa.len()).map(|k| pa[(ia + k) % pa.len()]).collect();
-        let rb: Vec<u32> = (0..pb.len()).map(|k| pb[(ib + k) % pb.len()]).collect();
-        // Convex at a: previous ra.last(), next rb[2]; at b: previous rb.last(), next ra[2].
-        if turn(p(*ra.last().unwrap()), p(a), p(rb[2])) < 0
-            || turn(p(*rb.last().unwrap()), p(b), p(ra[2])) < 0
-        {
+        let (ap, bq) = (root(&mut moved, si), root(&mut moved, sj));
+        let (bp, aq) = (next[ap as usize], next[bq as usize]);
+        let (a_prev, a_next) = (prev[ap as usize], next[aq as usize]);
+        let (b_prev, b_next) = (prev[bq as usize], next[bp as usize]);
+        let ta = turn(vert(a_prev), vert(ap), vert(a_next));
+        let tb = turn(vert(b_prev), vert(bq), vert(b_next));
+        if ta < 0 || tb < 0 {
             continue;
         }
-        let mut merged = Vec::with_capacity(ra.len() + rb.len() - 2);
-        merged.push(a);
-        merged.extend_from_slice(&rb[2..]);
-        merged.push(b);
-        merged.extend_from_slice(&ra[2..]);
-        if corners(&merged) > cap {
+        let corner =
+            |s: u32| (turn(vert(prev[s as usize]), vert(s), vert(next[s as usize])) != 0) as u32;
+        let merged = corners[ti as usize] + corners[tj as usize]
+            - corner(ap)
+            - corner(bp)
+            - corner(aq)
+            - corner(bq)
+            + (ta != 0) as u32
+            + (tb != 0) as u32;
+        if merged as usize > cap {
             continue;
         }
-        owner[pj as usize] = pi;
-        piece[pi as usize] = merged;
-        piece[pj as usize] = Vec::new();
+        // ap → a_next … b_prev → bq → b_next … → ap.
+        next[ap as usize] = a_next;
+        prev[a_next as usize] = ap;
+        next[bq as usize] = b_next;
+        prev[b_next as usize] = bq;
+        moved[aq as usize] = ap;
+        moved[bp as usize] = bq;
+        owner[tj as usize] = ti;
+        corners[ti as usize] = merged;
     }
-    for ti in 0..n as u32 {
-        if find(&mut owner, ti) == ti {
-            let ring = &piece[ti as usize];
-            let m = ring.len();
-            out.push(
-                (0..m)
-                    .filter(|&i| {
-                        turn(p(ring[(i + m - 1) % m]), p(ring[i]), p(ring[(i + 1) % m])) != 0
-                    })
-                    .map(|i| p(ring[i]))
-                    .collect(),
-            );
+    // Each piece from one live slot of its root triangle's cycle.
+    let mut start = vec![NONE; n];
+    for s in 0..slots as u32 {
+        let r = root(&mut owner, s / 3) as usize;
+        if start[r] == NONE && root(&mut moved, s) == s {
+            start[r] = s;
         }
+    }
+    for &s0 in start.iter().filter(|&&s| s != NONE) {
+        let mut s = s0;
+        loop {
+            if turn(vert(prev[s as usize]), vert(s), vert(next[s as usize])) != 0 {
+                out.points.push(vert(s));
+            }
+            s = next[s as usize];
+            if s == s0 {
+                break;
+            }
+        }
+        out.ring_starts.push(out.points.len() as u32);
     }
 }

@@ -1,0 +1,78 @@
+//! Times the stages of the piece modes on one generated map:
+//! `stages KIND SIZE [STAGE]` (outlines, triangles, hm, rects, convex, `raw itri`);
+//! with STAGE only that one, e.g. for callgrind.
+use std::time::Instant;
+use tilepoly::pieces::{convex, hertel_mehlhorn, rects, triangles, ConvexOptions};
+use tilepoly::{outlines, OutlineOptions};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let kind = testkit::MapKind::ALL
+        .into_iter()
+        .find(|k| k.name() == args[0])
+        .expect("kind");
+    let size: u32 = args[1].parse().expect("size");
+    let grid = kind.generate(size, size, 7);
+    let only = args.get(2).cloned();
+    let time = |name: &str, f: &mut dyn FnMut() -> usize| {
+        if only.as_deref().is_some_and(|o| o != name.trim()) {
+            return;
+        }
+        let mut best = f64::MAX;
+        let mut n = 0;
+        for _ in 0..5 {
+            let t = Instant::now();
+            n = f();
+            best = best.min(t.elapsed().as_secs_f64() * 1e3);
+        }
+        println!("{name:>10}: {best:8.2} ms (best of 5), {n}");
+    };
+    let out = outlines(&grid, &OutlineOptions::default());
+    if only.is_none() {
+        let sizes: Vec<usize> = out
+            .polygons()
+            .map(|p| p.rings().map(<[_]>::len).sum())
+            .collect();
+        let small: usize = sizes
+            .iter()
+            .filter(|&&n| n <= tilepoly::pieces::HM_MAX_VERTICES)
+            .sum();
+        println!(
+            "{} polygons, {} vertices, {} of them in polygons of at most {} vertices",
+            sizes.len(),
+            out.num_vertices(),
+            small,
+            tilepoly::pieces::HM_MAX_VERTICES
+        );
+    }
+    time("outlines", &mut || {
+        outlines(&grid, &OutlineOptions::default()).num_vertices()
+    });
+    time("triangles", &mut || triangles(&out).num_pieces());
+    time("hm", &mut || {
+        hertel_mehlhorn(&out, &ConvexOptions::default()).num_pieces()
+    });
+    time("rects", &mut || rects(&grid, &out).0.num_pieces());
+    if only.is_none() {
+        println!("{:?}", rects(&grid, &out).1);
+    }
+    time("convex", &mut || {
+        convex(&grid, &out, &ConvexOptions::default()).num_pieces()
+    });
+    use i_triangle::i_overlay::i_float::int::point::IntPoint;
+    use i_triangle::int::unchecked::IntUncheckedTriangulatable;
+    let shapes: Vec<Vec<Vec<IntPoint<i32>>>> = out
+        .polygons()
+        .map(|p| {
+            p.rings()
+                .map(|r| r.iter().map(|q| IntPoint::new(q.x, q.y)).collect())
+                .collect()
+        })
+        .collect();
+    time("raw itri", &mut || {
+        shapes
+            .iter()
+            .map(|s| s.uncheck_triangulate().triangle_indices::<u32>().len() / 3)
+            .sum()
+    });
+}
