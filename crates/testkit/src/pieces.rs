@@ -307,7 +307,11 @@ pub fn check_piece_modes(
             c.num_pieces() <= best,
             "convex cap {cap}: {} pieces, more than {best} ({})",
             c.num_pieces(),
-            if cap >= 4 { "rects" } else { "Hertel–Mehlhorn" }
+            if cap >= 4 {
+                "rects"
+            } else {
+                "Hertel–Mehlhorn"
+            }
         );
         ensure!(
             c.num_pieces() <= tris.num_pieces(),

@@ -25,6 +25,17 @@ fn scratch() -> PathBuf {
     dir
 }
 
+/// A fresh directory holding rs-tiled's base64 map and its external
+/// tileset (so a map written beside it resolves the tileset too); the map's path.
+fn map_with_external_tileset() -> (PathBuf, PathBuf) {
+    let dir = scratch();
+    for f in ["tiled_base64_external.tmx", "tilesheet.tsx"] {
+        std::fs::copy(maps(&format!("rs-tiled/assets/{f}")), dir.join(f)).unwrap();
+    }
+    let input = dir.join("tiled_base64_external.tmx");
+    (dir, input)
+}
+
 fn run<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_tilepoly"))
         .args(args)
@@ -206,12 +217,7 @@ fn classes_are_traced_separately_in_every_format() {
 
 #[test]
 fn tiled_write_back_adds_object_layers_and_keeps_the_rest() {
-    let dir = scratch();
-    // The map and its external tileset, so the written map resolves it too.
-    for f in ["tiled_base64_external.tmx", "tilesheet.tsx"] {
-        std::fs::copy(maps(&format!("rs-tiled/assets/{f}")), dir.join(f)).unwrap();
-    }
-    let input = dir.join("tiled_base64_external.tmx");
+    let (dir, input) = map_with_external_tileset();
     let out = dir.join("with-colliders.tmx");
     let o = run(&[
         input.as_os_str(),
@@ -738,11 +744,7 @@ fn piece_modes_in_every_format() {
     );
     assert!(eight <= four && four < tri, "{eight} {four} {tri}");
     // Tiled write-back of rects: rectangle objects, in pixels.
-    let dir = scratch();
-    for f in ["tiled_base64_external.tmx", "tilesheet.tsx"] {
-        std::fs::copy(maps(&format!("rs-tiled/assets/{f}")), dir.join(f)).unwrap();
-    }
-    let input = dir.join("tiled_base64_external.tmx");
+    let (dir, input) = map_with_external_tileset();
     let out = dir.join("rects.tmx");
     let o = run(&[
         input.as_os_str(),

@@ -1,5 +1,5 @@
 //! Times the stages of the piece modes on one generated map:
-//! `stages KIND SIZE [STAGE]` (outlines, triangles, hm, rects, convex, `raw itri`);
+//! `stages KIND SIZE [STAGE]` (outlines, triangles, hm, rects, convex);
 //! with STAGE only that one, e.g. for callgrind.
 use std::time::Instant;
 use tilepoly::pieces::{convex, hertel_mehlhorn, rects, triangles, ConvexOptions};
@@ -58,21 +58,5 @@ fn main() {
     }
     time("convex", &mut || {
         convex(&grid, &out, &ConvexOptions::default()).num_pieces()
-    });
-    use i_triangle::i_overlay::i_float::int::point::IntPoint;
-    use i_triangle::int::unchecked::IntUncheckedTriangulatable;
-    let shapes: Vec<Vec<Vec<IntPoint<i32>>>> = out
-        .polygons()
-        .map(|p| {
-            p.rings()
-                .map(|r| r.iter().map(|q| IntPoint::new(q.x, q.y)).collect())
-                .collect()
-        })
-        .collect();
-    time("raw itri", &mut || {
-        shapes
-            .iter()
-            .map(|s| s.uncheck_triangulate().triangle_indices::<u32>().len() / 3)
-            .sum()
     });
 }

@@ -1,5 +1,6 @@
-//! Triangles (constrained Delaunay, by i_triangle) and convex pieces (Hertel–Mehlhorn
-//! over those triangles, longest diagonals first, under a vertex cap).
+//! Triangles (constrained Delaunay, by i_triangle) and convex pieces
+//! (Hertel–Mehlhorn over i_triangle's monotone triangles, longest diagonals
+//! first, under a vertex cap).
 
 use super::Pieces;
 use crate::geom::FlatRings;
@@ -21,6 +22,17 @@ pub(crate) struct Triangulated {
     pub verts: Vec<Point>,
     pub tris: Vec<[u32; 3]>,
     pub across: Vec<[u32; 3]>,
+}
+
+impl Triangulated {
+    /// Adds a triangle of vertex indices, counterclockwise (solid on the left).
+    fn push_oriented(&mut self, mut v: [u32; 3]) {
+        let p = |i: u32| self.verts[i as usize];
+        if turn(p(v[0]), p(v[1]), p(v[2])) < 0 {
+            v.swap(1, 2);
+        }
+        self.tris.push(v);
+    }
 }
 
 /// `(b − a) × (c − b)`, exactly.
@@ -63,16 +75,7 @@ pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated, delaunay
             let indices = tri.triangle_indices::<u32>();
             let neighbors = tri.triangle_neighbors();
             for v in indices.chunks_exact(3) {
-                let mut v = [v[0], v[1], v[2]];
-                let (a, b, c) = (
-                    out.verts[v[0] as usize],
-                    out.verts[v[1] as usize],
-                    out.verts[v[2] as usize],
-                );
-                if turn(a, b, c) < 0 {
-                    v.swap(1, 2);
-                }
-                out.tris.push(v);
+                out.push_oriented([v[0], v[1], v[2]]);
             }
             for (t, nb) in neighbors.iter().enumerate() {
                 let v = out.tris[t];
@@ -97,16 +100,7 @@ pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated, delaunay
         out.verts
             .extend(mesh.points.iter().map(|p| Point::new(p.x, p.y)));
         for tri in &mesh.triangles {
-            let mut v = tri.vertices.map(|iv| iv.index as u32);
-            let (a, b, c) = (
-                out.verts[v[0] as usize],
-                out.verts[v[1] as usize],
-                out.verts[v[2] as usize],
-            );
-            if turn(a, b, c) < 0 {
-                v.swap(1, 2);
-            }
-            out.tris.push(v);
+            out.push_oriented(tri.vertices.map(|iv| iv.index as u32));
         }
         // Neighbours: the triangle across each edge (v[k], v[k+1]).
         for (t, tri) in mesh.triangles.iter().enumerate() {
@@ -216,7 +210,9 @@ impl ConvexOptions {
 /// Convex pieces of at most `max_vertices` vertices covering each polygon
 /// of `grid` (whose outlines are `outlines`) exactly, interiors disjoint.
 ///
-/// Hertel–Mehlhorn over the constrained Delaunay triangles, which never
+/// Hertel–Mehlhorn over a triangulation (i_triangle's monotone sweep, about
+/// three times faster than its Delaunay one; merging makes the triangles'
+/// shape moot), which never
 /// fails (every triangle is already a valid piece): diagonals are removed
 /// longest first while the merged piece stays convex and under the cap; a
 /// vertex where a piece's boundary runs straight on is not a corner, so it
@@ -296,7 +292,7 @@ pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Piec
     Pieces::from_flat(chosen)
 }
 
-/// Hertel–Mehlhorn over the constrained Delaunay triangles alone (see [`convex`]).
+/// Hertel–Mehlhorn alone, on every polygon (see [`convex`]).
 pub fn hertel_mehlhorn(outlines: &Outlines, options: &ConvexOptions) -> Pieces {
     let cap = options.max_vertices.max(3);
     let mut t = Triangulated::default();
