@@ -199,9 +199,10 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (FlatRings, RectSt
         .map(|(i, r)| ((r.p.x, r.p.y), i as u32))
         .collect();
 
-    // Columns as bit rows, so vertical rays scan words as horizontal ones do.
-    let mut columns = Bits::new(w, h);
-    for y in 0..h {
+    // Columns as bit rows, so vertical rays scan words as horizontal ones do
+    // (only needed if there is a concave vertex to cast rays from).
+    let mut columns = Bits::new(if reflex.is_empty() { 0 } else { w }, h);
+    for y in (0..h).filter(|_| !reflex.is_empty()) {
         for (k, &word) in grid.row(y as u32).iter().enumerate() {
             let mut bits = word;
             while bits != 0 {
