@@ -4,7 +4,8 @@ use clap::{Parser, ValueEnum};
 use std::path::PathBuf;
 use tilepoly_formats::{ClassSpec, SolidRule};
 
-/// Collision geometry from tile maps: exact outlines, zero-width-channel rings.
+/// Collision geometry from tile maps: exact outlines, zero-width-channel rings, triangles,
+/// convex pieces and the fewest rectangles.
 #[derive(Parser, Debug)]
 #[command(name = "tilepoly", version, about, max_term_width = 100)]
 pub struct Args {
@@ -49,7 +50,7 @@ pub struct Args {
     pub reverse: bool,
 
     /// Which cells are solid: `any` (default: non-empty tile, non-zero value, alpha ≥ 128),
-    /// a value list `1,3` (CSV, LDtk IntGrid), `gids:2,3`, `property:NAME[=VALUE]`, `shapes` (Tiled),
+    /// a value list `1,3` (CSV, LDtk IntGrid), `gids:2,3`, `property:NAME[=VALUE]`, `shapes`, `class:NAME` (Tiled),
     /// `alpha:N`, `color:#rrggbb` (PNG).
     #[arg(long, value_name = "RULE", value_parser = SolidRule::parse, conflicts_with = "class")]
     pub solid: Option<SolidRule>,
