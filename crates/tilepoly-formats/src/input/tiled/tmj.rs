@@ -2,6 +2,7 @@
 //! `.tsj` external tilesets, with serde structs of our own.
 
 use super::data;
+use super::tmx::Budget;
 use super::{Chunk, TileInfo, TileLayer, TileMap, TilesetInfo};
 use crate::input::{json_error, Loaded, ReadError, ReadOptions, Resources};
 use serde::Deserialize;
@@ -202,7 +203,8 @@ pub fn read_tmj(
         });
     }
     let mut layers = Vec::new();
-    flatten(map.layers, map.infinite, options, &mut layers)?;
+    let mut budget = Budget::default();
+    flatten(map.layers, map.infinite, options, &mut budget, &mut layers)?;
     TileMap {
         orientation: map.orientation,
         width: map.width,
@@ -221,14 +223,16 @@ fn flatten(
     layers: Vec<JLayer>,
     infinite: bool,
     options: &ReadOptions,
+    budget: &mut Budget,
     out: &mut Vec<TileLayer>,
 ) -> Result<(), ReadError> {
     for l in layers {
         match l.kind.as_str() {
-            "group" => flatten(l.layers, infinite, options, out)?,
+            "group" => flatten(l.layers, infinite, options, budget, out)?,
             "tilelayer" => {
-                let decode = |data: JData, w: u32, h: u32| -> Result<Vec<u32>, ReadError> {
+                let mut decode = |data: JData, w: u32, h: u32| -> Result<Vec<u32>, ReadError> {
                     options.check_size(w as u64, h as u64)?;
+                    budget.add(w, h, options)?;
                     let expected = w as usize * h as usize;
                     let gids = match data {
                         JData::Gids(g) => g,
@@ -256,6 +260,7 @@ fn flatten(
                 };
                 let mut chunks = Vec::new();
                 if infinite {
+                    let mut b: Option<(i64, i64, i64, i64)> = None;
                     for c in l.chunks {
                         if c.x.abs() > 1 << 30 || c.y.abs() > 1 << 30 {
                             return Err(ReadError::LayerData {
@@ -263,6 +268,11 @@ fn flatten(
                                 message: format!("chunk at ({}, {}) is too far out", c.x, c.y),
                             });
                         }
+                        // The layer's chunks so far must fit the cell limit together.
+                        let (x1, y1) = (c.x + c.width as i64, c.y + c.height as i64);
+                        let bb = b.get_or_insert((c.x, c.y, x1, y1));
+                        *bb = (bb.0.min(c.x), bb.1.min(c.y), bb.2.max(x1), bb.3.max(y1));
+                        options.check_size((bb.2 - bb.0) as u64, (bb.3 - bb.1) as u64)?;
                         let gids = decode(c.data, c.width, c.height)?;
                         chunks.push(Chunk {
                             x: c.x,

@@ -407,6 +407,25 @@ pub(crate) struct Patched {
     pub unknown: Vec<usize>,
 }
 
+/// All the layer data a map may decode, over all its layers and chunks:
+/// four times the cell limit, so a small file of repeated or compressed
+/// chunks cannot grow without bound.
+#[derive(Default)]
+pub(crate) struct Budget(u64);
+
+impl Budget {
+    pub(crate) fn add(&mut self, w: u32, h: u32, options: &ReadOptions) -> Result<(), ReadError> {
+        self.0 = self.0.saturating_add(w as u64 * h as u64);
+        let limit = options.max_cells.saturating_mul(4);
+        if self.0 > limit {
+            return Err(ReadError::Invalid(format!(
+                "the layers declare more than {limit} cells of data in all (4 × --max-cells)"
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// What the scan learns.
 #[derive(Debug, Default)]
 struct Scan {
@@ -424,6 +443,8 @@ struct ScannedLayer {
     height: u32,
     /// Its cells, checked: one chunk for a finite map.
     chunks: Vec<Chunk>,
+    /// The bounding box of its chunks so far (x0, y0, x1, y1).
+    bounds: Option<(i64, i64, i64, i64)>,
 }
 
 /// The data element being read.
@@ -464,6 +485,7 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
     let mut seen_map = false;
     let mut pending: Option<Pending> = None;
     let mut chunk_encoding: (Option<String>, Option<String>) = (None, None);
+    let mut decoded = Budget::default();
     // The stack depth of the tile layer being read (a <layer> the crate reads too).
     let mut layer_depth: Option<usize> = None;
     let at = |reader: &quick_xml::Reader<&[u8]>, message: String| {
@@ -550,6 +572,7 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
                     width: num(&e, "width", 0).map_err(err)?,
                     height: num(&e, "height", 0).map_err(err)?,
                     chunks: Vec::new(),
+                    bounds: None,
                 });
             }
             ("data", Some("layer")) if layer_depth == stack.len().checked_sub(1) => {
@@ -560,6 +583,7 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
                 let compression = attr(&e, "compression");
                 if !infinite {
                     options.check_size(layer.width as u64, layer.height as u64)?;
+                    decoded.add(layer.width, layer.height, options)?;
                     pending = Some(Pending {
                         encoding,
                         compression,
@@ -583,6 +607,17 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
                 if x.abs() > 1 << 30 || y.abs() > 1 << 30 {
                     return Err(at(&reader, format!("chunk at ({x}, {y}) is too far out")));
                 }
+                // The layer's chunks so far must fit the cell limit together.
+                let layer = out.layers.last_mut().expect("inside a tile layer");
+                let b = layer.bounds.get_or_insert((x, y, x, y));
+                *b = (
+                    b.0.min(x),
+                    b.1.min(y),
+                    b.2.max(x + w as i64),
+                    b.3.max(y + h as i64),
+                );
+                options.check_size((b.2 - b.0) as u64, (b.3 - b.1) as u64)?;
+                decoded.add(w, h, options)?;
                 let (encoding, compression) = chunk_encoding.clone();
                 pending = Some(Pending {
                     encoding,
@@ -717,6 +752,38 @@ mod tests {
             "../../../../../fuzz/seeds/tmx_reader/regression-data-outside-layer.tmx"
         );
         let _ = read_tmx(Path::new("m.tmx"), nested, &mut files, &options);
+    }
+
+    #[test]
+    fn infinite_maps_are_bounded_before_decoding() {
+        let chunk = |x: i64| {
+            format!(
+                r#"<chunk x="{x}" y="0" width="16" height="16">{}</chunk>"#,
+                "0,".repeat(255) + "0"
+            )
+        };
+        let map = |chunks: String| {
+            format!(
+                r#"<map version="1.10" orientation="orthogonal" width="16" height="16" tilewidth="8" tileheight="8" infinite="1">
+ <tileset firstgid="1" name="t" tilewidth="8" tileheight="8" tilecount="4" columns="4"/>
+ <layer name="x" width="16" height="16"><data encoding="csv">{chunks}</data></layer></map>"#
+            )
+        };
+        let small = ReadOptions::default()
+            .with_layers(vec!["*".into()])
+            .with_max_cells(4096);
+        let read =
+            |xml: &str| read_tmx(Path::new("m.tmx"), xml.as_bytes(), &mut NoResources, &small);
+        // Two chunks 1,000 tiles apart: their bounding box is over the limit.
+        let far = map(chunk(0) + &chunk(1000));
+        assert!(matches!(read(&far), Err(ReadError::TooLarge { .. })));
+        // The same chunk 100 times: over 4 × the limit of data in all.
+        let repeated = map((0..100).map(|_| chunk(0)).collect());
+        assert!(read(&repeated)
+            .unwrap_err()
+            .to_string()
+            .contains("4 × --max-cells"));
+        assert!(read(&map(chunk(0) + &chunk(16))).is_ok());
     }
 
     #[test]
