@@ -246,10 +246,35 @@ fn same_file(a: &Path, b: &Path) -> bool {
 
 /// Writes through `write` into a temporary file beside `path`, then renames it
 /// into place: a failure leaves `path` as it was and no temporary file behind.
+///
+/// Only a regular file is replaced that way. A path that names something else
+/// (`/dev/null`, a FIFO, a terminal) is written in place, since renaming over
+/// it would replace the device with a file; a symbolic link is followed, so
+/// the link stays and its target gets the new content.
 fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<()> {
+    let cannot = || format!("{}: cannot write", path.display());
+    if let Ok(meta) = fs::metadata(path) {
+        if !meta.is_file() && !meta.is_dir() {
+            let file = fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .with_context(cannot)?;
+            let mut w = BufWriter::with_capacity(1 << 16, file);
+            return write(&mut w).and_then(|()| w.flush()).with_context(cannot);
+        }
+    }
+    // Through a link to its target, so the link itself survives.
+    let resolved;
+    let path = match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => {
+            resolved = fs::canonicalize(path).with_context(cannot)?;
+            resolved.as_path()
+        }
+        _ => path,
+    };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),

@@ -318,3 +318,39 @@ fn a_closed_pipe_is_not_a_failure() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(o.stderr.is_empty());
 }
+
+#[test]
+fn special_and_linked_outputs_are_written_in_place() {
+    use std::os::unix::fs::FileTypeExt;
+    let cave = testdata("golden/cave.txt");
+    // A device: written to, never replaced by a file (a rename over
+    // /dev/null would turn it into a regular file for every process).
+    let o = run(&[cave.to_str().unwrap(), "-o", "/dev/null"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let meta = std::fs::metadata("/dev/null").unwrap();
+    assert!(
+        meta.file_type().is_char_device(),
+        "/dev/null is still a device"
+    );
+    // A symbolic link: its target gets the output, the link stays.
+    let dir = scratch();
+    let target = dir.join("real.json");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.join("link.json");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let o = run(&[cave.to_str().unwrap(), "-o", link.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(
+        std::fs::read_to_string(&target).unwrap(),
+        golden("cave.txt.outlines.json")
+    );
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 2, "no temporary file left: {names:?}");
+}
