@@ -121,15 +121,32 @@ pub(crate) struct FlatRings {
 }
 
 impl FlatRings {
-    fn len(&self) -> usize {
+    /// An empty buffer, ready for [`FlatRings::push_ring`].
+    pub(crate) fn empty() -> FlatRings {
+        FlatRings {
+            points: Vec::new(),
+            ring_starts: vec![0],
+        }
+    }
+
+    /// Appends a ring.
+    pub(crate) fn push_ring(&mut self, ring: impl IntoIterator<Item = Point>) {
+        self.points.extend(ring);
+        self.ring_starts.push(self.points.len() as u32);
+    }
+
+    /// Number of rings.
+    pub(crate) fn len(&self) -> usize {
         self.ring_starts.len().saturating_sub(1)
     }
 
-    fn ring(&self, i: usize) -> &[Point] {
+    /// Ring `i`.
+    pub(crate) fn ring(&self, i: usize) -> &[Point] {
         &self.points[self.ring_starts[i] as usize..self.ring_starts[i + 1] as usize]
     }
 
-    fn rings(&self) -> impl ExactSizeIterator<Item = &[Point]> + '_ {
+    /// The rings in order.
+    pub(crate) fn rings(&self) -> impl ExactSizeIterator<Item = &[Point]> + '_ {
         (0..self.len()).map(|i| self.ring(i))
     }
 }

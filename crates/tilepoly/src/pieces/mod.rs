@@ -26,7 +26,7 @@ pub struct Pieces {
 impl Pieces {
     /// Number of pieces.
     pub fn num_pieces(&self) -> usize {
-        self.flat.ring_starts.len().saturating_sub(1)
+        self.flat.len()
     }
 
     /// Total number of vertices over all pieces.
@@ -36,13 +36,12 @@ impl Pieces {
 
     /// Piece `i`.
     pub fn piece(&self, i: usize) -> &[Point] {
-        let s = &self.flat.ring_starts;
-        &self.flat.points[s[i] as usize..s[i + 1] as usize]
+        self.flat.ring(i)
     }
 
     /// The pieces in order.
     pub fn pieces(&self) -> impl ExactSizeIterator<Item = &[Point]> + '_ {
-        (0..self.num_pieces()).map(|i| self.piece(i))
+        self.flat.rings()
     }
 
     /// All vertices, piece after piece.
@@ -54,7 +53,7 @@ impl Pieces {
     /// smallest vertex by (y, x), then sorted by that vertex (ties by the
     /// following vertices).
     pub(crate) fn from_flat(mut flat: FlatRings) -> Pieces {
-        let n = flat.ring_starts.len().saturating_sub(1);
+        let n = flat.len();
         for i in 0..n {
             let (a, b) = (
                 flat.ring_starts[i] as usize,
@@ -65,8 +64,7 @@ impl Pieces {
                 r.rotate_left(k);
             }
         }
-        let ring =
-            |i: usize| &flat.points[flat.ring_starts[i] as usize..flat.ring_starts[i + 1] as usize];
+        let ring = |i: usize| flat.ring(i);
         // By first vertex (lattice points are not negative), ties by the whole ring.
         let key = |i: usize| {
             let p = flat.points[flat.ring_starts[i] as usize];
@@ -83,42 +81,12 @@ impl Pieces {
                 })
             });
         }
-        let mut out = FlatRings {
-            points: Vec::with_capacity(flat.points.len()),
-            ring_starts: Vec::with_capacity(n + 1),
-        };
-        out.ring_starts.push(0);
+        let mut out = FlatRings::empty();
+        out.points.reserve(flat.points.len());
         for (_, i) in order {
-            out.points.extend_from_slice(ring(i as usize));
-            out.ring_starts.push(out.points.len() as u32);
+            out.push_ring(ring(i as usize).iter().copied());
         }
         Pieces { flat: out }
-    }
-}
-
-impl FlatRings {
-    /// An empty buffer.
-    pub(crate) fn empty() -> FlatRings {
-        FlatRings {
-            points: Vec::new(),
-            ring_starts: vec![0],
-        }
-    }
-
-    /// Appends a ring.
-    pub(crate) fn push_ring(&mut self, ring: impl IntoIterator<Item = Point>) {
-        self.points.extend(ring);
-        self.ring_starts.push(self.points.len() as u32);
-    }
-
-    /// Number of rings.
-    pub(crate) fn count(&self) -> usize {
-        self.ring_starts.len() - 1
-    }
-
-    /// Ring `i`.
-    pub(crate) fn get(&self, i: usize) -> &[Point] {
-        &self.points[self.ring_starts[i] as usize..self.ring_starts[i + 1] as usize]
     }
 }
 

@@ -381,7 +381,7 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (FlatRings, RectSt
         concave: reflex.len(),
         chords: hchords.len() + vchords.len(),
         chosen,
-        rectangles: rings.count(),
+        rectangles: rings.len(),
     };
     (rings, stats)
 }

@@ -248,7 +248,7 @@ pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Piec
             merge(&t, cap, true, &mut hm);
             tried[p] = true;
         }
-        hm_end.push(hm.count());
+        hm_end.push(hm.len());
     }
     let mut use_rects = vec![false; np];
     let mut rect_poly = Vec::new();
@@ -261,9 +261,9 @@ pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Piec
             options.connectivity == Connectivity::Eight,
         );
         let mut per = vec![0usize; np];
-        rect_poly = (0..rects.count())
+        rect_poly = (0..rects.len())
             .map(|i| {
-                let q = rects.get(i)[0];
+                let q = rects.ring(i)[0];
                 let p = cells.of(q.x as u32, q.y as u32);
                 per[p] += 1;
                 p
@@ -280,13 +280,13 @@ pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Piec
         if !use_rects[p] {
             let start = if p == 0 { 0 } else { hm_end[p - 1] };
             for i in start..hm_end[p] {
-                chosen.push_ring(hm.get(i).iter().copied());
+                chosen.push_ring(hm.ring(i).iter().copied());
             }
         }
     }
     for (i, &p) in rect_poly.iter().enumerate() {
         if use_rects[p] {
-            chosen.push_ring(rect_buf.get(i).iter().copied());
+            chosen.push_ring(rect_buf.ring(i).iter().copied());
         }
     }
     Pieces::from_flat(chosen)
