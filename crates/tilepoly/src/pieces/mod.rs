@@ -90,6 +90,13 @@ impl Pieces {
     }
 }
 
+/// `(b − a) × (c − b)`, exactly: positive where a ring turns left (towards
+/// the solid, a convex corner), negative where it turns right.
+pub(crate) fn turn(a: Point, b: Point, c: Point) -> i64 {
+    (b.x as i64 - a.x as i64) * (c.y as i64 - b.y as i64)
+        - (b.y as i64 - a.y as i64) * (c.x as i64 - b.x as i64)
+}
+
 /// A fast hash for small integer keys (Fx-style multiply and rotate).
 #[derive(Default, Clone, Copy)]
 pub(crate) struct FastHasher(u64);

@@ -176,7 +176,7 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (FlatRings, RectSt
         for i in 0..n {
             let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
             let (din, dout) = ((b.x - a.x, b.y - a.y), (c.x - b.x, c.y - b.y));
-            let cross = din.0 as i64 * dout.1 as i64 - din.1 as i64 * dout.0 as i64;
+            let cross = super::turn(a, b, c);
             // A pinch point (two diagonal solid cells) is two convex corners,
             // though an 8-connected ring turns right there.
             let (px, py) = (b.x as i64, b.y as i64);

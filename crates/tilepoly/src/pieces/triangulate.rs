@@ -2,12 +2,11 @@
 //! (Hertel–Mehlhorn over i_triangle's monotone triangles, longest diagonals
 //! first, under a vertex cap).
 
-use super::Pieces;
+use super::{turn, Pieces};
 use crate::geom::FlatRings;
 use crate::{Connectivity, Grid, Outlines, Point, PolygonRef};
 use i_triangle::advanced::delaunay::IntDelaunay;
 use i_triangle::i_overlay::i_float::int::point::IntPoint;
-use i_triangle::int::triangulation::IntTriangulation;
 use i_triangle::int::triangulator::IntTriangulator;
 use i_triangle::int::unchecked::IntUncheckedTriangulatable;
 
@@ -33,12 +32,25 @@ impl Triangulated {
         }
         self.tris.push(v);
     }
-}
 
-/// `(b − a) × (c − b)`, exactly.
-fn turn(a: Point, b: Point, c: Point) -> i64 {
-    (b.x as i64 - a.x as i64) * (c.y as i64 - b.y as i64)
-        - (b.y as i64 - a.y as i64) * (c.x as i64 - b.x as i64)
+    /// Fills `across` from each triangle's neighbours (any order; an index
+    /// past the triangles is the boundary): the edge `k` a neighbour shares
+    /// is the one whose far vertex, `k + 2`, it lacks.
+    fn link(&mut self, neighbors: impl Iterator<Item = [usize; 3]>) {
+        for (t, nb) in neighbors.enumerate() {
+            let v = self.tris[t];
+            let mut across = [NONE; 3];
+            for u in nb.into_iter().filter(|&u| u < self.tris.len()) {
+                let w = self.tris[u];
+                for k in 0..3 {
+                    if !w.contains(&v[(k + 2) % 3]) {
+                        across[k] = u as u32;
+                    }
+                }
+            }
+            self.across.push(across);
+        }
+    }
 }
 
 /// Triangulates one polygon with its holes over its own vertices:
@@ -65,76 +77,35 @@ pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated, delaunay
         .rings()
         .map(|r| r.iter().map(|p| IntPoint::new(p.x, p.y)).collect())
         .collect();
-    SOLVER.with(|cell| {
-        let (solver, mesh, raw) = &mut *cell.borrow_mut();
-        if !delaunay {
-            let _ = raw;
-            let tri = shape.uncheck_triangulate();
+    if delaunay {
+        SOLVER.with(|cell| {
+            let (solver, mesh) = &mut *cell.borrow_mut();
+            solver.uncheck_delaunay_shape_into(&shape, mesh);
             out.verts
-                .extend(tri.points().iter().map(|p| Point::new(p.x, p.y)));
-            let indices = tri.triangle_indices::<u32>();
-            let neighbors = tri.triangle_neighbors();
-            for v in indices.chunks_exact(3) {
-                out.push_oriented([v[0], v[1], v[2]]);
+                .extend(mesh.points.iter().map(|p| Point::new(p.x, p.y)));
+            for tri in &mesh.triangles {
+                out.push_oriented(tri.vertices.map(|iv| iv.index as u32));
             }
-            for (t, nb) in neighbors.iter().enumerate() {
-                let v = out.tris[t];
-                let mut across = [NONE; 3];
-                for &u in nb {
-                    if u >= out.tris.len() {
-                        continue;
-                    }
-                    let w = out.tris[u];
-                    // The edge of t that u shares: the one whose far vertex u lacks.
-                    for k in 0..3 {
-                        if !w.contains(&v[(k + 2) % 3]) {
-                            across[k] = u as u32;
-                        }
-                    }
-                }
-                out.across.push(across);
-            }
-            return;
-        }
-        solver.uncheck_delaunay_shape_into(&shape, mesh);
+            out.link(mesh.triangles.iter().map(|t| t.neighbors));
+        });
+    } else {
+        let tri = shape.uncheck_triangulate();
         out.verts
-            .extend(mesh.points.iter().map(|p| Point::new(p.x, p.y)));
-        for tri in &mesh.triangles {
-            out.push_oriented(tri.vertices.map(|iv| iv.index as u32));
+            .extend(tri.points().iter().map(|p| Point::new(p.x, p.y)));
+        for v in tri.triangle_indices::<u32>().chunks_exact(3) {
+            out.push_oriented([v[0], v[1], v[2]]);
         }
-        // Neighbours: the triangle across each edge (v[k], v[k+1]).
-        for (t, tri) in mesh.triangles.iter().enumerate() {
-            let v = out.tris[t];
-            let mut across = [NONE; 3];
-            for &nb in &tri.neighbors {
-                if nb >= mesh.triangles.len() {
-                    continue;
-                }
-                let w = out.tris[nb];
-                for k in 0..3 {
-                    let (a, b) = (v[k], v[(k + 1) % 3]);
-                    if w.contains(&a) && w.contains(&b) {
-                        across[k] = nb as u32;
-                    }
-                }
-            }
-            out.across.push(across);
-        }
-    });
+        out.link(tri.triangle_neighbors().into_iter());
+    }
 }
 
-type Solver = (
-    IntTriangulator<i32, u32>,
-    IntDelaunay<i32>,
-    IntTriangulation<i32, u32>,
-);
+/// i_triangle's Delaunay solver and mesh, reused across polygons and calls.
+type Solver = (IntTriangulator<i32, u32>, IntDelaunay<i32>);
 
 thread_local! {
-    /// i_triangle's buffers, reused across polygons and calls.
     static SOLVER: std::cell::RefCell<Solver> = std::cell::RefCell::new((
         IntTriangulator::default(),
         IntDelaunay { triangles: Vec::new(), points: Vec::new() },
-        IntTriangulation::default(),
     ));
 }
 
