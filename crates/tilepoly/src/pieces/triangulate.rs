@@ -206,58 +206,46 @@ impl ConvexOptions {
 /// ```
 pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Pieces {
     let cap = options.max_vertices.max(3);
-    // Per polygon: its Hertel–Mehlhorn pieces, and (cap ≥ 4) its rectangles.
+    // With a cap of 4 or more the rectangles compete, and Hertel–Mehlhorn
+    // runs only where it has a chance.
+    let limit = if cap >= 4 {
+        HM_MAX_VERTICES
+    } else {
+        usize::MAX
+    };
+    let (hm, start) = merged_by_polygon(outlines, cap, limit);
     let np = outlines.num_polygons();
-    let mut hm = FlatRings::empty();
-    let mut hm_end = Vec::with_capacity(np);
-    let mut t = Triangulated::default();
-    let mut tried = vec![false; np];
-    for (p, poly) in outlines.polygons().enumerate() {
-        let n: usize = poly.rings().map(<[Point]>::len).sum();
-        if cap < 4 || n <= HM_MAX_VERTICES {
-            triangulate(poly, &mut t, false);
-            merge(&t, cap, true, &mut hm);
-            tried[p] = true;
-        }
-        hm_end.push(hm.len());
+    let of = |p: usize| start[p]..start[p + 1];
+    if cap < 4 {
+        return Pieces::from_flat(hm);
     }
-    let mut use_rects = vec![false; np];
-    let mut rect_poly = Vec::new();
-    let mut rect_buf = FlatRings::empty();
-    if cap >= 4 {
-        let (rects, _) = super::rects::rect_rings(grid, outlines);
-        let cells = super::rects::CellPolygons::new(
-            grid,
-            outlines,
-            options.connectivity == Connectivity::Eight,
-        );
-        let mut per = vec![0usize; np];
-        rect_poly = (0..rects.len())
-            .map(|i| {
-                let q = rects.ring(i)[0];
-                let p = cells.of(q.x as u32, q.y as u32);
-                per[p] += 1;
-                p
-            })
-            .collect();
-        for p in 0..np {
-            let start = if p == 0 { 0 } else { hm_end[p - 1] };
-            use_rects[p] = !tried[p] || per[p] <= hm_end[p] - start;
-        }
-        rect_buf = rects;
+    let (rects, _) = super::rects::rect_rings(grid, outlines);
+    let cells = super::rects::CellPolygons::new(
+        grid,
+        outlines,
+        options.connectivity == Connectivity::Eight,
+    );
+    let rect_poly: Vec<usize> = rects
+        .rings()
+        .map(|r| cells.of(r[0].x as u32, r[0].y as u32))
+        .collect();
+    let mut per = vec![0usize; np];
+    for &p in &rect_poly {
+        per[p] += 1;
     }
+    // A polygon not tried has no Hertel–Mehlhorn pieces.
+    let use_rects: Vec<bool> = (0..np)
+        .map(|p| of(p).is_empty() || per[p] <= of(p).len())
+        .collect();
     let mut chosen = FlatRings::empty();
-    for p in 0..np {
-        if !use_rects[p] {
-            let start = if p == 0 { 0 } else { hm_end[p - 1] };
-            for i in start..hm_end[p] {
-                chosen.push_ring(hm.ring(i).iter().copied());
-            }
+    for p in (0..np).filter(|&p| !use_rects[p]) {
+        for i in of(p) {
+            chosen.push_ring(hm.ring(i).iter().copied());
         }
     }
-    for (i, &p) in rect_poly.iter().enumerate() {
+    for (r, &p) in rects.rings().zip(&rect_poly) {
         if use_rects[p] {
-            chosen.push_ring(rect_buf.ring(i).iter().copied());
+            chosen.push_ring(r.iter().copied());
         }
     }
     Pieces::from_flat(chosen)
@@ -265,25 +253,35 @@ pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Piec
 
 /// Hertel–Mehlhorn alone, on every polygon (see [`convex`]).
 pub fn hertel_mehlhorn(outlines: &Outlines, options: &ConvexOptions) -> Pieces {
-    let cap = options.max_vertices.max(3);
-    let mut t = Triangulated::default();
-    let mut rings = FlatRings::empty();
-    for poly in outlines.polygons() {
-        triangulate(poly, &mut t, false);
-        merge(&t, cap, true, &mut rings);
-    }
+    let (rings, _) = merged_by_polygon(outlines, options.max_vertices.max(3), usize::MAX);
     Pieces::from_flat(rings)
 }
 
+/// The Hertel–Mehlhorn pieces of every polygon of at most `limit` vertices,
+/// polygon after polygon: polygon `p`'s are rings `start[p]..start[p + 1]`.
+fn merged_by_polygon(outlines: &Outlines, cap: usize, limit: usize) -> (FlatRings, Vec<usize>) {
+    let mut t = Triangulated::default();
+    let mut rings = FlatRings::empty();
+    let mut start = Vec::with_capacity(outlines.num_polygons() + 1);
+    start.push(0);
+    for poly in outlines.polygons() {
+        if poly.rings().map(<[Point]>::len).sum::<usize>() <= limit {
+            triangulate(poly, &mut t, false);
+            merge(&t, cap, &mut rings);
+        }
+        start.push(rings.len());
+    }
+    (rings, start)
+}
+
 /// Hertel–Mehlhorn: merges the triangles of `t` across diagonals, longest
-/// first if `longest_first` (else in triangle order), while the piece stays
-/// convex with at most `cap` corners. Appends the pieces, corners only.
+/// first, while the piece stays convex with at most `cap` corners. Appends the pieces, corners only.
 ///
 /// Each piece is a cycle of slots, one per triangle corner (slot `3t + k` is
 /// vertex `k` of triangle `t` and the edge leaving it), so a merge is O(1):
 /// two slots leave, two links change, and the slots that left hand their
 /// outgoing edges to the survivors.
-pub(crate) fn merge(t: &Triangulated, cap: usize, longest_first: bool, out: &mut FlatRings) {
+fn merge(t: &Triangulated, cap: usize, out: &mut FlatRings) {
     let n = t.tris.len();
     let slots = 3 * n;
     let pts: Vec<Point> = t
@@ -326,10 +324,8 @@ pub(crate) fn merge(t: &Triangulated, cap: usize, longest_first: bool, out: &mut
             }
         }
     }
-    if longest_first {
-        // By length only, stably: ties keep the fixed order the list was built in.
-        diagonals.sort_by_key(|d| d.0);
-    }
+    // Longest first, stably: ties keep the fixed order the list was built in.
+    diagonals.sort_by_key(|d| d.0);
     for &(_, si, sj) in &diagonals {
         let (ti, tj) = (root(&mut owner, si / 3), root(&mut owner, sj / 3));
         if ti == tj {
