@@ -176,14 +176,15 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (FlatRings, RectSt
         for i in 0..n {
             let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
             let (din, dout) = ((b.x - a.x, b.y - a.y), (c.x - b.x, c.y - b.y));
-            let cross = super::turn(a, b, c);
             // A pinch point (two diagonal solid cells) is two convex corners,
             // though an 8-connected ring turns right there.
-            let (px, py) = (b.x as i64, b.y as i64);
-            let pinch = solid(px - 1, py - 1) == solid(px, py)
-                && solid(px, py - 1) == solid(px - 1, py)
-                && solid(px, py) != solid(px - 1, py);
-            if cross < 0 && !pinch {
+            let pinch = || {
+                let (px, py) = (b.x as i64, b.y as i64);
+                solid(px - 1, py - 1) == solid(px, py)
+                    && solid(px, py - 1) == solid(px - 1, py)
+                    && solid(px, py) != solid(px - 1, py)
+            };
+            if super::turn(a, b, c) < 0 && !pinch() {
                 // Rays into the interior: the incoming edge extended, and the
                 // outgoing edge extended backwards.
                 let (sx, sy) = (din.0.signum(), din.1.signum());
@@ -230,35 +231,34 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (FlatRings, RectSt
         }
     };
 
-    // Chords, each found from its left (top) end.
+    // Chords, each found from its left (top) end: the ray stops at a
+    // concave vertex whose own ray points back.
+    let partner = |end: (i64, i64), back: fn(&Reflex) -> bool| {
+        index
+            .get(&(end.0 as i32, end.1 as i32))
+            .copied()
+            .filter(|&j| back(&reflex[j as usize]))
+    };
     let mut hchords: Vec<Chord> = Vec::new();
     let mut vchords: Vec<Chord> = Vec::new();
     for (i, r) in reflex.iter().enumerate() {
         let (x, y) = (r.p.x as i64, r.p.y as i64);
+        let chord = |at: i64, lo: i64, hi: i64, j: u32| Chord {
+            at: at as i32,
+            lo: lo as i32,
+            hi: hi as i32,
+            ends: [i as u32, j],
+        };
         if r.hx > 0 {
             let e = run_right(x as usize, y as usize) as i64;
-            if let Some(&j) = index.get(&(e as i32, y as i32)) {
-                if reflex[j as usize].hx < 0 && e > x {
-                    hchords.push(Chord {
-                        at: y as i32,
-                        lo: x as i32,
-                        hi: e as i32,
-                        ends: [i as u32, j],
-                    });
-                }
+            if let Some(j) = partner((e, y), |q| q.hx < 0).filter(|_| e > x) {
+                hchords.push(chord(y, x, e, j));
             }
         }
         if r.vy > 0 {
             let e = run_down(x as usize, y as usize) as i64;
-            if let Some(&j) = index.get(&(x as i32, e as i32)) {
-                if reflex[j as usize].vy < 0 && e > y {
-                    vchords.push(Chord {
-                        at: x as i32,
-                        lo: y as i32,
-                        hi: e as i32,
-                        ends: [i as u32, j],
-                    });
-                }
+            if let Some(j) = partner((x, e), |q| q.vy < 0).filter(|_| e > y) {
+                vchords.push(chord(x, y, e, j));
             }
         }
     }
