@@ -97,6 +97,15 @@ pub(crate) fn turn(a: Point, b: Point, c: Point) -> i64 {
         - (b.y as i64 - a.y as i64) * (c.x as i64 - b.x as i64)
 }
 
+/// Union-find: the representative of `x` in `parent`, halving the path.
+pub(crate) fn root(parent: &mut [u32], mut x: u32) -> u32 {
+    while parent[x as usize] != x {
+        parent[x as usize] = parent[parent[x as usize] as usize];
+        x = parent[x as usize];
+    }
+    x
+}
+
 /// A fast hash for small integer keys (Fx-style multiply and rotate).
 #[derive(Default, Clone, Copy)]
 pub(crate) struct FastHasher(u64);

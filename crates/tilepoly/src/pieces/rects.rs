@@ -309,7 +309,6 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (FlatRings, RectSt
     let mut hwall = Bits::new(h + 1, w);
     let mut hpoint = Bits::new(w + 1, h + 1);
     let mut resolved = vec![false; reflex.len()];
-    let mut chosen = 0;
     for (c, _) in hchords.iter().zip(&keep_h).filter(|(_, &k)| k) {
         hwall.set_range(c.at as usize, c.lo as usize, c.hi as usize);
         for x in c.lo..=c.hi {
@@ -317,13 +316,11 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (FlatRings, RectSt
         }
         resolved[c.ends[0] as usize] = true;
         resolved[c.ends[1] as usize] = true;
-        chosen += 1;
     }
     for (c, _) in vchords.iter().zip(&keep_v).filter(|(_, &k)| k) {
         vwall.set_range(c.at as usize, c.lo as usize, c.hi as usize);
         resolved[c.ends[0] as usize] = true;
         resolved[c.ends[1] as usize] = true;
-        chosen += 1;
     }
     // Every concave vertex still unresolved: one vertical cut, up to the
     // boundary or the first chosen horizontal chord.
@@ -380,7 +377,7 @@ pub(crate) fn rect_rings(grid: &Grid, outlines: &Outlines) -> (FlatRings, RectSt
     let stats = RectStats {
         concave: reflex.len(),
         chords: hchords.len() + vchords.len(),
-        chosen,
+        chosen: keep_h.iter().chain(&keep_v).filter(|&&k| k).count(),
         rectangles: rings.len(),
     };
     (rings, stats)
@@ -404,43 +401,25 @@ impl CellPolygons {
         let mut row = Vec::with_capacity(h as usize + 1);
         for y in 0..h {
             row.push(runs.len());
-            let bits = grid.row(y);
             let mut x = 0u32;
+            // Each run: its first solid cell at or after x, to the cell past its end.
             while x < w {
-                // Next solid cell at or after x, then the next empty one.
-                let find = |from: u32, solid: bool| -> u32 {
-                    let mut k = (from / 64) as usize;
-                    let flip = if solid { 0 } else { u64::MAX };
-                    let mut word = (bits[k] ^ flip) & (u64::MAX << (from % 64));
-                    loop {
-                        if word != 0 {
-                            return (k as u32 * 64 + word.trailing_zeros()).min(w);
-                        }
-                        k += 1;
-                        if k == bits.len() {
-                            return w;
-                        }
-                        word = bits[k] ^ flip;
-                    }
+                let x0 = if grid.get(x, y) {
+                    x
+                } else {
+                    grid.run_end(y, x) + 1
                 };
-                let x0 = find(x, true);
                 if x0 >= w {
                     break;
                 }
-                let x1 = find(x0, false);
+                let x1 = grid.run_end(y, x0) + 1;
                 runs.push((x0, x1));
                 x = x1;
             }
         }
         row.push(runs.len());
         let mut parent: Vec<u32> = (0..runs.len() as u32).collect();
-        fn find(p: &mut [u32], mut x: u32) -> u32 {
-            while p[x as usize] != x {
-                p[x as usize] = p[p[x as usize] as usize];
-                x = p[x as usize];
-            }
-            x
-        }
+        let find = super::root;
         let touch = eight as u32;
         for y in 1..h as usize {
             let (mut i, mut j) = (row[y - 1], row[y]);

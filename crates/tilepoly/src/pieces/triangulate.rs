@@ -300,13 +300,7 @@ fn merge(t: &Triangulated, cap: usize, out: &mut FlatRings) {
     let mut moved: Vec<u32> = (0..slots as u32).collect();
     let mut owner: Vec<u32> = (0..n as u32).collect();
     let mut corners: Vec<u32> = vec![3; n];
-    fn root(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            p[x as usize] = p[p[x as usize] as usize];
-            x = p[x as usize];
-        }
-        x
-    }
+    use super::root;
     // Diagonals: (−length², slot of a → b in one triangle, slot of b → a in the other).
     let mut diagonals: Vec<(i64, u32, u32)> = Vec::with_capacity(3 * n / 2);
     for (i, (v, across)) in t.tris.iter().zip(&t.across).enumerate() {
