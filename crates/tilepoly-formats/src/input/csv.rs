@@ -119,6 +119,20 @@ mod tests {
             read_csv(b"1", &ReadOptions::default().with_solid(SolidRule::Shapes)),
             Err(ReadError::Rule { .. })
         ));
+        // No class, or one name twice: an error, not a panic.
+        let none = ReadOptions::default().with_classes(Vec::new());
+        assert!(read_csv(b"1", &none)
+            .unwrap_err()
+            .to_string()
+            .contains("no class"));
+        let twice = ReadOptions::default().with_classes(vec![
+            ClassSpec::new("a", SolidRule::Any),
+            ClassSpec::new("a", SolidRule::Values(vec![2])),
+        ]);
+        assert!(read_csv(b"1", &twice)
+            .unwrap_err()
+            .to_string()
+            .contains("given twice"));
         assert_eq!(read("").unwrap().width, 0);
     }
 

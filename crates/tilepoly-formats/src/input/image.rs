@@ -14,7 +14,6 @@ use crate::Map;
 /// [`ReadError::Image`] for bytes that are not a PNG or a corrupt one;
 /// [`ReadError::TooLarge`] from the header alone, before the pixels are decoded.
 pub fn read_png(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
-    options.check_classes()?;
     for c in &options.classes {
         if !matches!(
             c.rule,

@@ -1,7 +1,7 @@
 //! LDtk projects: IntGrid layers, one map per level, external `.ldtkl` level files.
 
 use super::{
-    json_error, looks_like_collision, quoted, InputFormat, Loaded, ReadError, ReadOptions,
+    claim, json_error, looks_like_collision, quoted, InputFormat, Loaded, ReadError, ReadOptions,
     Resources,
 };
 use serde::Deserialize;
@@ -110,7 +110,6 @@ pub fn read_ldtk(
     resources: &mut dyn Resources,
     options: &ReadOptions,
 ) -> Result<Loaded, ReadError> {
-    options.check_classes()?;
     let matchers = options
         .classes
         .iter()
@@ -245,13 +244,7 @@ pub fn read_ldtk(
             }
             for (i, &v) in inst.int_grid_csv.iter().enumerate() {
                 if let Some(k) = matchers.iter().position(|m| m(v)) {
-                    let (x, y) = ((i as u64 % w) as u32, (i as u64 / w) as u32);
-                    if !grids[..k].iter().any(|g| g.get(x, y)) {
-                        grids[k].set(x, y, true);
-                        for g in &mut grids[k + 1..] {
-                            g.set(x, y, false);
-                        }
-                    }
+                    claim(&mut grids, k, (i as u64 % w) as u32, (i as u64 / w) as u32);
                 }
             }
         }

@@ -395,6 +395,7 @@ impl ReadOptions {
 
     /// Empty grids, one per class, after checking the size.
     pub(crate) fn grids(&self, width: u64, height: u64) -> Result<Vec<Grid>, ReadError> {
+        self.check_classes()?;
         self.check_size(width, height)?;
         self.classes
             .iter()
@@ -416,8 +417,9 @@ impl ReadOptions {
         Map::new(classes).expect("at least one class, all the same size")
     }
 
-    /// Refuses an empty class list or a repeated class name.
-    pub(crate) fn check_classes(&self) -> Result<(), ReadError> {
+    /// Refuses an empty class list or a repeated class name (checked by
+    /// [`ReadOptions::grids`], which every reader goes through).
+    fn check_classes(&self) -> Result<(), ReadError> {
         if self.classes.is_empty() {
             return Err(ReadError::Invalid("no class to read".into()));
         }
@@ -543,8 +545,7 @@ impl InputFormat {
         resources: &mut dyn Resources,
         options: &ReadOptions,
     ) -> Result<Loaded, ReadError> {
-        options.check_classes()?;
-        let _ = (source, &resources);
+        let _ = (source, &resources); // unused when the map formats are not built
         match self {
             InputFormat::Text => read_text(bytes, options).map(Loaded::one),
             InputFormat::Csv => read_csv(bytes, options).map(Loaded::one),
@@ -701,6 +702,7 @@ pub enum ReadError {
     NotBuilt(InputFormat),
 }
 
+#[cfg(any(feature = "tiled", feature = "ldtk"))]
 /// Names quoted and joined for an error message (`'a', 'b'`), or `none`.
 pub(crate) fn quoted<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
     let v: Vec<String> = names.into_iter().map(|n| format!("'{n}'")).collect();
@@ -725,6 +727,20 @@ pub(crate) fn json_error(what: &str, e: &serde_json::Error) -> ReadError {
     ReadError::Syntax(format!("{}:{}: {what}{kind}{cause}", e.line(), e.column()))
 }
 
+#[cfg(any(feature = "tiled", feature = "ldtk"))]
+/// Gives cell (x, y) to class `k`, unless an earlier class already has it,
+/// taking it from any later one: with several layers, a cell belongs to the
+/// first class any of its tiles matches.
+pub(crate) fn claim(grids: &mut [Grid], k: usize, x: u32, y: u32) {
+    if !grids[..k].iter().any(|g| g.get(x, y)) {
+        grids[k].set(x, y, true);
+        for g in &mut grids[k + 1..] {
+            g.set(x, y, false);
+        }
+    }
+}
+
+#[cfg(any(feature = "tiled", feature = "ldtk"))]
 /// Whether a layer name or class reads like a collision layer.
 pub(crate) fn looks_like_collision(name: &str) -> bool {
     let n = name.to_ascii_lowercase();

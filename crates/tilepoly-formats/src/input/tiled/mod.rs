@@ -10,7 +10,9 @@ mod tmx;
 pub use tmj::read_tmj;
 pub use tmx::read_tmx;
 
-use super::{looks_like_collision, quoted, InputFormat, Loaded, ReadError, ReadOptions, SolidRule};
+use super::{
+    claim, looks_like_collision, quoted, InputFormat, Loaded, ReadError, ReadOptions, SolidRule,
+};
 use std::collections::HashMap;
 
 /// A Tiled map as far as collision needs it.
@@ -267,15 +269,7 @@ impl TileMap {
                         }
                     };
                     if let Some(k) = class {
-                        // Earlier layers do not take a cell from a later class match:
-                        // a cell belongs to the first class any of its tiles matches.
-                        let (gx, gy) = ((x - x0) as u32, (y - y0) as u32);
-                        if !grids[..k].iter().any(|g| g.get(gx, gy)) {
-                            grids[k].set(gx, gy, true);
-                            for g in &mut grids[k + 1..] {
-                                g.set(gx, gy, false);
-                            }
-                        }
+                        claim(&mut grids, k, (x - x0) as u32, (y - y0) as u32);
                     }
                 }
             }

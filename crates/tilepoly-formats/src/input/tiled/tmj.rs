@@ -146,7 +146,6 @@ pub fn read_tmj(
     resources: &mut dyn Resources,
     options: &ReadOptions,
 ) -> Result<Loaded, ReadError> {
-    options.check_classes()?;
     let map: JMap = serde_json::from_slice(bytes).map_err(|e| json_error("", &e))?;
     if map.orientation != "orthogonal" {
         return Err(ReadError::Unsupported(format!(

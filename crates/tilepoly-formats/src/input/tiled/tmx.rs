@@ -50,7 +50,6 @@ pub fn read_tmx(
     resources: &mut dyn Resources,
     options: &ReadOptions,
 ) -> Result<Loaded, ReadError> {
-    options.check_classes()?;
     let text = std::str::from_utf8(bytes).map_err(|e| {
         let (line, column) = line_col(bytes, e.valid_up_to());
         ReadError::NotUtf8 { line, column }
