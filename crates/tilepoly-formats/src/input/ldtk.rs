@@ -1,7 +1,7 @@
 //! LDtk projects: IntGrid layers, one map per level, external `.ldtkl` level files.
 
 use super::{
-    claim, json_error, looks_like_collision, quoted, InputFormat, Loaded, ReadError, ReadOptions,
+    claim, json_error, quoted, select_layers, InputFormat, Loaded, ReadError, ReadOptions,
     Resources,
 };
 use serde::Deserialize;
@@ -122,43 +122,12 @@ pub fn read_ldtk(
         .iter()
         .filter(|l| l.kind == "IntGrid")
         .collect();
-    let available = || quoted(intgrid.iter().map(|l| l.identifier.as_str()));
-    let chosen: Vec<&LayerDef> = if options.layers.is_empty() {
-        let found: Vec<&LayerDef> = intgrid
-            .iter()
-            .copied()
-            .filter(|l| looks_like_collision(&l.identifier))
-            .collect();
-        if found.is_empty() {
-            return Err(ReadError::NoCollisionLayer {
-                what: "IntGrid layer",
-                available: available(),
-            });
-        }
-        found
-    } else {
-        let mut out = Vec::new();
-        for want in &options.layers {
-            let matching: Vec<&LayerDef> = intgrid
-                .iter()
-                .copied()
-                .filter(|l| want == "*" || &l.identifier == want)
-                .collect();
-            if matching.is_empty() && want != "*" {
-                return Err(ReadError::UnknownName {
-                    what: "IntGrid layer",
-                    name: want.clone(),
-                    available: available(),
-                });
-            }
-            for l in matching {
-                if !out.iter().any(|o: &&LayerDef| o.identifier == l.identifier) {
-                    out.push(l);
-                }
-            }
-        }
-        out
-    };
+    let chosen = select_layers(
+        &intgrid,
+        |l| (&l.identifier, ""),
+        &options.layers,
+        "IntGrid layer",
+    )?;
     let grid_size = chosen.first().map_or(1, |l| l.grid_size.max(1));
     if let Some(other) = chosen.iter().find(|l| l.grid_size.max(1) != grid_size) {
         return Err(ReadError::Invalid(format!(

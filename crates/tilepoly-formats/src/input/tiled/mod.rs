@@ -10,9 +10,7 @@ mod tmx;
 pub use tmj::read_tmj;
 pub use tmx::read_tmx;
 
-use super::{
-    claim, looks_like_collision, quoted, InputFormat, Loaded, ReadError, ReadOptions, SolidRule,
-};
+use super::{claim, quoted, select_layers, InputFormat, Loaded, ReadError, ReadOptions, SolidRule};
 use std::collections::HashMap;
 
 /// A Tiled map as far as collision needs it.
@@ -120,42 +118,8 @@ impl TileMap {
 
     /// The layers that `options` selects.
     fn select(&self, options: &ReadOptions) -> Result<Vec<&TileLayer>, ReadError> {
-        let available = || quoted(self.layers.iter().map(|l| l.name.as_str()));
-        if options.layers.is_empty() {
-            let found: Vec<&TileLayer> = self
-                .layers
-                .iter()
-                .filter(|l| looks_like_collision(&l.name) || looks_like_collision(&l.class))
-                .collect();
-            if found.is_empty() {
-                return Err(ReadError::NoCollisionLayer {
-                    what: "tile layer",
-                    available: available(),
-                });
-            }
-            return Ok(found);
-        }
-        let mut out: Vec<&TileLayer> = Vec::new();
-        for want in &options.layers {
-            let matching: Vec<&TileLayer> = self
-                .layers
-                .iter()
-                .filter(|l| want == "*" || &l.name == want)
-                .collect();
-            if matching.is_empty() && want != "*" {
-                return Err(ReadError::UnknownName {
-                    what: "tile layer",
-                    name: want.clone(),
-                    available: available(),
-                });
-            }
-            for l in matching {
-                if !out.iter().any(|o| std::ptr::eq(*o, l)) {
-                    out.push(l);
-                }
-            }
-        }
-        Ok(out)
+        let all: Vec<&TileLayer> = self.layers.iter().collect();
+        select_layers(&all, |l| (&l.name, &l.class), &options.layers, "tile layer")
     }
 
     /// The grids of `options`' classes over the selected layers.
