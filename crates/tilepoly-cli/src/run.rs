@@ -50,14 +50,14 @@ pub fn run(args: &Args) -> Result<()> {
             bail!("{}: the output would overwrite the input", out.display());
         }
     }
-    let out_format = match args.format {
-        Some(Format::Json) => Out::Plain(OutputFormat::Json),
-        Some(Format::Geojson) => Out::Plain(OutputFormat::GeoJson),
-        Some(Format::Svg) => Out::Plain(OutputFormat::Svg),
-        Some(Format::Tiled) => Out::Tiled,
+    let plain = match args.format {
+        Some(Format::Json) => Some(OutputFormat::Json),
+        Some(Format::Geojson) => Some(OutputFormat::GeoJson),
+        Some(Format::Svg) => Some(OutputFormat::Svg),
+        Some(Format::Tiled) => None,
         None => match args.output.as_deref() {
-            Some(p) if is_tiled_path(p) => Out::Tiled,
-            p => Out::Plain(
+            Some(p) if is_tiled_path(p) => None,
+            p => Some(
                 p.and_then(Path::extension)
                     .and_then(|e| e.to_str())
                     .and_then(OutputFormat::from_extension)
@@ -65,13 +65,14 @@ pub fn run(args: &Args) -> Result<()> {
             ),
         },
     };
-    let tiled_form = match (out_format, format) {
-        (Out::Tiled, InputFormat::Tiled) => Some(TiledForm::Tmx),
-        (Out::Tiled, InputFormat::TiledJson) => Some(TiledForm::Tmj),
-        (Out::Tiled, _) => bail!(
+    // Tiled output is the input map with layers added, in the input's own form.
+    let out = match (plain, format) {
+        (Some(f), _) => Out::Plain(f),
+        (None, InputFormat::Tiled) => Out::Tiled(TiledForm::Tmx),
+        (None, InputFormat::TiledJson) => Out::Tiled(TiledForm::Tmj),
+        (None, _) => bail!(
             "{name}: Tiled output adds object layers to the input map, so the input must be a Tiled map (.tmx or .tmj), not {format}"
         ),
-        _ => None,
     };
 
     let bytes = if from_stdin {
@@ -103,7 +104,7 @@ pub fn run(args: &Args) -> Result<()> {
         eprintln!("tilepoly: warning: {name}: {w}");
     }
     // Only Tiled output needs the input again.
-    let bytes = if tiled_form.is_some() {
+    let bytes = if matches!(out, Out::Tiled(_)) {
         bytes
     } else {
         Vec::new()
@@ -164,14 +165,13 @@ pub fn run(args: &Args) -> Result<()> {
         transform = transform.with_y_up(0);
     }
     let doc = Document::of_maps(transform, maps).with_connectivity(connectivity);
-    if tiled_form.is_some() && doc.maps.len() != 1 {
+    if matches!(out, Out::Tiled(_)) && doc.maps.len() != 1 {
         bail!("{name}: Tiled output holds one map");
     }
     let write = |mut w: &mut dyn Write| -> io::Result<()> {
-        match (out_format, tiled_form) {
-            (_, Some(form)) => write_tiled(&mut w, &bytes, form, &doc),
-            (Out::Plain(f), None) => f.write(&mut w, &doc),
-            (Out::Tiled, None) => unreachable!("checked above"),
+        match out {
+            Out::Tiled(form) => write_tiled(&mut w, &bytes, form, &doc),
+            Out::Plain(f) => f.write(&mut w, &doc),
         }
     };
     match &args.output {
@@ -220,11 +220,11 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-/// The output kind.
+/// The output: a format of its own, or the input Tiled map with layers added.
 #[derive(Clone, Copy)]
 enum Out {
     Plain(OutputFormat),
-    Tiled,
+    Tiled(TiledForm),
 }
 
 /// `": "` before a message that does not start with a line:column, else `":"`.
