@@ -9,6 +9,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use i_triangle::advanced::delaunay::IntDelaunay;
 use i_triangle::i_overlay::i_float::int::point::IntPoint;
 use i_triangle::int::triangulator::IntTriangulator;
+use i_triangle::int::unchecked::IntUncheckedTriangulatable;
 use std::hint::black_box;
 use std::time::Duration;
 use testkit::MapKind;
@@ -67,6 +68,19 @@ fn bench(c: &mut Criterion) {
                     .collect()
             })
             .collect();
+        // The monotone sweep without Delaunay flips, which `convex` merges.
+        group.bench_with_input(
+            BenchmarkId::new("i_triangle-monotone", kind.name()),
+            &shapes,
+            |b, shapes| {
+                b.iter(|| {
+                    shapes
+                        .iter()
+                        .map(|s| s.uncheck_triangulate().triangle_indices::<u32>().len() / 3)
+                        .sum::<usize>()
+                })
+            },
+        );
         group.bench_with_input(
             BenchmarkId::new("i_triangle", kind.name()),
             &shapes,

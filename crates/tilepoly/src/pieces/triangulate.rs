@@ -55,7 +55,7 @@ impl Triangulated {
 
 /// Triangulates one polygon with its holes over its own vertices:
 /// constrained Delaunay if `delaunay`, else i_triangle's monotone sweep
-/// (about three times faster; [`convex`] merges its triangles anyway).
+/// (2–3× faster, `benches/pieces.rs`; [`convex`] merges its triangles anyway).
 pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated, delaunay: bool) {
     out.verts.clear();
     out.tris.clear();
@@ -182,7 +182,7 @@ impl ConvexOptions {
 /// of `grid` (whose outlines are `outlines`) exactly, interiors disjoint.
 ///
 /// Hertel–Mehlhorn over a triangulation (i_triangle's monotone sweep, about
-/// three times faster than its Delaunay one; merging makes the triangles'
+/// 2–3× faster than its Delaunay one; merging makes the triangles'
 /// shape moot), which never
 /// fails (every triangle is already a valid piece): diagonals are removed
 /// longest first while the merged piece stays convex and under the cap; a
