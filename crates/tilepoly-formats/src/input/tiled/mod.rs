@@ -13,6 +13,54 @@ pub use tmx::read_tmx;
 use super::{claim, quoted, select_layers, InputFormat, Loaded, ReadError, ReadOptions, SolidRule};
 use std::collections::HashMap;
 
+/// All the layer data a map may decode, over all its layers and chunks:
+/// four times the cell limit, so a small file of repeated or compressed
+/// chunks cannot grow without bound.
+#[derive(Default)]
+pub(crate) struct Budget(u64);
+
+impl Budget {
+    pub(crate) fn add(&mut self, w: u32, h: u32, options: &ReadOptions) -> Result<(), ReadError> {
+        self.0 = self.0.saturating_add(w as u64 * h as u64);
+        let limit = options.max_cells.saturating_mul(4);
+        if self.0 > limit {
+            return Err(ReadError::Invalid(format!(
+                "the layers declare more than {limit} cells of data in all (4 × --max-cells)"
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The bounding box (x0, y0, x1, y1) of the chunks added so far.
+#[derive(Debug, Default, Clone, Copy)]
+pub(crate) struct Bounds(pub Option<(i64, i64, i64, i64)>);
+
+impl Bounds {
+    pub(crate) fn add(&mut self, x: i64, y: i64, w: u32, h: u32) {
+        let (x1, y1) = (x + w as i64, y + h as i64);
+        let b = self.0.get_or_insert((x, y, x1, y1));
+        *b = (b.0.min(x), b.1.min(y), b.2.max(x1), b.3.max(y1));
+    }
+}
+
+impl Budget {
+    /// Counts a chunk of an infinite layer, after checking that the layer's
+    /// chunks so far (`bounds`, which it grows) fit the cell limit together.
+    pub(crate) fn chunk(
+        &mut self,
+        bounds: &mut Bounds,
+        (x, y, w, h): (i64, i64, u32, u32),
+        options: &ReadOptions,
+    ) -> Result<(), ReadError> {
+        options.check_size(w as u64, h as u64)?;
+        bounds.add(x, y, w, h);
+        let (x0, y0, x1, y1) = bounds.0.expect("just added");
+        options.check_size((x1 - x0) as u64, (y1 - y0) as u64)?;
+        self.add(w, h, options)
+    }
+}
+
 /// A Tiled map as far as collision needs it.
 #[derive(Debug, Default)]
 pub(crate) struct TileMap {
@@ -142,20 +190,11 @@ impl TileMap {
         let layers = self.select(options)?;
         // The extent: the map for a finite map, the chunks' bounding box for an infinite one.
         let (x0, y0, x1, y1) = if self.infinite {
-            let mut b = (i64::MAX, i64::MAX, i64::MIN, i64::MIN);
+            let mut b = Bounds::default();
             for c in layers.iter().flat_map(|l| &l.chunks) {
-                b = (
-                    b.0.min(c.x),
-                    b.1.min(c.y),
-                    b.2.max(c.x + c.width as i64),
-                    b.3.max(c.y + c.height as i64),
-                );
+                b.add(c.x, c.y, c.width, c.height);
             }
-            if b.0 > b.2 {
-                (0, 0, 0, 0)
-            } else {
-                b
-            }
+            b.0.unwrap_or((0, 0, 0, 0))
         } else {
             (0, 0, self.width as i64, self.height as i64)
         };

@@ -2,8 +2,7 @@
 //! `.tsj` external tilesets, with serde structs of our own.
 
 use super::data;
-use super::tmx::Budget;
-use super::{Chunk, TileInfo, TileLayer, TileMap, TilesetInfo};
+use super::{Bounds, Budget, Chunk, TileInfo, TileLayer, TileMap, TilesetInfo};
 use crate::input::{json_error, Loaded, ReadError, ReadOptions, Resources};
 use serde::Deserialize;
 use std::path::Path;
@@ -229,9 +228,8 @@ fn flatten(
         match l.kind.as_str() {
             "group" => flatten(l.layers, infinite, options, budget, out)?,
             "tilelayer" => {
-                let mut decode = |data: JData, w: u32, h: u32| -> Result<Vec<u32>, ReadError> {
-                    options.check_size(w as u64, h as u64)?;
-                    budget.add(w, h, options)?;
+                // Sizes are checked (and counted in `budget`) before each decode.
+                let decode = |data: JData, w: u32, h: u32| -> Result<Vec<u32>, ReadError> {
                     let expected = w as usize * h as usize;
                     let gids = match data {
                         JData::Gids(g) => g,
@@ -259,7 +257,7 @@ fn flatten(
                 };
                 let mut chunks = Vec::new();
                 if infinite {
-                    let mut b: Option<(i64, i64, i64, i64)> = None;
+                    let mut bounds = Bounds::default();
                     for c in l.chunks {
                         if c.x.abs() > 1 << 30 || c.y.abs() > 1 << 30 {
                             return Err(ReadError::LayerData {
@@ -267,11 +265,7 @@ fn flatten(
                                 message: format!("chunk at ({}, {}) is too far out", c.x, c.y),
                             });
                         }
-                        // The layer's chunks so far must fit the cell limit together.
-                        let (x1, y1) = (c.x + c.width as i64, c.y + c.height as i64);
-                        let bb = b.get_or_insert((c.x, c.y, x1, y1));
-                        *bb = (bb.0.min(c.x), bb.1.min(c.y), bb.2.max(x1), bb.3.max(y1));
-                        options.check_size((bb.2 - bb.0) as u64, (bb.3 - bb.1) as u64)?;
+                        budget.chunk(&mut bounds, (c.x, c.y, c.width, c.height), options)?;
                         let gids = decode(c.data, c.width, c.height)?;
                         chunks.push(Chunk {
                             x: c.x,
@@ -286,6 +280,8 @@ fn flatten(
                         layer: l.name.clone(),
                         message: "tile layer without data".into(),
                     })?;
+                    options.check_size(l.width as u64, l.height as u64)?;
+                    budget.add(l.width, l.height, options)?;
                     let gids = decode(data, l.width, l.height)?;
                     chunks.push(Chunk {
                         x: 0,

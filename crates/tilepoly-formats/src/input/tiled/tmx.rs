@@ -14,7 +14,7 @@
 //! tile layers must match ours in number, order and names.
 
 use super::data::{self, FLAGS};
-use super::{Chunk, TileInfo, TileLayer, TileMap, TilesetInfo};
+use super::{Bounds, Budget, Chunk, TileInfo, TileLayer, TileMap, TilesetInfo};
 use crate::input::{line_col, Loaded, ReadError, ReadOptions, Resources};
 use quick_xml::events::{BytesStart, Event};
 use std::io::Cursor;
@@ -406,25 +406,6 @@ pub(crate) struct Patched {
     pub unknown: Vec<usize>,
 }
 
-/// All the layer data a map may decode, over all its layers and chunks:
-/// four times the cell limit, so a small file of repeated or compressed
-/// chunks cannot grow without bound.
-#[derive(Default)]
-pub(crate) struct Budget(u64);
-
-impl Budget {
-    pub(crate) fn add(&mut self, w: u32, h: u32, options: &ReadOptions) -> Result<(), ReadError> {
-        self.0 = self.0.saturating_add(w as u64 * h as u64);
-        let limit = options.max_cells.saturating_mul(4);
-        if self.0 > limit {
-            return Err(ReadError::Invalid(format!(
-                "the layers declare more than {limit} cells of data in all (4 × --max-cells)"
-            )));
-        }
-        Ok(())
-    }
-}
-
 /// What the scan learns.
 #[derive(Debug, Default)]
 struct Scan {
@@ -442,8 +423,8 @@ struct ScannedLayer {
     height: u32,
     /// Its cells, checked: one chunk for a finite map.
     chunks: Vec<Chunk>,
-    /// The bounding box of its chunks so far (x0, y0, x1, y1).
-    bounds: Option<(i64, i64, i64, i64)>,
+    /// The bounding box of its chunks so far.
+    bounds: Bounds,
 }
 
 /// The data element being read.
@@ -571,7 +552,7 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
                     width: num(&e, "width", 0).map_err(err)?,
                     height: num(&e, "height", 0).map_err(err)?,
                     chunks: Vec::new(),
-                    bounds: None,
+                    bounds: Bounds::default(),
                 });
             }
             ("data", Some("layer")) if layer_depth == stack.len().checked_sub(1) => {
@@ -602,21 +583,11 @@ fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError> {
                 let y: i64 = num(&e, "y", 0).map_err(err)?;
                 let w: u32 = num(&e, "width", 0).map_err(err)?;
                 let h: u32 = num(&e, "height", 0).map_err(err)?;
-                options.check_size(w as u64, h as u64)?;
                 if x.abs() > 1 << 30 || y.abs() > 1 << 30 {
                     return Err(at(&reader, format!("chunk at ({x}, {y}) is too far out")));
                 }
-                // The layer's chunks so far must fit the cell limit together.
                 let layer = out.layers.last_mut().expect("inside a tile layer");
-                let b = layer.bounds.get_or_insert((x, y, x, y));
-                *b = (
-                    b.0.min(x),
-                    b.1.min(y),
-                    b.2.max(x + w as i64),
-                    b.3.max(y + h as i64),
-                );
-                options.check_size((b.2 - b.0) as u64, (b.3 - b.1) as u64)?;
-                decoded.add(w, h, options)?;
+                decoded.chunk(&mut layer.bounds, (x, y, w, h), options)?;
                 let (encoding, compression) = chunk_encoding.clone();
                 pending = Some(Pending {
                     encoding,
