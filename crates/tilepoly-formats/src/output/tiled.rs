@@ -1,7 +1,8 @@
 //! Tiled write-back: the input map, unchanged, with one object layer per class
 //! holding the geometry as polygon objects in pixel coordinates.
 
-use super::{xml_escape, Document, Geometry, MapGeometry, Mode};
+use super::{xml_escape, Document, Geometry, Mode};
+use crate::Transform;
 use std::io::{self, Write};
 use tilepoly::Point;
 
@@ -15,13 +16,12 @@ pub enum TiledForm {
     Tmj,
 }
 
-/// One object to add: a ring in pixels, its name and type; a rectangle
-/// object if `rect`, else a polygon.
+/// One object to add: a ring in pixels, its name and type (a rectangle
+/// object for type `rect`, else a polygon).
 struct Object {
     kind: &'static str,
     name: String,
     points: Vec<(i64, i64)>,
-    rect: bool,
 }
 
 /// The object layers to add: (layer name, objects), one per class.
@@ -31,14 +31,12 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
             "Tiled output holds one map; this input has several levels",
         ));
     };
+    // Tiled's pixels: the map's own frame at its tile size, y down.
     let (tw, th) = map.tile_pixels.unwrap_or((1, 1));
-    let px = |m: &MapGeometry, p: Point| {
-        (
-            (p.x as i64 + m.origin.0) * tw as i64,
-            (p.y as i64 + m.origin.1) * th as i64,
-        )
-    };
-    let ring = |r: &[Point]| r.iter().map(|&p| px(map, p)).collect::<Vec<_>>();
+    let pixels = Transform::default()
+        .with_tile_size(tw as f64, th as f64)
+        .for_map(map.origin, map.height);
+    let ring = |r: &[Point]| r.iter().map(|&p| pixels.apply_int(p)).collect::<Vec<_>>();
     Ok(map
         .classes
         .iter()
@@ -51,14 +49,12 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
                             kind: "outer",
                             name: format!("polygon {i}"),
                             points: ring(poly.outer()),
-                            rect: false,
                         });
                         for (j, hole) in poly.holes().enumerate() {
                             objects.push(Object {
                                 kind: "hole",
                                 name: format!("polygon {i} hole {j}"),
                                 points: ring(hole),
-                                rect: false,
                             });
                         }
                     }
@@ -69,7 +65,6 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
                             kind: "bridged",
                             name: format!("polygon {i}"),
                             points: ring(r),
-                            rect: false,
                         });
                     }
                 }
@@ -84,7 +79,6 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
                             kind,
                             name: format!("piece {i}"),
                             points: ring(piece),
-                            rect: *mode == Mode::Rects,
                         });
                     }
                 }
@@ -179,7 +173,7 @@ fn write_tmx(
         layer_id += 1;
         for o in objects {
             let (x0, y0) = o.points[0];
-            if o.rect {
+            if o.kind == "rect" {
                 let (x1, y1) = o.points[2];
                 writeln!(
                     added,
@@ -264,7 +258,7 @@ fn write_tmj(
                 let (x0, y0) = o.points[0];
                 let id = object_id;
                 object_id += 1;
-                if o.rect {
+                if o.kind == "rect" {
                     let (x1, y1) = o.points[2];
                     return json!({
                         "id": id, "name": o.name, "type": o.kind,
