@@ -6,13 +6,9 @@
 //! - [`greedy_rows`]: runs of solid cells per row, merged down while the
 //!   next row has the same run (the bevy_ecs_ldtk walls example).
 
+use crate::pieces::turn;
 use std::collections::HashMap;
 use tilepoly::{Bridged, Grid, Point};
-
-fn turn(a: Point, b: Point, c: Point) -> i64 {
-    (b.x as i64 - a.x as i64) * (c.y as i64 - b.y as i64)
-        - (b.y as i64 - a.y as i64) * (c.x as i64 - b.x as i64)
-}
 
 /// Whether `p` lies in triangle `a b c` (counterclockwise), boundary included.
 fn in_triangle(a: Point, b: Point, c: Point, p: Point) -> bool {

@@ -25,7 +25,8 @@ pub enum PieceKind {
     Rects,
 }
 
-fn turn(a: Point, b: Point, c: Point) -> i64 {
+/// `(b − a) × (c − b)`: positive for a left turn (solid on the left).
+pub(crate) fn turn(a: Point, b: Point, c: Point) -> i64 {
     (b.x as i64 - a.x as i64) * (c.y as i64 - b.y as i64)
         - (b.y as i64 - a.y as i64) * (c.x as i64 - b.x as i64)
 }
