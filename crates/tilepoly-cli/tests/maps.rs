@@ -36,11 +36,16 @@ fn map_with_external_tileset() -> (PathBuf, PathBuf) {
     (dir, input)
 }
 
-fn run<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Output {
+fn run(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_tilepoly"))
         .args(args)
         .output()
         .unwrap()
+}
+
+/// A path as a command-line argument.
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
 }
 
 fn stderr(o: &Output) -> String {
@@ -91,11 +96,11 @@ fn tiled_ldtk_and_png_through_the_cli() {
     // Tiled XML with a property rule: the area is the manifest's solid cell count.
     let tmx = maps("phaser3-tilemap-blog-posts/post-1/assets/tilemaps/tuxemon-town.tmx");
     let o = run(&[
-        tmx.as_os_str(),
-        "--layer".as_ref(),
-        "World".as_ref(),
-        "--solid".as_ref(),
-        "property:collides".as_ref(),
+        path(&tmx),
+        "--layer",
+        "World",
+        "--solid",
+        "property:collides",
     ]);
     let from_tmx = json(&o);
     let areas = class_areas(&from_tmx);
@@ -107,18 +112,18 @@ fn tiled_ldtk_and_png_through_the_cli() {
     // The same map in Tiled JSON gives the same document.
     let tmj = maps("phaser3-tilemap-blog-posts/post-1/assets/tilemaps/tuxemon-town.json");
     let o = run(&[
-        tmj.as_os_str(),
-        "--input-format".as_ref(),
-        "tmj".as_ref(),
-        "--layer".as_ref(),
-        "World".as_ref(),
-        "--solid".as_ref(),
-        "property:collides".as_ref(),
+        path(&tmj),
+        "--input-format",
+        "tmj",
+        "--layer",
+        "World",
+        "--solid",
+        "property:collides",
     ]);
     assert_eq!(json(&o), from_tmx);
     // An infinite map: the origin is carried into the coordinates.
     let inf = maps("rs-tiled/assets/tiled_base64_zlib_infinite.tmx");
-    let doc = json(&run(&[inf.as_os_str(), "--layer".as_ref(), "*".as_ref()]));
+    let doc = json(&run(&[path(&inf), "--layer", "*"]));
     assert_eq!(doc["maps"][0]["origin"], serde_json::json!([-32, 0]));
     let xs: Vec<i64> = doc["maps"][0]["classes"][0]["polygons"][0]["outer"]
         .as_array()
@@ -129,7 +134,7 @@ fn tiled_ldtk_and_png_through_the_cli() {
     assert!(xs.iter().any(|&x| x < 0), "{xs:?}");
     // LDtk: every level is its own map, with its identifier.
     let ldtk = maps("ldtk-samples/Typical_TopDown_example.ldtk");
-    let doc = json(&run(&[ldtk.as_os_str(), "--solid".as_ref(), "1".as_ref()]));
+    let doc = json(&run(&[path(&ldtk), "--solid", "1"]));
     let names: Vec<&str> = doc["maps"]
         .as_array()
         .unwrap()
@@ -137,20 +142,12 @@ fn tiled_ldtk_and_png_through_the_cli() {
         .map(|m| m["name"].as_str().unwrap())
         .collect();
     assert_eq!(names, ["World_Level_0", "World_Level_1", "World_Level_2"]);
-    let one = json(&run(&[
-        ldtk.as_os_str(),
-        "--level".as_ref(),
-        "World_Level_1".as_ref(),
-    ]));
+    let one = json(&run(&[path(&ldtk), "--level", "World_Level_1"]));
     assert_eq!(one["maps"].as_array().unwrap().len(), 1);
     assert_eq!(one["maps"][0], doc["maps"][1]);
     // Levels in separate files; a linear layout places them one after another.
     let sep = maps("ldtk-samples/SeparateLevelFiles.ldtk");
-    let doc = json(&run(&[
-        sep.as_os_str(),
-        "--layer".as_ref(),
-        "IntGrid".as_ref(),
-    ]));
+    let doc = json(&run(&[path(&sep), "--layer", "IntGrid"]));
     let worlds: Vec<&Value> = doc["maps"]
         .as_array()
         .unwrap()
@@ -167,11 +164,11 @@ fn tiled_ldtk_and_png_through_the_cli() {
     );
     // GeoJSON features carry the class and the level.
     let o = run(&[
-        ldtk.as_os_str(),
-        "--format".as_ref(),
-        "geojson".as_ref(),
-        "--level".as_ref(),
-        "World_Level_1".as_ref(),
+        path(&ldtk),
+        "--format",
+        "geojson",
+        "--level",
+        "World_Level_1",
     ]);
     let gj: Value = serde_json::from_slice(&o.stdout).unwrap();
     let props = &gj["features"][0]["properties"];
@@ -187,15 +184,15 @@ fn classes_are_traced_separately_in_every_format() {
     let map = maps("love-platformer/art/blue-1.tmx");
     let args = |fmt: &str| {
         run(&[
-            map.as_os_str(),
-            "--layer".as_ref(),
-            "*".as_ref(),
-            "--class".as_ref(),
-            "oneway=property:class=one_way".as_ref(),
-            "--class".as_ref(),
-            "solid=property:collidable".as_ref(),
-            "--format".as_ref(),
-            fmt.as_ref(),
+            path(&map),
+            "--layer",
+            "*",
+            "--class",
+            "oneway=property:class=one_way",
+            "--class",
+            "solid=property:collidable",
+            "--format",
+            fmt,
         ])
     };
     let doc = json(&args("json"));
@@ -219,13 +216,7 @@ fn classes_are_traced_separately_in_every_format() {
 fn tiled_write_back_adds_object_layers_and_keeps_the_rest() {
     let (dir, input) = map_with_external_tileset();
     let out = dir.join("with-colliders.tmx");
-    let o = run(&[
-        input.as_os_str(),
-        "--layer".as_ref(),
-        "Tile Layer 1".as_ref(),
-        "-o".as_ref(),
-        out.as_os_str(),
-    ]);
+    let o = run(&[path(&input), "--layer", "Tile Layer 1", "-o", path(&out)]);
     assert!(o.status.success(), "{}", stderr(&o));
     let before = tiled::Loader::new().load_tmx_map(&input).unwrap();
     let after = tiled::Loader::new().load_tmx_map(&out).unwrap();
@@ -251,11 +242,7 @@ fn tiled_write_back_adds_object_layers_and_keeps_the_rest() {
     let layer = after.layers().last().unwrap();
     assert_eq!(layer.name, "tilepoly solid");
     let objects = layer.as_object_layer().unwrap();
-    let doc = json(&run(&[
-        input.as_os_str(),
-        "--layer".as_ref(),
-        "Tile Layer 1".as_ref(),
-    ]));
+    let doc = json(&run(&[path(&input), "--layer", "Tile Layer 1"]));
     let polys = doc["maps"][0]["classes"][0]["polygons"].as_array().unwrap();
     let rings: usize = polys
         .iter()
@@ -290,15 +277,15 @@ fn tiled_write_back_adds_object_layers_and_keeps_the_rest() {
     let tmj_in = maps("phaser3-tilemap-blog-posts/post-2/assets/tilemaps/platformer.json");
     let tmj_out = dir.join("platformer.tmj");
     let o = run(&[
-        tmj_in.as_os_str(),
-        "--input-format".as_ref(),
-        "tmj".as_ref(),
-        "--layer".as_ref(),
-        "Ground".as_ref(),
-        "--solid".as_ref(),
-        "property:collides".as_ref(),
-        "-o".as_ref(),
-        tmj_out.as_os_str(),
+        path(&tmj_in),
+        "--input-format",
+        "tmj",
+        "--layer",
+        "Ground",
+        "--solid",
+        "property:collides",
+        "-o",
+        path(&tmj_out),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let written: Value = serde_json::from_slice(&std::fs::read(&tmj_out).unwrap()).unwrap();
@@ -311,27 +298,27 @@ fn tiled_write_back_adds_object_layers_and_keeps_the_rest() {
     assert_eq!(&wl[..ol.len()], &ol[..], "original layers unchanged");
     assert_eq!(wl[ol.len()]["type"], "objectgroup");
     let again = run(&[
-        tmj_out.as_os_str(),
-        "--layer".as_ref(),
-        "Ground".as_ref(),
-        "--solid".as_ref(),
-        "property:collides".as_ref(),
+        path(&tmj_out),
+        "--layer",
+        "Ground",
+        "--solid",
+        "property:collides",
     ]);
     let direct = run(&[
-        tmj_in.as_os_str(),
-        "--input-format".as_ref(),
-        "tmj".as_ref(),
-        "--layer".as_ref(),
-        "Ground".as_ref(),
-        "--solid".as_ref(),
-        "property:collides".as_ref(),
+        path(&tmj_in),
+        "--input-format",
+        "tmj",
+        "--layer",
+        "Ground",
+        "--solid",
+        "property:collides",
     ]);
     assert_eq!(json(&again), json(&direct));
     // Tiled output needs a Tiled input, and pixel coordinates.
     let o = run(&[
-        maps("ldtk-samples/Entities.ldtk").as_os_str(),
-        "-o".as_ref(),
-        dir.join("x.tmx").as_os_str(),
+        path(&maps("ldtk-samples/Entities.ldtk")),
+        "-o",
+        path(&dir.join("x.tmx")),
     ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
@@ -339,12 +326,7 @@ fn tiled_write_back_adds_object_layers_and_keeps_the_rest() {
         "{}",
         stderr(&o)
     );
-    let o = run(&[
-        input.as_os_str(),
-        "--y-up".as_ref(),
-        "-o".as_ref(),
-        dir.join("y.tmx").as_os_str(),
-    ]);
+    let o = run(&[path(&input), "--y-up", "-o", path(&dir.join("y.tmx"))]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains("--y-up cannot be combined"),
@@ -365,9 +347,9 @@ fn refuses(name: &str, content: &[u8], extra: &[(&str, &[u8])], args: &[&str], c
         std::fs::write(dir.join(n), c).unwrap();
     }
     let out = dir.join("out.json");
-    let mut all: Vec<&std::ffi::OsStr> = vec![input.as_os_str()];
-    all.extend(args.iter().map(std::ffi::OsStr::new));
-    all.extend(["-o".as_ref(), out.as_os_str()]);
+    let mut all = vec![path(&input)];
+    all.extend(args);
+    all.extend(["-o", path(&out)]);
     let o = run(&all);
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{name}: {e}");
@@ -624,13 +606,13 @@ fn bad_ldtk_png_and_warnings() {
     let town = maps("phaser3-tilemap-blog-posts/post-1/assets/tilemaps/tuxemon-town.tmx");
     let out = dir.join("out.json");
     let o = run(&[
-        town.as_os_str(),
-        "--layer".as_ref(),
-        "World".as_ref(),
-        "--solid".as_ref(),
-        "property:colides".as_ref(),
-        "-o".as_ref(),
-        out.as_os_str(),
+        path(&town),
+        "--layer",
+        "World",
+        "--solid",
+        "property:colides",
+        "-o",
+        path(&out),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
@@ -663,14 +645,14 @@ fn png_input() {
         w.write_image_data(&px.concat()).unwrap();
     }
     std::fs::write(&png, bytes).unwrap();
-    let any = class_areas(&json(&run(&[png.as_os_str()])));
+    let any = class_areas(&json(&run(&[path(&png)])));
     assert_eq!(any, [("solid".to_string(), 3)]);
     let red = class_areas(&json(&run(&[
-        png.as_os_str(),
-        "--class".as_ref(),
-        "lava=color:#ff0000".as_ref(),
-        "--class".as_ref(),
-        "rest=alpha:50".as_ref(),
+        path(&png),
+        "--class",
+        "lava=color:#ff0000",
+        "--class",
+        "rest=alpha:50",
     ])));
     assert_eq!(red, [("lava".to_string(), 2), ("rest".to_string(), 2)]);
 }
@@ -680,7 +662,7 @@ fn piece_modes_in_every_format() {
     let cave = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/examples/cave.txt");
     let solid = std::fs::read_to_string(&cave).unwrap().matches('#').count() as i64;
     for (mode, corners) in [("triangles", 3..=3), ("convex", 3..=8), ("rects", 4..=4)] {
-        let doc = json(&run(&[cave.as_os_str(), "--mode".as_ref(), mode.as_ref()]));
+        let doc = json(&run(&[path(&cave), "--mode", mode]));
         assert_eq!(doc["mode"], mode);
         let pieces = doc["maps"][0]["classes"][0]["pieces"].as_array().unwrap();
         let area: i64 = pieces.iter().map(area2).sum();
@@ -692,14 +674,7 @@ fn piece_modes_in_every_format() {
             "{mode}"
         );
         let gj: Value = serde_json::from_slice(
-            &run(&[
-                cave.as_os_str(),
-                "--mode".as_ref(),
-                mode.as_ref(),
-                "--format".as_ref(),
-                "geojson".as_ref(),
-            ])
-            .stdout,
+            &run(&[path(&cave), "--mode", mode, "--format", "geojson"]).stdout,
         )
         .unwrap();
         assert_eq!(
@@ -707,17 +682,8 @@ fn piece_modes_in_every_format() {
             pieces.len(),
             "{mode}: a feature per piece"
         );
-        let svg = String::from_utf8(
-            run(&[
-                cave.as_os_str(),
-                "--mode".as_ref(),
-                mode.as_ref(),
-                "--format".as_ref(),
-                "svg".as_ref(),
-            ])
-            .stdout,
-        )
-        .unwrap();
+        let svg = String::from_utf8(run(&[path(&cave), "--mode", mode, "--format", "svg"]).stdout)
+            .unwrap();
         assert_eq!(
             svg.matches("<path fill-opacity=").count(),
             pieces.len(),
@@ -730,8 +696,8 @@ fn piece_modes_in_every_format() {
     }
     // Convex pieces under a smaller cap; never more than the triangles.
     let count = |args: &[&str]| {
-        let mut all = vec![cave.as_os_str()];
-        all.extend(args.iter().map(std::ffi::OsStr::new));
+        let mut all = vec![path(&cave)];
+        all.extend(args);
         json(&run(&all))["maps"][0]["classes"][0]["pieces"]
             .as_array()
             .unwrap()
@@ -747,13 +713,13 @@ fn piece_modes_in_every_format() {
     let (dir, input) = map_with_external_tileset();
     let out = dir.join("rects.tmx");
     let o = run(&[
-        input.as_os_str(),
-        "--layer".as_ref(),
-        "Tile Layer 1".as_ref(),
-        "--mode".as_ref(),
-        "rects".as_ref(),
-        "-o".as_ref(),
-        out.as_os_str(),
+        path(&input),
+        "--layer",
+        "Tile Layer 1",
+        "--mode",
+        "rects",
+        "-o",
+        path(&out),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let map = tiled::Loader::new().load_tmx_map(&out).unwrap();
@@ -766,11 +732,7 @@ fn piece_modes_in_every_format() {
         assert_eq!(obj.user_type, "rect");
         area += width * height;
     }
-    let doc = json(&run(&[
-        input.as_os_str(),
-        "--layer".as_ref(),
-        "Tile Layer 1".as_ref(),
-    ]));
+    let doc = json(&run(&[path(&input), "--layer", "Tile Layer 1"]));
     assert_eq!(
         area as i64,
         class_areas(&doc)[0].1 * 32 * 32,
