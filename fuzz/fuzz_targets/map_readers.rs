@@ -15,7 +15,7 @@ pub fn check(format: InputFormat, name: &str, data: &[u8]) {
     );
     let options = ReadOptions::default()
         .with_max_cells(1 << 16)
-        .with_layers(vec!["*".into()]);
+        .with_layers(["*"]);
     let Ok(loaded) = format.read(Path::new(name), data, &mut resources, &options) else {
         return;
     };

@@ -1,8 +1,8 @@
 //! Where Hertel–Mehlhorn beats the fewest rectangles, polygon by polygon (each
 //! traced alone), on every generated kind at 512²: how often, by how much,
-//! and the largest polygon where it does (the basis of `HM_MAX_VERTICES`).
-use tilepoly::pieces::{hertel_mehlhorn, rects, ConvexOptions};
-use tilepoly::{outlines, Grid, OutlineOptions};
+//! and the largest polygon where it does (the basis of `tilepoly::internals::HM_MAX_VERTICES`).
+use tilepoly::internals::hertel_mehlhorn;
+use tilepoly::{build, outlines, BuildOptions, Connectivity, Grid, Mode, OutlineOptions};
 fn main() {
     for kind in testkit::MapKind::ALL {
         let g = kind.generate(512, 512, 3);
@@ -38,9 +38,10 @@ fn main() {
                 wind[(y * w + x) as usize] != 0
             })
             .unwrap();
-            let so = outlines(&sub, &OutlineOptions::default());
-            let hm = hertel_mehlhorn(&so, &ConvexOptions::default()).num_pieces();
-            let r = rects(&sub, &so).0.num_pieces();
+            let hm = hertel_mehlhorn(&sub, Connectivity::Four, 8).num_pieces();
+            let r = build(&sub, &BuildOptions::default().with_mode(Mode::Rects))
+                .counts()
+                .0;
             total += 1;
             if hm < r {
                 wins += 1;

@@ -3,16 +3,21 @@
 //! Godot does) and greedy row merging (bevy_ecs_ldtk's walls example).
 //! `piece_counts [SIZE]`: the real grids of testdata/maps/grids, then the
 //! generated kinds at SIZE × SIZE (default 256).
-use tilepoly::pieces::{convex, hertel_mehlhorn, rects, triangles, ConvexOptions};
-use tilepoly::{bridged, outlines, Grid, OutlineOptions};
+use tilepoly::internals::hertel_mehlhorn;
+use tilepoly::{bridged, build, outlines, BuildOptions, Connectivity, Grid, Mode, OutlineOptions};
 
 fn row(name: &str, g: &Grid, totals: &mut [usize; 7]) -> String {
     let opts = OutlineOptions::default();
     let out = outlines(g, &opts);
-    let t = triangles(&out).num_pieces();
-    let c = convex(g, &out, &ConvexOptions::default()).num_pieces(); // 4-connected outlines
-    let hm = hertel_mehlhorn(&out, &ConvexOptions::default()).num_pieces();
-    let r = rects(g, &out).0.num_pieces();
+    let pieces = |mode: Mode| {
+        build(g, &BuildOptions::default().with_mode(mode))
+            .counts()
+            .0
+    };
+    let t = pieces(Mode::Triangles);
+    let c = pieces(Mode::Convex); // 4-connected outlines, cap 8
+    let hm = hertel_mehlhorn(g, Connectivity::Four, 8).num_pieces();
+    let r = pieces(Mode::Rects);
     let ec = testkit::earclip_hm(&bridged(g, &opts), 8);
     let gr = testkit::greedy_rows(g);
     for (s, v) in totals

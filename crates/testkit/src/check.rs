@@ -146,7 +146,9 @@ pub fn check_outlines(grid: &Grid, conn: Connectivity, out: &Outlines) -> Result
         }
         if r > 0 {
             ensure!(
-                out.ring(r - 1)[0].yx() < ring[0].yx(),
+                out.rings()
+                    .nth(r - 1)
+                    .is_some_and(|q| q[0].yx() < ring[0].yx()),
                 "rings out of order at {r}"
             );
         }
@@ -302,7 +304,7 @@ pub fn check_bridged_rings<'a>(
             ring[0]
         );
         ensure!(
-            signed_area2(ring) == 2 * poly.area(),
+            signed_area2(ring) == 2 * poly.area() as i128,
             "ring {i}: area differs from its polygon"
         );
         let mut count: HashMap<(Point, Point), i64> = HashMap::new();

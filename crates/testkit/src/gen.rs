@@ -124,15 +124,15 @@ pub fn platformer(w: u32, h: u32, seed: u64) -> Grid {
         return g;
     }
     for x in 0..w {
-        g.set(x, 0, true);
-        g.set(x, h - 1, true);
+        g.set(x, 0, true).expect("inside the grid");
+        g.set(x, h - 1, true).expect("inside the grid");
         if h > 2 {
-            g.set(x, h - 2, true);
+            g.set(x, h - 2, true).expect("inside the grid");
         }
     }
     for y in 0..h {
-        g.set(0, y, true);
-        g.set(w - 1, y, true);
+        g.set(0, y, true).expect("inside the grid");
+        g.set(w - 1, y, true).expect("inside the grid");
     }
     let n = (w as u64 * h as u64 / 256).max(1);
     for _ in 0..n {
@@ -140,7 +140,7 @@ pub fn platformer(w: u32, h: u32, seed: u64) -> Grid {
         if rng.chance(0.7) {
             let len = 3 + rng.below(10);
             for dx in 0..len.min(w - x) {
-                g.set(x + dx, y, true);
+                g.set(x + dx, y, true).expect("inside the grid");
             }
         } else {
             let (rw, rh) = (4 + rng.below(8), 3 + rng.below(6));
@@ -148,7 +148,7 @@ pub fn platformer(w: u32, h: u32, seed: u64) -> Grid {
                 for dx in 0..rw.min(w - x) {
                     let edge = dy == 0 || dx == 0 || dy == rh - 1 || dx == rw - 1;
                     if edge {
-                        g.set(x + dx, y + dy, true);
+                        g.set(x + dx, y + dy, true).expect("inside the grid");
                     }
                 }
             }

@@ -98,7 +98,7 @@ pub fn check_pieces(
     pairwise: bool,
 ) -> Result<(), CheckError> {
     let (w, h) = (grid.width(), grid.height());
-    let mut area = 0i64;
+    let mut area = 0i128;
     let mut prev: Option<(i32, i32)> = None;
     for (k, p) in pieces.pieces().enumerate() {
         let n = p.len();
@@ -130,7 +130,7 @@ pub fn check_pieces(
         }
     }
     ensure!(
-        area == 2 * grid.count_solid() as i64,
+        area == 2 * grid.count_solid() as i128,
         "pieces' area {}/2 != {} solid cells",
         area,
         grid.count_solid()
@@ -275,29 +275,38 @@ pub fn check_piece_modes(
     out: &Outlines,
     pairwise: bool,
 ) -> Result<(), CheckError> {
-    use tilepoly::pieces::{convex, rects, triangles, ConvexOptions};
+    use tilepoly::internals::{hertel_mehlhorn, rects_with_stats};
+    use tilepoly::{build, BuildOptions, Geometry, Mode};
     fn tag(mode: String) -> impl Fn(CheckError) -> CheckError {
         move |e| CheckError(format!("{mode}: {e}"))
     }
-    let tris = triangles(out);
+    let pieces = |mode: Mode, cap: usize| -> Result<Pieces, CheckError> {
+        let opts = BuildOptions::default()
+            .with_mode(mode)
+            .with_connectivity(conn)
+            .with_max_vertices(cap);
+        match build(grid, &opts) {
+            Geometry::Pieces(p) if p.mode() == mode && p.connectivity() == conn => Ok(p),
+            other => Err(CheckError(format!(
+                "{mode}: build gave {:?} pieces",
+                other.mode()
+            ))),
+        }
+    };
+    ensure!(
+        out.connectivity() == conn && (out.width(), out.height()) == (grid.width(), grid.height()),
+        "the outlines were not traced from this grid with {conn:?}"
+    );
+    let tris = pieces(Mode::Triangles, 8)?;
     check_pieces(grid, conn, out, &tris, PieceKind::Triangles, pairwise)
         .map_err(tag("triangles".into()))?;
     for cap in [3, 4, 8] {
-        let c = convex(
-            grid,
-            out,
-            &ConvexOptions::default()
-                .with_max_vertices(cap)
-                .with_connectivity(conn),
-        );
+        let c = pieces(Mode::Convex, cap)?;
         check_pieces(grid, conn, out, &c, PieceKind::Convex(cap), pairwise)
             .map_err(tag(format!("convex cap {cap}")))?;
         let (hm, rects_n) = (
-            tilepoly::pieces::hertel_mehlhorn(
-                out,
-                &ConvexOptions::default().with_max_vertices(cap),
-            ),
-            rects(grid, out).0.num_pieces(),
+            hertel_mehlhorn(grid, conn, cap),
+            pieces(Mode::Rects, 8)?.num_pieces(),
         );
         check_pieces(grid, conn, out, &hm, PieceKind::Convex(cap), pairwise)
             .map_err(tag(format!("hertel-mehlhorn cap {cap}")))?;
@@ -321,7 +330,7 @@ pub fn check_piece_modes(
             tris.num_pieces()
         );
     }
-    let (r, stats) = rects(grid, out);
+    let (r, stats) = rects_with_stats(grid, conn);
     check_pieces(grid, conn, out, &r, PieceKind::Rects, pairwise).map_err(tag("rects".into()))?;
     let counts = polygon_counts(out);
     let holes: usize = counts.iter().map(|c| c.1).sum();

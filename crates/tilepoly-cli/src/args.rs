@@ -1,15 +1,17 @@
-//! Command-line arguments (SPEC §4).
+//! Command-line arguments (the contract: `docs/cli.md`).
 
 use clap::{Parser, ValueEnum};
 use std::path::PathBuf;
-use tilepoly_formats::{ClassSpec, SolidRule};
+use tilepoly::{Connectivity, Mode};
+use tilepoly_formats::{ClassSpec, InputFormat, SolidRule};
 
 /// Collision geometry from tile maps: exact outlines, zero-width-channel rings, triangles,
 /// convex pieces and the fewest rectangles.
 #[derive(Parser, Debug)]
 #[command(name = "tilepoly", version, about, max_term_width = 100)]
 pub struct Args {
-    /// The map: text grid (.txt), CSV (.csv), Tiled (.tmx, .tmj), LDtk (.ldtk) or PNG (.png).
+    /// The map: text grid (.txt), CSV (.csv), Tiled (.tmx, .tmj), LDtk (.ldtk), PNG (.png),
+    /// or .json (a Tiled map or an LDtk project, told apart by content).
     /// `-` reads a text grid from standard input.
     pub input: PathBuf,
 
@@ -52,12 +54,12 @@ pub struct Args {
     /// Which cells are solid: `any` (default: non-empty tile, non-zero value, alpha ≥ 128),
     /// a value list `1,3` (CSV, LDtk IntGrid), `gids:2,3`, `property:NAME[=VALUE]`, `shapes`, `class:NAME` (Tiled),
     /// `alpha:N`, `color:#rrggbb` (PNG).
-    #[arg(long, value_name = "RULE", value_parser = SolidRule::parse, conflicts_with = "class")]
+    #[arg(long, value_name = "RULE", value_parser = str::parse::<SolidRule>, conflicts_with = "class")]
     pub solid: Option<SolidRule>,
 
     /// A collision class NAME=RULE, traced separately (repeatable; a cell goes to the first
     /// class it matches), e.g. `--class solid=property:collides --class oneway=gids:12,13`.
-    #[arg(long, value_name = "NAME=RULE", value_parser = ClassSpec::parse)]
+    #[arg(long, value_name = "NAME=RULE", value_parser = str::parse::<ClassSpec>)]
     pub class: Vec<ClassSpec>,
 
     /// Tiled/LDtk: read this tile/IntGrid layer (repeatable; `*` = all). Default: the layers named
@@ -83,6 +85,15 @@ pub struct Args {
 }
 
 impl Args {
+    /// The connectivity asked for.
+    pub fn connectivity(&self) -> Connectivity {
+        if self.connectivity == 8 {
+            Connectivity::Eight
+        } else {
+            Connectivity::Four
+        }
+    }
+
     /// Combinations clap cannot express: a usage error (exit 2) naming the options.
     pub fn check(&self) -> Result<(), clap::Error> {
         use clap::CommandFactory;
@@ -159,6 +170,19 @@ pub enum ModeArg {
     Rects,
 }
 
+impl ModeArg {
+    /// The core's mode.
+    pub fn mode(self) -> Mode {
+        match self {
+            ModeArg::Outlines => Mode::Outlines,
+            ModeArg::Bridged => Mode::Bridged,
+            ModeArg::Triangles => Mode::Triangles,
+            ModeArg::Convex => Mode::Convex,
+            ModeArg::Rects => Mode::Rects,
+        }
+    }
+}
+
 /// `--input-format`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum InputFormatArg {
@@ -174,6 +198,20 @@ pub enum InputFormatArg {
     Ldtk,
     /// PNG image.
     Png,
+}
+
+impl InputFormatArg {
+    /// The readers' format.
+    pub fn format(self) -> InputFormat {
+        match self {
+            InputFormatArg::Text => InputFormat::Text,
+            InputFormatArg::Csv => InputFormat::Csv,
+            InputFormatArg::Tmx => InputFormat::Tiled,
+            InputFormatArg::Tmj => InputFormat::TiledJson,
+            InputFormatArg::Ldtk => InputFormat::Ldtk,
+            InputFormatArg::Png => InputFormat::Png,
+        }
+    }
 }
 
 /// `--tile-size`.

@@ -1,56 +1,121 @@
-//! load → build → write. No geometry here: the core does it.
+//! args → load → build → write. No geometry here: the core does it.
 
-use crate::args::{is_tiled_path, Args, Format, InputFormatArg, ModeArg};
+use crate::args::{is_tiled_path, Args, Format};
 use anyhow::{bail, Context, Result};
 use std::fs;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
-use tilepoly::pieces::{self, ConvexOptions};
-use tilepoly::{Connectivity, OutlineOptions, Tracer};
+use std::time::{Duration, Instant};
+use tilepoly::{BuildOptions, Tracer};
 use tilepoly_formats::output::{write_tiled, TiledForm};
 use tilepoly_formats::{
-    ClassSpec, Document, FsResources, Geometry, InputFormat, MapGeometry, Mode, OutputFormat,
+    ClassSpec, Document, FsResources, InputFormat, Loaded, MapGeometry, OutputFormat, ReadError,
     ReadOptions, Transform,
 };
 
 /// Runs the command. Errors carry their context (file, line, cause).
 pub fn run(args: &Args) -> Result<()> {
     let started = Instant::now();
-    let from_stdin = args.input.as_os_str() == "-";
-    let format = match (args.input_format, from_stdin) {
-        (Some(f), _) => match f {
-            InputFormatArg::Text => InputFormat::Text,
-            InputFormatArg::Csv => InputFormat::Csv,
-            InputFormatArg::Tmx => InputFormat::Tiled,
-            InputFormatArg::Tmj => InputFormat::TiledJson,
-            InputFormatArg::Ldtk => InputFormat::Ldtk,
-            InputFormatArg::Png => InputFormat::Png,
-        },
-        (None, true) => InputFormat::Text,
-        (None, false) => args
-            .input
-            .extension()
-            .and_then(|e| e.to_str())
-            .and_then(InputFormat::from_extension)
-            .with_context(|| {
-                format!(
-                    "{}: cannot tell the format from the extension (known: .txt, .csv, .tmx, .tmj, .ldtk, .png); use --input-format",
-                    args.input.display()
-                )
-            })?,
-    };
-    let name = if from_stdin {
-        "<stdin>".to_string()
-    } else {
-        args.input.display().to_string()
-    };
+    let input = Input::of(args);
     if let Some(out) = &args.output {
-        if !from_stdin && same_file(&args.input, out) {
+        if !input.stdin && same_file(&args.input, out) {
             bail!("{}: the output would overwrite the input", out.display());
         }
     }
-    let plain = match args.format {
+    let plain = plain_format(args);
+    let bytes = input.bytes(args)?;
+    let format = input.format(args, &bytes)?;
+    let out = output_kind(plain, format, &input.name)?;
+    let options = read_options(args);
+    let loaded = format
+        .read(&args.input, &bytes, &mut FsResources, &options)
+        .map_err(|e| input.error(&e))?;
+    for w in &loaded.warnings {
+        eprintln!("tilepoly: warning: {}: {w}", input.name);
+    }
+    // Only Tiled output needs the input again.
+    let original = if matches!(out, Out::Tiled(_)) {
+        bytes
+    } else {
+        Vec::new()
+    };
+    let traced = Instant::now();
+    let doc = build(args, &loaded);
+    let trace_time = traced.elapsed();
+    if matches!(out, Out::Tiled(_)) && doc.maps.len() != 1 {
+        bail!("{}: Tiled output holds one map", input.name);
+    }
+    write(args, out, &original, &doc)?;
+    if args.stats {
+        print_stats(
+            args,
+            &input.name,
+            &options,
+            &doc,
+            trace_time,
+            started.elapsed(),
+        );
+    }
+    Ok(())
+}
+
+/// Where the map comes from: a file or standard input, and its name in messages.
+struct Input {
+    stdin: bool,
+    name: String,
+}
+
+impl Input {
+    fn of(args: &Args) -> Input {
+        let stdin = args.input.as_os_str() == "-";
+        let name = if stdin {
+            "<stdin>".to_string()
+        } else {
+            args.input.display().to_string()
+        };
+        Input { stdin, name }
+    }
+
+    fn bytes(&self, args: &Args) -> Result<Vec<u8>> {
+        if self.stdin {
+            let mut b = Vec::new();
+            io::stdin()
+                .read_to_end(&mut b)
+                .context("<stdin>: cannot read")?;
+            return Ok(b);
+        }
+        fs::read(&args.input).with_context(|| format!("{}: cannot read", self.name))
+    }
+
+    /// `--input-format`, else a text grid on standard input, else the file's
+    /// extension (and, for `.json`, its content).
+    fn format(&self, args: &Args, bytes: &[u8]) -> Result<InputFormat> {
+        match (args.input_format, self.stdin) {
+            (Some(f), _) => Ok(f.format()),
+            (None, true) => Ok(InputFormat::Text),
+            (None, false) => InputFormat::detect(&args.input, bytes).map_err(|e| self.error(&e)),
+        }
+    }
+
+    /// A reader's error, prefixed with the file's name (`map.csv:2:3: …` or `map.tmx: …`).
+    fn error(&self, e: &ReadError) -> anyhow::Error {
+        match e.position() {
+            Some(_) => anyhow::anyhow!("{}:{e}", self.name),
+            None => anyhow::anyhow!("{}: {e}", self.name),
+        }
+    }
+}
+
+/// The output: a format of its own, or the input Tiled map with layers added.
+#[derive(Clone, Copy)]
+enum Out {
+    Plain(OutputFormat),
+    Tiled(TiledForm),
+}
+
+/// `--format`, else the output's extension, else JSON; `None` for Tiled output.
+fn plain_format(args: &Args) -> Option<OutputFormat> {
+    match args.format {
         Some(Format::Json) => Some(OutputFormat::Json),
         Some(Format::Geojson) => Some(OutputFormat::GeoJson),
         Some(Format::Svg) => Some(OutputFormat::Svg),
@@ -64,26 +129,23 @@ pub fn run(args: &Args) -> Result<()> {
                     .unwrap_or(OutputFormat::Json),
             ),
         },
-    };
-    // Tiled output is the input map with layers added, in the input's own form.
-    let out = match (plain, format) {
+    }
+}
+
+/// Tiled output is the input map with layers added, in the input's own form.
+fn output_kind(plain: Option<OutputFormat>, format: InputFormat, name: &str) -> Result<Out> {
+    Ok(match (plain, format) {
         (Some(f), _) => Out::Plain(f),
         (None, InputFormat::Tiled) => Out::Tiled(TiledForm::Tmx),
         (None, InputFormat::TiledJson) => Out::Tiled(TiledForm::Tmj),
         (None, _) => bail!(
             "{name}: Tiled output adds object layers to the input map, so the input must be a Tiled map (.tmx or .tmj), not {format}"
         ),
-    };
+    })
+}
 
-    let bytes = if from_stdin {
-        let mut b = Vec::new();
-        io::stdin()
-            .read_to_end(&mut b)
-            .context("<stdin>: cannot read")?;
-        b
-    } else {
-        fs::read(&args.input).with_context(|| format!("{name}: cannot read"))?
-    };
+/// `--solid` or `--class`, `--layer`, `--level`, `--max-cells`.
+fn read_options(args: &Args) -> ReadOptions {
     let classes = if args.class.is_empty() {
         vec![ClassSpec::new(
             "solid",
@@ -92,148 +154,101 @@ pub fn run(args: &Args) -> Result<()> {
     } else {
         args.class.clone()
     };
-    let options = ReadOptions::default()
+    ReadOptions::default()
         .with_classes(classes)
-        .with_layers(args.layer.clone())
+        .with_layers(args.layer.iter().cloned())
         .with_level(args.level.clone())
-        .with_max_cells(args.max_cells);
-    let loaded = format
-        .read(&args.input, &bytes, &mut FsResources, &options)
-        .map_err(|e| anyhow::anyhow!("{name}:{}{e}", sep(&e.to_string())))?;
-    for w in &loaded.warnings {
-        eprintln!("tilepoly: warning: {name}: {w}");
-    }
-    // Only Tiled output needs the input again.
-    let bytes = if matches!(out, Out::Tiled(_)) {
-        bytes
-    } else {
-        Vec::new()
-    };
+        .with_max_cells(args.max_cells)
+}
 
-    let connectivity = if args.connectivity == 8 {
-        Connectivity::Eight
-    } else {
-        Connectivity::Four
-    };
-    let opts = OutlineOptions::default().with_connectivity(connectivity);
+/// Every class of every map, built in the chosen mode, with the world transform.
+fn build(args: &Args, loaded: &Loaded) -> Document {
+    let options = BuildOptions::default()
+        .with_mode(args.mode.mode())
+        .with_connectivity(args.connectivity())
+        .with_max_vertices(args.max_vertices.unwrap_or(8));
     let mut tracer = Tracer::new();
-    let traced = Instant::now();
-    let maps: Vec<MapGeometry> = loaded
+    let maps = loaded
         .maps
         .iter()
         .map(|map| {
             let classes = map
                 .classes
                 .iter()
-                .map(|class| {
-                    let grid = &class.grid;
-                    let geometry = match args.mode {
-                        ModeArg::Outlines => Geometry::Outlines(tracer.outlines(grid, &opts)),
-                        ModeArg::Bridged => Geometry::Bridged(tracer.bridged(grid, &opts)),
-                        // Every piece mode starts from the outlines.
-                        ModeArg::Triangles => Geometry::Pieces(
-                            Mode::Triangles,
-                            pieces::triangles(&tracer.outlines(grid, &opts)),
-                        ),
-                        ModeArg::Convex => {
-                            let cap = ConvexOptions::default()
-                                .with_max_vertices(args.max_vertices.unwrap_or(8))
-                                .with_connectivity(connectivity);
-                            Geometry::Pieces(
-                                Mode::Convex,
-                                pieces::convex(grid, &tracer.outlines(grid, &opts), &cap),
-                            )
-                        }
-                        ModeArg::Rects => Geometry::Pieces(
-                            Mode::Rects,
-                            pieces::rects(grid, &tracer.outlines(grid, &opts)).0,
-                        ),
-                    };
-                    (class.name.clone(), geometry)
-                })
+                .map(|class| (class.name.clone(), tracer.build(&class.grid, &options)))
                 .collect();
             MapGeometry::new(map, classes)
         })
         .collect();
-    let trace_time = traced.elapsed();
-
     let mut transform = Transform::default()
         .with_tile_size(args.tile_size.width, args.tile_size.height)
         .with_origin(args.origin.0, args.origin.1)
         .with_reverse(args.reverse);
     if args.y_up {
-        transform = transform.with_y_up(0);
+        transform = transform.with_y_up();
     }
-    let doc = Document::of_maps(transform, maps).with_connectivity(connectivity);
-    if matches!(out, Out::Tiled(_)) && doc.maps.len() != 1 {
-        bail!("{name}: Tiled output holds one map");
-    }
+    Document::of_maps(transform, maps)
+}
+
+/// Writes the document to `-o` (atomically) or standard output.
+fn write(args: &Args, out: Out, original: &[u8], doc: &Document) -> Result<()> {
     let write = |mut w: &mut dyn Write| -> io::Result<()> {
         match out {
-            Out::Tiled(form) => write_tiled(&mut w, &bytes, form, &doc),
-            Out::Plain(f) => f.write(&mut w, &doc),
+            Out::Tiled(form) => write_tiled(&mut w, original, form, doc),
+            Out::Plain(f) => f.write(&mut w, doc),
         }
     };
     match &args.output {
-        Some(path) if path.as_os_str() != "-" => write_atomically(path, |w| write(w))?,
+        Some(path) if path.as_os_str() != "-" => write_atomically(path, |w| write(w)),
         _ => {
             let stdout = io::stdout();
             let mut w = BufWriter::with_capacity(1 << 16, stdout.lock());
             write(&mut w)
                 .and_then(|()| w.flush())
-                .context("<stdout>: cannot write")?;
+                .context("<stdout>: cannot write")
         }
     }
-    if args.stats {
-        let stats = doc
-            .maps
-            .iter()
-            .flat_map(|m| &m.classes)
-            .map(|(_, g)| g.counts())
-            .fold((0, 0, 0), |s, c| (s.0 + c.0, s.1 + c.1, s.2 + c.2));
-        let (w, h) = doc
-            .maps
-            .iter()
-            .fold((0, 0), |a, m| (a.0.max(m.width), a.1.max(m.height)));
-        eprintln!(
-            "tilepoly: {}: {} map{} up to {} × {}, {} class{}, mode {}, connectivity {}: {} {}, {} holes, {} vertices; traced in {:.3} ms, {:.3} ms in all",
-            name,
-            doc.maps.len(),
-            if doc.maps.len() == 1 { "" } else { "s" },
-            w,
-            h,
-            options.classes.len(),
-            if options.classes.len() == 1 { "" } else { "es" },
-            doc.mode().name(),
-            args.connectivity,
-            stats.0,
-            match doc.mode() {
-                Mode::Outlines | Mode::Bridged => "polygons",
-                _ => "pieces",
-            },
-            stats.1,
-            stats.2,
-            trace_time.as_secs_f64() * 1e3,
-            started.elapsed().as_secs_f64() * 1e3
-        );
-    }
-    Ok(())
 }
 
-/// The output: a format of its own, or the input Tiled map with layers added.
-#[derive(Clone, Copy)]
-enum Out {
-    Plain(OutputFormat),
-    Tiled(TiledForm),
-}
-
-/// `": "` before a message that does not start with a line:column, else `":"`.
-fn sep(message: &str) -> &'static str {
-    if message.starts_with(|c: char| c.is_ascii_digit()) {
-        ""
-    } else {
-        " "
-    }
+/// `--stats`: one line on standard error.
+fn print_stats(
+    args: &Args,
+    name: &str,
+    options: &ReadOptions,
+    doc: &Document,
+    trace_time: Duration,
+    all: Duration,
+) {
+    let stats = doc
+        .maps
+        .iter()
+        .flat_map(|m| &m.classes)
+        .map(|(_, g)| g.counts())
+        .fold((0, 0, 0), |s, c| (s.0 + c.0, s.1 + c.1, s.2 + c.2));
+    let (w, h) = doc
+        .maps
+        .iter()
+        .fold((0, 0), |a, m| (a.0.max(m.width), a.1.max(m.height)));
+    let plural = |n: usize, one: &'static str, many: &'static str| if n == 1 { one } else { many };
+    let mode = doc.mode();
+    eprintln!(
+        "tilepoly: {}: {} map{} up to {} × {}, {} class{}, mode {}, connectivity {}: {} {}, {} holes, {} vertices; traced in {:.3} ms, {:.3} ms in all",
+        name,
+        doc.maps.len(),
+        plural(doc.maps.len(), "", "s"),
+        w,
+        h,
+        options.classes.len(),
+        plural(options.classes.len(), "", "es"),
+        mode.name(),
+        args.connectivity,
+        stats.0,
+        if mode.is_pieces() { "pieces" } else { "polygons" },
+        stats.1,
+        stats.2,
+        trace_time.as_secs_f64() * 1e3,
+        all.as_secs_f64() * 1e3
+    );
 }
 
 /// Whether `a` and `b` name the same existing file (through links and `..`).

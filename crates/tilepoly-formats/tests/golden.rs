@@ -4,23 +4,22 @@
 
 use std::path::{Path, PathBuf};
 use testkit::golden_dir;
-use tilepoly::{pieces, Connectivity, OutlineOptions, Tracer};
+use tilepoly::{BuildOptions, Connectivity, Tracer};
 use tilepoly_formats::{
-    Document, Geometry, InputFormat, Mode, NoResources, OutputFormat, ReadOptions, SolidRule,
-    Transform,
+    Document, InputFormat, Mode, NoResources, OutputFormat, ReadOptions, SolidRule, Transform,
 };
 
 fn dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/golden")
 }
 
-/// Reads `path`, traces it and writes it; `transform` gets the map height.
+/// Reads `path`, builds it in `mode` and writes it.
 fn render(
     path: &Path,
-    mode: &str,
+    mode: Mode,
     conn: Connectivity,
     format: OutputFormat,
-    transform: impl Fn(u32) -> Transform,
+    transform: Transform,
 ) -> String {
     let bytes = std::fs::read(path).unwrap();
     let ext = path.extension().unwrap().to_str().unwrap();
@@ -41,31 +40,16 @@ fn render(
         .unwrap()
         .maps
         .remove(0);
-    let opts = OutlineOptions::default().with_connectivity(conn);
+    let opts = BuildOptions::default()
+        .with_mode(mode)
+        .with_connectivity(conn);
     let mut tracer = Tracer::new();
     let classes = map
         .classes
         .iter()
-        .map(|c| {
-            let out = tracer.outlines(&c.grid, &opts);
-            let g = match mode {
-                "bridged" => Geometry::Bridged(tracer.bridged(&c.grid, &opts)),
-                "triangles" => Geometry::Pieces(Mode::Triangles, pieces::triangles(&out)),
-                "convex" => Geometry::Pieces(
-                    Mode::Convex,
-                    pieces::convex(
-                        &c.grid,
-                        &out,
-                        &pieces::ConvexOptions::default().with_connectivity(conn),
-                    ),
-                ),
-                "rects" => Geometry::Pieces(Mode::Rects, pieces::rects(&c.grid, &out).0),
-                _ => Geometry::Outlines(out),
-            };
-            (c.name.clone(), g)
-        })
+        .map(|c| (c.name.clone(), tracer.build(&c.grid, &opts)))
         .collect();
-    let doc = Document::new(&map, transform(map.height), classes).with_connectivity(conn);
+    let doc = Document::new(&map, transform, classes);
     let mut out = Vec::new();
     format.write(&mut out, &doc).unwrap();
     String::from_utf8(out).unwrap()
@@ -74,60 +58,83 @@ fn render(
 #[test]
 fn golden_outputs() {
     let (four, eight) = (Connectivity::Four, Connectivity::Eight);
-    let plain = |_| Transform::default();
+    let plain = Transform::default();
     for input in [".txt", ".csv"] {
-        let golden = |suffix: &str, mode, conn, format, t: &dyn Fn(u32) -> Transform| {
+        let golden = |suffix: &str, mode, conn, format, t: Transform| {
             golden_dir(&dir(), input, &format!("{input}{suffix}"), |p| {
                 render(p, mode, conn, format, t)
             })
         };
         golden(
             ".outlines.json",
-            "outlines",
+            Mode::Outlines,
             four,
             OutputFormat::Json,
-            &plain,
+            plain,
         );
         golden(
             ".outlines8.json",
-            "outlines",
+            Mode::Outlines,
             eight,
             OutputFormat::Json,
-            &plain,
+            plain,
         );
-        golden(".bridged.json", "bridged", four, OutputFormat::Json, &plain);
-        golden(".geojson", "outlines", four, OutputFormat::GeoJson, &plain);
+        golden(
+            ".bridged.json",
+            Mode::Bridged,
+            four,
+            OutputFormat::Json,
+            plain,
+        );
+        golden(
+            ".geojson",
+            Mode::Outlines,
+            four,
+            OutputFormat::GeoJson,
+            plain,
+        );
         golden(
             ".bridged.geojson",
-            "bridged",
+            Mode::Bridged,
             eight,
             OutputFormat::GeoJson,
-            &plain,
+            plain,
         );
         golden(
             ".triangles.json",
-            "triangles",
+            Mode::Triangles,
             four,
             OutputFormat::Json,
-            &plain,
+            plain,
         );
-        golden(".convex8.json", "convex", eight, OutputFormat::Json, &plain);
+        golden(
+            ".convex8.json",
+            Mode::Convex,
+            eight,
+            OutputFormat::Json,
+            plain,
+        );
         golden(
             ".rects.geojson",
-            "rects",
+            Mode::Rects,
             four,
             OutputFormat::GeoJson,
-            &plain,
+            plain,
         );
-        golden(".yup16.json", "outlines", four, OutputFormat::Json, &|h| {
-            Transform::default()
-                .with_tile_size(16.0, 16.0)
-                .with_origin(8.0, -4.0)
-                .with_y_up(h)
-        });
+        let yup16 = Transform::default()
+            .with_tile_size(16.0, 16.0)
+            .with_origin(8.0, -4.0)
+            .with_y_up();
+        golden(
+            ".yup16.json",
+            Mode::Outlines,
+            four,
+            OutputFormat::Json,
+            yup16,
+        );
     }
-    for mode in ["outlines", "bridged", "triangles", "convex", "rects"] {
-        let name = if mode == "outlines" {
+    for mode in Mode::ALL {
+        let name = if mode == Mode::Outlines {
             "cave.txt.svg".to_string()
         } else {
             format!("cave.txt.{mode}.svg")

@@ -177,7 +177,7 @@ fn out_of_scope_maps_are_refused_clearly() {
         let fmt = format(map["format"].as_str().unwrap());
         let path = maps_dir().join(file);
         let bytes = std::fs::read(&path).unwrap();
-        let options = ReadOptions::default().with_layers(vec!["*".into()]);
+        let options = ReadOptions::default().with_layers(["*"]);
         let result = fmt.read(&path, &bytes, &mut FsResources, &options);
         let orientation = map["orientation"].as_str().unwrap();
         if orientation != "orthogonal" {

@@ -1,6 +1,6 @@
-//! The piece modes on testkit's generated maps at 1024² and 4096², each from
-//! outlines traced once outside the timing (every piece mode starts from
-//! them), and the two triangulators the issue names, side by side.
+//! The piece modes on testkit's generated maps at 1024² and 4096², each as
+//! `build` makes it (tracing included), and two triangulators, i_triangle
+//! (which tilepoly uses) and spade, side by side.
 //!
 //! Run: `cargo bench -p tilepoly --bench pieces` (filters: `rects/caves`,
 //! `triangulator`, …).
@@ -13,13 +13,13 @@ use i_triangle::int::unchecked::IntUncheckedTriangulatable;
 use std::hint::black_box;
 use std::time::Duration;
 use testkit::MapKind;
-use tilepoly::pieces::{convex, rects, triangles, ConvexOptions};
-use tilepoly::{outlines, OutlineOptions};
+use tilepoly::{outlines, BuildOptions, Mode, OutlineOptions, Tracer};
 
 fn bench(c: &mut Criterion) {
     let opts = OutlineOptions::default();
-    for mode in ["triangles", "convex", "rects"] {
-        let mut group = c.benchmark_group(mode);
+    let mut tracer = Tracer::new();
+    for mode in [Mode::Triangles, Mode::Convex, Mode::Rects] {
+        let mut group = c.benchmark_group(mode.name());
         group
             .sample_size(10)
             .warm_up_time(Duration::from_millis(300));
@@ -27,15 +27,9 @@ fn bench(c: &mut Criterion) {
             group.measurement_time(Duration::from_secs(if size > 1024 { 8 } else { 3 }));
             for kind in MapKind::ALL {
                 let grid = kind.generate(size, size, 7);
-                let out = outlines(&grid, &opts);
-                group.bench_with_input(BenchmarkId::new(kind.name(), size), &out, |b, out| {
-                    b.iter(|| match mode {
-                        "triangles" => black_box(triangles(out).num_pieces()),
-                        "convex" => {
-                            black_box(convex(&grid, out, &ConvexOptions::default()).num_pieces())
-                        }
-                        _ => black_box(rects(&grid, out).0.num_pieces()),
-                    })
+                let build_opts = BuildOptions::default().with_mode(mode);
+                group.bench_with_input(BenchmarkId::new(kind.name(), size), &grid, |b, grid| {
+                    b.iter(|| black_box(tracer.build(grid, &build_opts).counts().0))
                 });
             }
         }
@@ -52,14 +46,6 @@ fn bench(c: &mut Criterion) {
     for kind in [MapKind::Caves, MapKind::Platformer, MapKind::Noise] {
         let grid = kind.generate(1024, 1024, 7);
         let out = outlines(&grid, &opts);
-        group.bench_with_input(
-            BenchmarkId::new("tilepoly-i_triangle", kind.name()),
-            &out,
-            |b, out| b.iter(|| black_box(triangles(out).num_pieces())),
-        );
-        group.bench_with_input(BenchmarkId::new("spade", kind.name()), &out, |b, out| {
-            b.iter(|| black_box(out.polygons().map(spade_triangles).sum::<usize>()))
-        });
         let shapes: Vec<Vec<Vec<IntPoint<i32>>>> = out
             .polygons()
             .map(|p| {
@@ -68,6 +54,30 @@ fn bench(c: &mut Criterion) {
                     .collect()
             })
             .collect();
+        // What `build` in triangles mode runs per polygon, from the same outlines.
+        group.bench_with_input(
+            BenchmarkId::new("tilepoly-i_triangle", kind.name()),
+            &shapes,
+            |b, shapes| {
+                let mut solver = IntTriangulator::<i32, u32>::default();
+                let mut mesh = IntDelaunay {
+                    triangles: Vec::new(),
+                    points: Vec::new(),
+                };
+                b.iter(|| {
+                    shapes
+                        .iter()
+                        .map(|s| {
+                            solver.uncheck_delaunay_shape_into(s, &mut mesh);
+                            mesh.triangles.len()
+                        })
+                        .sum::<usize>()
+                })
+            },
+        );
+        group.bench_with_input(BenchmarkId::new("spade", kind.name()), &out, |b, out| {
+            b.iter(|| black_box(out.polygons().map(spade_triangles).sum::<usize>()))
+        });
         // The monotone sweep without Delaunay flips, which `convex` merges.
         group.bench_with_input(
             BenchmarkId::new("i_triangle-monotone", kind.name()),

@@ -2,8 +2,8 @@
 //! `stages KIND SIZE [STAGE]` (outlines, triangles, hm, rects, convex);
 //! with STAGE only that one, e.g. for callgrind.
 use std::time::Instant;
-use tilepoly::pieces::{convex, hertel_mehlhorn, rects, triangles, ConvexOptions};
-use tilepoly::{outlines, OutlineOptions};
+use tilepoly::internals::{hertel_mehlhorn, rects_with_stats, HM_MAX_VERTICES};
+use tilepoly::{build, outlines, BuildOptions, Connectivity, Mode, OutlineOptions};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -33,30 +33,31 @@ fn main() {
             .polygons()
             .map(|p| p.rings().map(<[_]>::len).sum())
             .collect();
-        let small: usize = sizes
-            .iter()
-            .filter(|&&n| n <= tilepoly::pieces::HM_MAX_VERTICES)
-            .sum();
+        let small: usize = sizes.iter().filter(|&&n| n <= HM_MAX_VERTICES).sum();
         println!(
             "{} polygons, {} vertices, {} of them in polygons of at most {} vertices",
             sizes.len(),
             out.num_vertices(),
             small,
-            tilepoly::pieces::HM_MAX_VERTICES
+            HM_MAX_VERTICES
         );
     }
     time("outlines", &mut || {
         outlines(&grid, &OutlineOptions::default()).num_vertices()
     });
-    time("triangles", &mut || triangles(&out).num_pieces());
+    // Each piece mode as build runs it: tracing included.
+    let pieces = |mode: Mode| {
+        build(&grid, &BuildOptions::default().with_mode(mode))
+            .counts()
+            .0
+    };
+    time("triangles", &mut || pieces(Mode::Triangles));
     time("hm", &mut || {
-        hertel_mehlhorn(&out, &ConvexOptions::default()).num_pieces()
+        hertel_mehlhorn(&grid, Connectivity::Four, 8).num_pieces()
     });
-    time("rects", &mut || rects(&grid, &out).0.num_pieces());
+    time("rects", &mut || pieces(Mode::Rects));
     if only.is_none() {
-        println!("{:?}", rects(&grid, &out).1);
+        println!("{:?}", rects_with_stats(&grid, Connectivity::Four).1);
     }
-    time("convex", &mut || {
-        convex(&grid, &out, &ConvexOptions::default()).num_pieces()
-    });
+    time("convex", &mut || pieces(Mode::Convex));
 }

@@ -1,8 +1,8 @@
 //! Holes → one ring per polygon, joined by zero-width channels.
 //!
-//! The seed joins each hole to the nearest point of its enclosing ring and
-//! checks the tile at the channel's midpoint; that lets channels cross other
-//! rings and treats islands as holes. Here each hole is joined from a vertex
+//! The classic join takes each hole to the nearest point of its enclosing ring
+//! and checks the tile at the channel's midpoint; that lets channels cross
+//! other rings and treats islands as holes. Here each hole is joined from a vertex
 //! `q` on its top row to a vertex `v` that `q` provably sees and that lies
 //! strictly above the hole's top row, so on a ring of the same polygon met
 //! before it (the outer ring or a hole above): the joins form a tree rooted at

@@ -1,5 +1,7 @@
 //! Geometry types: lattice points, rings, polygons, and the flat output buffers.
 
+use crate::{Connectivity, Grid};
+
 /// A point on the integer lattice (x grows right, y grows down).
 ///
 /// # Examples
@@ -39,8 +41,9 @@ impl From<(i32, i32)> for Point {
 
 /// Twice the signed (shoelace) area of a closed ring given without its closing point.
 ///
-/// Positive for an outer ring, negative for a hole (SPEC §2). Exact: twice an
-/// area on a grid of sides up to 2^24 fits `i64`.
+/// Positive for an outer ring, negative for a hole (solid on the left, see
+/// the crate docs). Exact for any points: summed in `i128`, where no `i32`
+/// coordinates can overflow it.
 ///
 /// # Examples
 ///
@@ -49,7 +52,19 @@ impl From<(i32, i32)> for Point {
 /// let square = [Point::new(0, 0), Point::new(2, 0), Point::new(2, 2), Point::new(0, 2)];
 /// assert_eq!(signed_area2(&square), 8);
 /// ```
-pub fn signed_area2(ring: &[Point]) -> i64 {
+pub fn signed_area2(ring: &[Point]) -> i128 {
+    let n = ring.len();
+    let mut sum = 0i128;
+    for i in 0..n {
+        let (p, q) = (ring[i], ring[(i + 1) % n]);
+        sum += p.x as i128 * q.y as i128 - q.x as i128 * p.y as i128;
+    }
+    sum
+}
+
+/// Twice the signed area of a ring traced from a grid: every coordinate is
+/// at most 2^24, so `i64` holds it.
+pub(crate) fn traced_area2(ring: &[Point]) -> i64 {
     let n = ring.len();
     let mut sum = 0i64;
     for i in 0..n {
@@ -80,9 +95,9 @@ pub struct Polygon {
 }
 
 impl Polygon {
-    /// The area in cells: outer area minus the holes.
-    pub fn area(&self) -> i64 {
-        (signed_area2(&self.outer) + self.holes.iter().map(|h| signed_area2(h)).sum::<i64>()) / 2
+    /// The area in cells: outer area minus the holes (exact for any points).
+    pub fn area(&self) -> i128 {
+        (signed_area2(&self.outer) + self.holes.iter().map(|h| signed_area2(h)).sum::<i128>()) / 2
     }
 }
 
@@ -100,8 +115,9 @@ impl Polygon {
 /// use tilepoly::{outlines, Grid, OutlineOptions, Point};
 /// let grid = Grid::from_fn(2, 1, |_, _| true)?;
 /// let out = outlines(&grid, &OutlineOptions::default());
-/// let poly = out.polygon(0);
+/// let poly = out.polygon(0).unwrap();
 /// assert_eq!(poly.outer(), &[Point::new(0, 0), Point::new(2, 0), Point::new(2, 1), Point::new(0, 1)]);
+/// assert_eq!((out.width(), out.height()), (2, 1));
 /// assert_eq!(poly.holes().count(), 0);
 /// # Ok::<(), tilepoly::GridError>(())
 /// ```
@@ -110,6 +126,25 @@ pub struct Outlines {
     pub(crate) flat: FlatRings,
     pub(crate) polygon_rings: Vec<u32>,
     pub(crate) polygon_starts: Vec<u32>,
+    pub(crate) source: Source,
+}
+
+/// What a geometry was made from: the grid's size and the connectivity.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub(crate) struct Source {
+    pub connectivity: Connectivity,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Source {
+    pub(crate) fn of(grid: &Grid, connectivity: Connectivity) -> Source {
+        Source {
+            connectivity,
+            width: grid.width(),
+            height: grid.height(),
+        }
+    }
 }
 
 /// Rings in one point buffer with offsets: ring `i` is
@@ -152,6 +187,21 @@ impl FlatRings {
 }
 
 impl Outlines {
+    /// The connectivity it was traced with.
+    pub fn connectivity(&self) -> Connectivity {
+        self.source.connectivity
+    }
+
+    /// Width in cells of the grid it was traced from.
+    pub fn width(&self) -> u32 {
+        self.source.width
+    }
+
+    /// Height in cells of the grid it was traced from.
+    pub fn height(&self) -> u32 {
+        self.source.height
+    }
+
     /// Number of polygons.
     pub fn num_polygons(&self) -> usize {
         self.polygon_starts.len().saturating_sub(1)
@@ -177,9 +227,10 @@ impl Outlines {
         &self.flat.points
     }
 
-    /// Ring `i` in canonical ring order (without its closing point).
-    pub fn ring(&self, i: usize) -> &[Point] {
-        self.flat.ring(i)
+    /// Ring `i` in canonical ring order (without its closing point); `None`
+    /// past the last ring.
+    pub fn ring(&self, i: usize) -> Option<&[Point]> {
+        (i < self.flat.len()).then(|| self.flat.ring(i))
     }
 
     /// All rings in canonical ring order (outer rings and holes interleaved by first vertex).
@@ -187,19 +238,24 @@ impl Outlines {
         self.flat.rings()
     }
 
-    /// Polygon `p`, as a view.
-    pub fn polygon(&self, p: usize) -> PolygonRef<'_> {
+    /// Polygon `p`, as a view; `None` past the last polygon.
+    pub fn polygon(&self, p: usize) -> Option<PolygonRef<'_>> {
+        (p < self.num_polygons()).then(|| self.polygon_at(p))
+    }
+
+    /// Polygon `p`, which exists.
+    fn polygon_at(&self, p: usize) -> PolygonRef<'_> {
         let rings = &self.polygon_rings
             [self.polygon_starts[p] as usize..self.polygon_starts[p + 1] as usize];
         PolygonRef {
-            outlines: self,
+            flat: &self.flat,
             rings,
         }
     }
 
     /// All polygons, as views, sorted by first vertex.
     pub fn polygons(&self) -> impl ExactSizeIterator<Item = PolygonRef<'_>> + '_ {
-        (0..self.num_polygons()).map(|p| self.polygon(p))
+        (0..self.num_polygons()).map(|p| self.polygon_at(p))
     }
 
     /// Owned copies of all polygons.
@@ -211,38 +267,32 @@ impl Outlines {
 /// A view of one polygon of an [`Outlines`].
 #[derive(Clone, Copy, Debug)]
 pub struct PolygonRef<'a> {
-    outlines: &'a Outlines,
+    flat: &'a FlatRings,
+    /// Indices of its rings in the flat buffer, outer first; never empty.
     rings: &'a [u32],
 }
 
 impl<'a> PolygonRef<'a> {
     /// The outer ring.
     pub fn outer(&self) -> &'a [Point] {
-        self.outlines.ring(self.rings[0] as usize)
+        self.flat.ring(self.rings[0] as usize)
     }
 
     /// The holes, sorted by first vertex.
     pub fn holes(&self) -> impl ExactSizeIterator<Item = &'a [Point]> + 'a {
-        let outlines = self.outlines;
-        self.rings[1..]
-            .iter()
-            .map(move |&r| outlines.ring(r as usize))
+        let flat = self.flat;
+        self.rings[1..].iter().map(move |&r| flat.ring(r as usize))
     }
 
     /// The outer ring then the holes.
     pub fn rings(&self) -> impl ExactSizeIterator<Item = &'a [Point]> + 'a {
-        let outlines = self.outlines;
-        self.rings.iter().map(move |&r| outlines.ring(r as usize))
-    }
-
-    /// Indices of this polygon's rings in [`Outlines::ring`] order, outer first.
-    pub fn ring_indices(&self) -> &'a [u32] {
-        self.rings
+        let flat = self.flat;
+        self.rings.iter().map(move |&r| flat.ring(r as usize))
     }
 
     /// The area in cells.
     pub fn area(&self) -> i64 {
-        self.rings().map(signed_area2).sum::<i64>() / 2
+        self.rings().map(traced_area2).sum::<i64>() / 2
     }
 
     /// An owned copy.
@@ -266,17 +316,34 @@ impl<'a> PolygonRef<'a> {
 /// let grid = Grid::from_fn(3, 3, |x, y| !(x == 1 && y == 1))?;
 /// let rings = bridged(&grid, &OutlineOptions::default());
 /// assert_eq!(rings.num_rings(), 1);
-/// assert_eq!(rings.ring(0).len(), 10); // 4 + 4 corners, 2 channel ends repeated
-/// assert_eq!(signed_area2(rings.ring(0)), 2 * 8);
+/// let ring = rings.ring(0).unwrap();
+/// assert_eq!(ring.len(), 10); // 4 + 4 corners, 2 channel ends repeated
+/// assert_eq!(signed_area2(ring), 2 * 8);
 /// # Ok::<(), tilepoly::GridError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub struct Bridged {
     pub(crate) flat: FlatRings,
     pub(crate) holes: usize,
+    pub(crate) source: Source,
 }
 
 impl Bridged {
+    /// The connectivity it was traced with.
+    pub fn connectivity(&self) -> Connectivity {
+        self.source.connectivity
+    }
+
+    /// Width in cells of the grid it was traced from.
+    pub fn width(&self) -> u32 {
+        self.source.width
+    }
+
+    /// Height in cells of the grid it was traced from.
+    pub fn height(&self) -> u32 {
+        self.source.height
+    }
+
     /// Number of rings (= polygons).
     pub fn num_rings(&self) -> usize {
         self.flat.len()
@@ -297,9 +364,9 @@ impl Bridged {
         &self.flat.points
     }
 
-    /// Ring `i` (without its closing point).
-    pub fn ring(&self, i: usize) -> &[Point] {
-        self.flat.ring(i)
+    /// Ring `i` (without its closing point); `None` past the last ring.
+    pub fn ring(&self, i: usize) -> Option<&[Point]> {
+        (i < self.flat.len()).then(|| self.flat.ring(i))
     }
 
     /// All rings, sorted by first vertex.

@@ -47,6 +47,17 @@ pub enum GridError {
         /// The slice length given.
         actual: u64,
     },
+    /// A cell outside the grid.
+    OutOfBounds {
+        /// Its column.
+        x: u32,
+        /// Its row.
+        y: u32,
+        /// The grid's width.
+        width: u32,
+        /// The grid's height.
+        height: u32,
+    },
 }
 
 impl fmt::Display for GridError {
@@ -61,6 +72,12 @@ impl fmt::Display for GridError {
             GridError::LengthMismatch { expected, actual } => {
                 write!(f, "expected {expected} cells, got {actual}")
             }
+            GridError::OutOfBounds {
+                x,
+                y,
+                width,
+                height,
+            } => write!(f, "cell ({x}, {y}) is outside the {width} × {height} grid"),
         }
     }
 }
@@ -217,7 +234,7 @@ impl Grid {
 
     /// `u64` words per row: `ceil(width / 64)`.
     #[inline]
-    pub fn words_per_row(&self) -> usize {
+    pub(crate) fn words_per_row(&self) -> usize {
         self.words_per_row
     }
 
@@ -246,21 +263,30 @@ impl Grid {
             && self.get(x as u32, y as u32)
     }
 
-    /// Sets cell (x, y). Panics if (x, y) is outside the grid.
+    /// Sets cell (x, y).
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::OutOfBounds`] if (x, y) is outside the grid (nothing changes).
     ///
     /// # Examples
     ///
     /// ```
     /// let mut grid = tilepoly::Grid::new(3, 3)?;
-    /// grid.set(1, 2, true);
+    /// grid.set(1, 2, true)?;
     /// assert!(grid.get(1, 2));
+    /// assert!(grid.set(3, 0, true).is_err());
     /// # Ok::<(), tilepoly::GridError>(())
     /// ```
-    pub fn set(&mut self, x: u32, y: u32, solid: bool) {
-        assert!(
-            x < self.width && y < self.height,
-            "cell ({x}, {y}) is outside the grid"
-        );
+    pub fn set(&mut self, x: u32, y: u32, solid: bool) -> Result<(), GridError> {
+        if x >= self.width || y >= self.height {
+            return Err(GridError::OutOfBounds {
+                x,
+                y,
+                width: self.width,
+                height: self.height,
+            });
+        }
         let word = &mut self.row_mut(y)[(x / 64) as usize];
         let bit = 1u64 << (x % 64);
         if solid {
@@ -268,6 +294,7 @@ impl Grid {
         } else {
             *word &= !bit;
         }
+        Ok(())
     }
 
     /// The packed words of row `y` (bits past the width are zero).

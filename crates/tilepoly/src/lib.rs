@@ -2,11 +2,18 @@
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 mod bridge;
+mod build;
 mod geom;
 mod grid;
 mod outline;
-pub mod pieces;
+mod pieces;
+mod transform;
 
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub use build::internals;
+#[doc(inline)]
+pub use build::{build, BuildOptions, Geometry, Mode, Shape, UnknownMode};
 #[doc(inline)]
 pub use geom::{signed_area2, Bridged, Outlines, Point, Polygon, PolygonRef};
 #[doc(inline)]
@@ -15,3 +22,5 @@ pub use grid::{Grid, GridError};
 pub use outline::{bridged, outlines, Connectivity, OutlineOptions, Tracer};
 #[doc(inline)]
 pub use pieces::Pieces;
+#[doc(inline)]
+pub use transform::{Transform, WorldRing};

@@ -121,11 +121,11 @@ fn sides_of_a_million_cells() {
             let out = tilepoly::outlines(g, &opts);
             assert_eq!(out.num_polygons(), polygons);
             check_outlines(g, conn, &out).unwrap();
-            assert_eq!(out.polygon(0).area(), g.count_solid() as i64);
+            assert_eq!(out.polygon(0).unwrap().area(), g.count_solid() as i64);
             let b = tilepoly::bridged(g, &opts);
             assert_eq!(
-                tilepoly::signed_area2(b.ring(0)),
-                2 * g.count_solid() as i64
+                tilepoly::signed_area2(b.ring(0).unwrap()),
+                2 * g.count_solid() as i128
             );
         }
     }
@@ -141,7 +141,7 @@ fn staircase_of_holes() {
     check("staircase", &g);
     let b = tilepoly::bridged(&g, &OutlineOptions::default());
     // Every channel is short: it ends a row or two above its hole.
-    let ring = b.ring(0);
+    let ring = b.ring(0).unwrap();
     let long = ring
         .windows(2)
         .filter(|e| (e[0].y - e[1].y).abs() > 3 && e[0].x != e[1].x)

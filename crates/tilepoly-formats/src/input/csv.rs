@@ -1,6 +1,8 @@
 //! CSV grids: integers separated by commas, one row per line.
 
-use super::{line_col, lines, InputFormat, Map, ReadError, ReadOptions};
+use super::{
+    check_rules, class_of, lines, Cell, InputFormat, Map, Position, ReadError, ReadOptions,
+};
 
 /// Reads a CSV grid: integers separated by commas (spaces around them
 /// allowed), one row per line; blank lines at the end are ignored. A value
@@ -27,14 +29,11 @@ use super::{line_col, lines, InputFormat, Map, ReadError, ReadOptions};
 /// # Ok::<(), tilepoly_formats::ReadError>(())
 /// ```
 pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
-    let matchers = options
-        .classes
-        .iter()
-        .map(|c| c.rule.value_matcher(InputFormat::Csv))
-        .collect::<Result<Vec<_>, _>>()?;
+    check_rules(&options.classes, InputFormat::Csv)?;
     if let Err(e) = std::str::from_utf8(bytes) {
-        let (line, column) = line_col(bytes, e.valid_up_to());
-        return Err(ReadError::NotUtf8 { line, column });
+        return Err(ReadError::NotUtf8 {
+            at: Position::of(bytes, e.valid_up_to()),
+        });
     }
     // Blank lines at the end are not rows.
     let blank = |l: &[u8]| l.iter().all(u8::is_ascii_whitespace);
@@ -50,10 +49,11 @@ pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
         let n = line.split(|&b| b == b',').count();
         let w = *width.get_or_insert(n);
         if n != w {
-            let (l, _) = line_col(bytes, start);
             return Err(ReadError::Ragged {
-                line: l,
-                column: line.len() + 1,
+                at: Position {
+                    line: Position::of(bytes, start).line,
+                    column: line.len() + 1,
+                },
                 expected: w,
                 found: n,
             });
@@ -69,15 +69,13 @@ pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
             let trimmed = text.trim();
             let value: i64 = trimmed.parse().map_err(|_| {
                 let lead = text.len() - text.trim_start().len();
-                let (l, c) = line_col(bytes, start + offset + lead);
                 ReadError::NotAnInteger {
-                    line: l,
-                    column: c,
+                    at: Position::of(bytes, start + offset + lead),
                     field: trimmed.to_string(),
                 }
             })?;
-            if let Some(k) = matchers.iter().position(|m| m(value)) {
-                grids[k].set(x as u32, y as u32, true);
+            if let Some(k) = class_of(&options.classes, &Cell::Value(value)) {
+                grids[k].set(x as u32, y as u32, true)?;
             }
             offset += field.len() + 1;
         }
@@ -155,23 +153,24 @@ mod tests {
         assert_eq!(
             read("1,2\n3, x4\n").unwrap_err(),
             ReadError::NotAnInteger {
-                line: 2,
-                column: 4,
+                at: Position { line: 2, column: 4 },
                 field: "x4".into()
             }
         );
         assert_eq!(
             read("1,2\n3,4,5\n").unwrap_err(),
             ReadError::Ragged {
-                line: 2,
-                column: 6,
+                at: Position { line: 2, column: 6 },
                 expected: 2,
                 found: 3
             }
         );
         assert!(matches!(
             read("1,,2").unwrap_err(),
-            ReadError::NotAnInteger { column: 3, .. }
+            ReadError::NotAnInteger {
+                at: Position { column: 3, .. },
+                ..
+            }
         ));
         assert!(matches!(
             read("1.5").unwrap_err(),
@@ -179,7 +178,9 @@ mod tests {
         ));
         assert!(matches!(
             read_csv(b"1,\xff", &ReadOptions::default()).unwrap_err(),
-            ReadError::NotUtf8 { line: 1, column: 3 }
+            ReadError::NotUtf8 {
+                at: Position { line: 1, column: 3 }
+            }
         ));
     }
 }

@@ -1,11 +1,11 @@
 //! PNG images: one pixel per cell.
 
-use super::{InputFormat, ReadError, ReadOptions, SolidRule};
+use super::{check_rules, class_of, Cell, InputFormat, ReadError, ReadOptions};
 use crate::Map;
 
 /// Reads a PNG image, one pixel per cell. A pixel belongs to the first class
-/// whose rule it matches: [`SolidRule::Any`] is alpha ≥ 128,
-/// [`SolidRule::Alpha`] alpha ≥ its threshold, [`SolidRule::Color`] exactly
+/// whose rule it matches: [`SolidRule::Any`](crate::SolidRule::Any) is alpha ≥ 128,
+/// [`SolidRule::Alpha`](crate::SolidRule::Alpha) alpha ≥ its threshold, [`SolidRule::Color`](crate::SolidRule::Color) exactly
 /// that colour with alpha above 0. Every colour type and bit depth is read
 /// (palettes expanded, 16-bit reduced to 8).
 ///
@@ -14,14 +14,7 @@ use crate::Map;
 /// [`ReadError::Image`] for bytes that are not a PNG or a corrupt one;
 /// [`ReadError::TooLarge`] from the header alone, before the pixels are decoded.
 pub fn read_png(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
-    for c in &options.classes {
-        if !matches!(
-            c.rule,
-            SolidRule::Any | SolidRule::Alpha(_) | SolidRule::Color(_)
-        ) {
-            return Err(c.rule.not_for(InputFormat::Png));
-        }
-    }
+    check_rules(&options.classes, InputFormat::Png)?;
     let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::normalize_to_color8());
     let header = decoder
@@ -60,14 +53,8 @@ pub fn read_png(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
                     return Err(ReadError::Image("palette not expanded".into()))
                 }
             };
-            let class = options.classes.iter().position(|c| match c.rule {
-                SolidRule::Any => alpha >= 128,
-                SolidRule::Alpha(t) => alpha >= t,
-                SolidRule::Color(c) => alpha > 0 && rgb == c,
-                _ => false,
-            });
-            if let Some(k) = class {
-                grids[k].set(x as u32, y as u32, true);
+            if let Some(k) = class_of(&options.classes, &Cell::Pixel { rgb, alpha }) {
+                grids[k].set(x as u32, y as u32, true)?;
             }
         }
     }
@@ -77,6 +64,7 @@ pub fn read_png(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::SolidRule;
 
     /// A PNG of `w × h` RGBA pixels.
     fn png(w: u32, h: u32, pixels: &[[u8; 4]]) -> Vec<u8> {

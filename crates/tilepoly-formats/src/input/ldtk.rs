@@ -1,8 +1,8 @@
 //! LDtk projects: IntGrid layers, one map per level, external `.ldtkl` level files.
 
 use super::{
-    claim, json_error, quoted, select_layers, InputFormat, Loaded, ReadError, ReadOptions,
-    Resources,
+    check_rules, claim, class_of, quoted, select_layers, Cell, InputFormat, Loaded, ReadError,
+    ReadOptions, Resources,
 };
 use serde::Deserialize;
 use std::path::Path;
@@ -110,12 +110,8 @@ pub fn read_ldtk(
     resources: &mut dyn Resources,
     options: &ReadOptions,
 ) -> Result<Loaded, ReadError> {
-    let matchers = options
-        .classes
-        .iter()
-        .map(|c| c.rule.value_matcher(InputFormat::Ldtk))
-        .collect::<Result<Vec<_>, _>>()?;
-    let project: Project = serde_json::from_slice(bytes).map_err(|e| json_error("", &e))?;
+    check_rules(&options.classes, InputFormat::Ldtk)?;
+    let project: Project = serde_json::from_slice(bytes).map_err(ReadError::json)?;
     let intgrid: Vec<&LayerDef> = project
         .defs
         .layers
@@ -172,16 +168,12 @@ pub fn read_ldtk(
         let level = match (&level.layer_instances, &level.external_rel_path) {
             (None, Some(rel)) => {
                 let path = dir.join(rel);
-                let bytes = resources.read(&path).map_err(|e| ReadError::Resource {
-                    path: path.display().to_string(),
-                    what: "external level",
-                    message: e.to_string(),
-                })?;
-                serde_json::from_slice::<Level>(&bytes).map_err(|e| ReadError::Resource {
-                    path: path.display().to_string(),
-                    what: "external level",
-                    message: json_error("", &e).to_string(),
-                })?
+                let what = "external level";
+                let bytes = resources
+                    .read(&path)
+                    .map_err(|e| ReadError::resource(&path, what, e))?;
+                serde_json::from_slice::<Level>(&bytes)
+                    .map_err(|e| ReadError::resource(&path, what, ReadError::json(e)))?
             }
             _ => level,
         };
@@ -212,8 +204,8 @@ pub fn read_ldtk(
                 )));
             }
             for (i, &v) in inst.int_grid_csv.iter().enumerate() {
-                if let Some(k) = matchers.iter().position(|m| m(v)) {
-                    claim(&mut grids, k, (i as u64 % w) as u32, (i as u64 / w) as u32);
+                if let Some(k) = class_of(&options.classes, &Cell::Value(v)) {
+                    claim(&mut grids, k, (i as u64 % w) as u32, (i as u64 / w) as u32)?;
                 }
             }
         }

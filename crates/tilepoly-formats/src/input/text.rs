@@ -1,9 +1,9 @@
 //! Text grids: one row per line, `#` solid, `.` empty.
 
-use super::{line_col, lines, InputFormat, Map, ReadError, ReadOptions, SolidRule};
+use super::{check_rules, lines, InputFormat, Map, Position, ReadError, ReadOptions};
 use tilepoly::Grid;
 
-/// Reads a text grid (SPEC §4): one row per line, `#` solid, `.` empty, a
+/// Reads a text grid (`docs/cli.md`): one row per line, `#` solid, `.` empty, a
 /// trailing newline optional, `\r\n` accepted. An empty input is the 0 × 0 map.
 ///
 /// # Errors
@@ -22,32 +22,29 @@ use tilepoly::Grid;
 /// # Ok::<(), ReadError>(())
 /// ```
 pub fn read_text(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
-    // '#' cells belong to the first class; only the default rule applies.
-    if let Some(c) = options.classes.iter().find(|c| c.rule != SolidRule::Any) {
-        return Err(c.rule.not_for(InputFormat::Text));
-    }
+    // Only the default rule applies, so '#' cells belong to the first class.
+    check_rules(&options.classes, InputFormat::Text)?;
     // First pass: validate and measure, so nothing is allocated for a bad or huge input.
     let mut width = None;
     let mut height = 0u64;
     for (start, line) in lines(bytes) {
         if let Some(i) = line.iter().position(|&b| b != b'#' && b != b'.') {
-            let (l, c) = line_col(bytes, start + i);
             let found = String::from_utf8_lossy(&line[i..])
                 .chars()
                 .next()
                 .unwrap_or('\u{fffd}');
             return Err(ReadError::BadChar {
-                line: l,
-                column: c,
+                at: Position::of(bytes, start + i),
                 found,
             });
         }
         let w = *width.get_or_insert(line.len());
         if line.len() != w {
-            let (l, _) = line_col(bytes, start);
             return Err(ReadError::Ragged {
-                line: l,
-                column: w.min(line.len()) + 1,
+                at: Position {
+                    line: Position::of(bytes, start).line,
+                    column: w.min(line.len()) + 1,
+                },
                 expected: w,
                 found: line.len(),
             });
@@ -87,16 +84,14 @@ mod tests {
         assert_eq!(
             read("##\n#é\n").unwrap_err(),
             ReadError::BadChar {
-                line: 2,
-                column: 2,
+                at: Position { line: 2, column: 2 },
                 found: 'é'
             }
         );
         assert_eq!(
             read("##\n###\n").unwrap_err(),
             ReadError::Ragged {
-                line: 2,
-                column: 3,
+                at: Position { line: 2, column: 3 },
                 expected: 2,
                 found: 3
             }
@@ -104,8 +99,7 @@ mod tests {
         assert_eq!(
             read("###\n#\n").unwrap_err(),
             ReadError::Ragged {
-                line: 2,
-                column: 2,
+                at: Position { line: 2, column: 2 },
                 expected: 3,
                 found: 1
             }
@@ -113,12 +107,15 @@ mod tests {
         // A blank line inside the grid is a row of width 0: ragged.
         assert!(matches!(
             read("##\n\n##").unwrap_err(),
-            ReadError::Ragged { line: 2, .. }
+            ReadError::Ragged {
+                at: Position { line: 2, .. },
+                ..
+            }
         ));
         assert!(matches!(
             read("# #").unwrap_err(),
             ReadError::BadChar {
-                column: 2,
+                at: Position { column: 2, .. },
                 found: ' ',
                 ..
             }

@@ -1,6 +1,6 @@
 //! RFC 7946 GeoJSON.
 
-use super::{json_str, Coords, Document, Geometry};
+use super::{json_str, Coords, Document};
 use std::io::{self, Write};
 
 /// Writes `doc` as a GeoJSON FeatureCollection: one Feature per polygon (per
@@ -19,33 +19,15 @@ pub fn write_geojson(out: &mut impl Write, doc: &Document) -> io::Result<()> {
         let c = Coords::new(doc.transform_for(map));
         let level = &map.name;
         for (name, geometry) in &map.classes {
-            match geometry {
-                Geometry::Outlines(o) => {
-                    for poly in o.polygons() {
-                        start_feature(out, &mut first, name, mode, level)?;
-                        for (j, ring) in poly.rings().enumerate() {
-                            if j > 0 {
-                                out.write_all(b",")?;
-                            }
-                            c.ring(out, ring, true)?;
-                        }
-                        out.write_all(b"]}}")?;
+            for shape in geometry.shapes() {
+                start_feature(out, &mut first, name, mode, level)?;
+                for (j, ring) in shape.rings().enumerate() {
+                    if j > 0 {
+                        out.write_all(b",")?;
                     }
+                    c.ring(out, ring, true)?;
                 }
-                Geometry::Bridged(b) => {
-                    for ring in b.rings() {
-                        start_feature(out, &mut first, name, mode, level)?;
-                        c.ring(out, ring, true)?;
-                        out.write_all(b"]}}")?;
-                    }
-                }
-                Geometry::Pieces(_, p) => {
-                    for piece in p.pieces() {
-                        start_feature(out, &mut first, name, mode, level)?;
-                        c.ring(out, piece, true)?;
-                        out.write_all(b"]}}")?;
-                    }
-                }
+                out.write_all(b"]}}")?;
             }
         }
     }

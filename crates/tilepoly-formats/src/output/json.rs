@@ -1,8 +1,8 @@
 //! tilepoly's JSON schema, version 2 (documented in the README).
 
-use super::{json_str, Coords, Document, Geometry};
+use super::{json_str, Coords, Document};
 use std::io::{self, Write};
-use tilepoly::Connectivity;
+use tilepoly::{Connectivity, Mode};
 
 /// The schema version written in `"version"`.
 pub const SCHEMA_VERSION: u32 = 2;
@@ -18,7 +18,7 @@ pub const SCHEMA_VERSION: u32 = 2;
 /// Whatever `out` returns.
 pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
     let t = &doc.transform;
-    let conn = match doc.connectivity {
+    let conn = match doc.connectivity() {
         Connectivity::Four => 4,
         _ => 8,
     };
@@ -61,37 +61,28 @@ pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
             }
             out.write_all(b"\n{\"class\":")?;
             json_str(out, name)?;
-            match geometry {
-                Geometry::Outlines(o) => {
-                    out.write_all(b",\"polygons\":[")?;
-                    for (i, poly) in o.polygons().enumerate() {
-                        out.write_all(if i > 0 { b",\n" } else { b"\n" })?;
-                        out.write_all(b"{\"outer\":")?;
-                        c.ring(out, poly.outer(), false)?;
-                        out.write_all(b",\"holes\":[")?;
-                        for (j, hole) in poly.holes().enumerate() {
-                            if j > 0 {
-                                out.write_all(b",")?;
-                            }
-                            c.ring(out, hole, false)?;
-                        }
-                        out.write_all(b"]}")?;
-                    }
+            let mode = geometry.mode();
+            out.write_all(match mode {
+                Mode::Outlines => b",\"polygons\":[",
+                Mode::Bridged => b",\"rings\":[",
+                _ => b",\"pieces\":[",
+            })?;
+            for (i, shape) in geometry.shapes().enumerate() {
+                out.write_all(if i > 0 { b",\n" } else { b"\n" })?;
+                if mode != Mode::Outlines {
+                    c.ring(out, shape.outer(), false)?;
+                    continue;
                 }
-                Geometry::Bridged(b) => {
-                    out.write_all(b",\"rings\":[")?;
-                    for (i, ring) in b.rings().enumerate() {
-                        out.write_all(if i > 0 { b",\n" } else { b"\n" })?;
-                        c.ring(out, ring, false)?;
+                out.write_all(b"{\"outer\":")?;
+                c.ring(out, shape.outer(), false)?;
+                out.write_all(b",\"holes\":[")?;
+                for (j, hole) in shape.holes().enumerate() {
+                    if j > 0 {
+                        out.write_all(b",")?;
                     }
+                    c.ring(out, hole, false)?;
                 }
-                Geometry::Pieces(_, p) => {
-                    out.write_all(b",\"pieces\":[")?;
-                    for (i, piece) in p.pieces().enumerate() {
-                        out.write_all(if i > 0 { b",\n" } else { b"\n" })?;
-                        c.ring(out, piece, false)?;
-                    }
-                }
+                out.write_all(b"]}")?;
             }
             out.write_all(b"]}")?;
         }

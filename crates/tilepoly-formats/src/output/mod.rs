@@ -1,7 +1,9 @@
-//! Writers: JSON (tilepoly's own schema), GeoJSON and an SVG preview (SPEC §5).
+//! Writers: JSON (tilepoly's own schema, `docs/schema.md`), GeoJSON, an SVG
+//! preview and Tiled object layers.
 //!
 //! Writers take any [`std::io::Write`]; give them a buffered one. Output is
-//! deterministic: the same document gives the same bytes.
+//! deterministic: the same document gives the same bytes. Every writer walks
+//! a class's geometry the same way, shape by shape ([`Geometry::shapes`]).
 
 mod geojson;
 mod json;
@@ -17,79 +19,17 @@ pub use tiled::{write_tiled, TiledForm};
 
 use crate::{Map, Transform};
 use std::io::{self, Write};
-use tilepoly::{Bridged, Connectivity, Outlines, Pieces, Point};
+use tilepoly::{Connectivity, Geometry, Mode, Point};
 
-/// The output kinds ("modes") of SPEC §2 that tilepoly writes today.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum Mode {
-    /// Polygons with holes.
-    Outlines,
-    /// One ring per polygon, holes joined by zero-width channels.
-    Bridged,
-    /// Constrained Delaunay triangles.
-    Triangles,
-    /// Convex pieces under a vertex cap.
-    Convex,
-    /// The fewest axis-aligned rectangles.
-    Rects,
-}
-
-impl Mode {
-    /// The name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Outlines => "outlines",
-            Mode::Bridged => "bridged",
-            Mode::Triangles => "triangles",
-            Mode::Convex => "convex",
-            Mode::Rects => "rects",
-        }
-    }
-}
-
-/// The geometry of one class.
-#[derive(Clone, Debug)]
-#[non_exhaustive]
-pub enum Geometry {
-    /// From [`tilepoly::outlines`].
-    Outlines(Outlines),
-    /// From [`tilepoly::bridged`].
-    Bridged(Bridged),
-    /// From one of [`tilepoly::pieces`]: triangles, convex pieces or rectangles.
-    Pieces(Mode, Pieces),
-}
-
-impl Geometry {
-    /// Its mode.
-    pub fn mode(&self) -> Mode {
-        match self {
-            Geometry::Outlines(_) => Mode::Outlines,
-            Geometry::Bridged(_) => Mode::Bridged,
-            Geometry::Pieces(mode, _) => *mode,
-        }
-    }
-
-    /// Polygons (pieces in the piece modes), holes and vertices (points, in
-    /// bridged mode channel ends counted each time they occur).
-    pub fn counts(&self) -> (usize, usize, usize) {
-        match self {
-            Geometry::Outlines(o) => (o.num_polygons(), o.num_holes(), o.num_vertices()),
-            Geometry::Bridged(b) => (b.num_rings(), b.num_holes(), b.num_vertices()),
-            Geometry::Pieces(_, p) => (p.num_pieces(), 0, p.num_vertices()),
-        }
-    }
-}
-
-/// Everything a writer needs: the transform, the connectivity, and per map
-/// (one, or one per LDtk level) its size, place and classes.
+/// Everything a writer needs: the transform, and per map (one, or one per
+/// LDtk level) its size, place and classes' geometry (which records its mode
+/// and connectivity; all classes share them).
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct Document {
-    /// Lattice → world; each map's offset and height are filled in by the writers.
+    /// Lattice → world: tile size, origin, y-up, reverse; the writers set
+    /// each map's extent (its origin and height) themselves.
     pub transform: Transform,
-    /// The connectivity the geometry was traced with. Default: 4.
-    pub connectivity: Connectivity,
     /// The maps, in output order.
     pub maps: Vec<MapGeometry>,
 }
@@ -137,29 +77,30 @@ impl Document {
 
     /// A document of several maps.
     pub fn of_maps(transform: Transform, maps: Vec<MapGeometry>) -> Document {
-        Document {
-            transform,
-            connectivity: Connectivity::Four,
-            maps,
-        }
+        Document { transform, maps }
     }
 
-    /// Sets [`Document::connectivity`].
-    pub fn with_connectivity(mut self, connectivity: Connectivity) -> Document {
-        self.connectivity = connectivity;
-        self
-    }
-
-    /// The mode of the geometry (of the first class; all classes share it).
-    pub fn mode(&self) -> Mode {
+    /// The geometry of the first class (all classes share mode and connectivity).
+    fn first(&self) -> Option<&Geometry> {
         self.maps
             .iter()
             .flat_map(|m| m.classes.first())
             .next()
-            .map_or(Mode::Outlines, |(_, g)| g.mode())
+            .map(|(_, g)| g)
     }
 
-    /// The transform for one of its maps.
+    /// The mode of the geometry ([`Mode::Outlines`] for a document without any).
+    pub fn mode(&self) -> Mode {
+        self.first().map_or(Mode::Outlines, Geometry::mode)
+    }
+
+    /// The connectivity of the geometry (4 for a document without any).
+    pub fn connectivity(&self) -> Connectivity {
+        self.first()
+            .map_or(Connectivity::Four, Geometry::connectivity)
+    }
+
+    /// The transform for one of its maps: [`Document::transform`] with that map's extent.
     pub fn transform_for(&self, map: &MapGeometry) -> Transform {
         self.transform.for_map(map.origin, map.height)
     }
@@ -226,17 +167,19 @@ impl Coords {
 
     /// Writes `x{sep}y`.
     pub fn xy(&self, out: &mut impl Write, p: Point, sep: &[u8]) -> io::Result<()> {
-        if self.integral {
-            let (x, y) = self.t.apply_int(p);
-            let mut b = itoa::Buffer::new();
-            out.write_all(b.format(x).as_bytes())?;
-            out.write_all(sep)?;
-            out.write_all(b.format(y).as_bytes())
-        } else {
-            let (x, y) = self.t.apply(p);
-            write!(out, "{x}")?;
-            out.write_all(sep)?;
-            write!(out, "{y}")
+        match self.t.apply_int(p).filter(|_| self.integral) {
+            Some([x, y]) => {
+                let mut b = itoa::Buffer::new();
+                out.write_all(b.format(x).as_bytes())?;
+                out.write_all(sep)?;
+                out.write_all(b.format(y).as_bytes())
+            }
+            None => {
+                let [x, y] = self.t.apply(p);
+                write!(out, "{x}")?;
+                out.write_all(sep)?;
+                write!(out, "{y}")
+            }
         }
     }
 

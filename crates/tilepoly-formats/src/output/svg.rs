@@ -1,8 +1,8 @@
 //! An SVG preview a person opens in a browser.
 
-use super::{xml_escape, Document, Geometry, MapGeometry};
+use super::{xml_escape, Document, MapGeometry};
 use std::io::{self, Write};
-use tilepoly::Point;
+use tilepoly::{Mode, Point};
 
 /// Fill colours, one per class in order (cycled).
 const FILLS: [&str; 6] = [
@@ -93,42 +93,28 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                 r#"<g class="{}" fill="{fill}" stroke="{stroke}" stroke-width="{stroke_w}" stroke-linejoin="round">"#,
                 xml_escape(name)
             )?;
-            match geometry {
-                Geometry::Outlines(o) => {
-                    for poly in o.polygons() {
-                        out.write_all(br#"<path fill-rule="evenodd" d=""#)?;
-                        for ring in poly.rings() {
-                            path(out, ring)?;
-                        }
-                        out.write_all(b"\"/>\n")?;
-                    }
+            // Outlines: holes open (even-odd); bridged: the channel-joined
+            // ring filled; pieces: alternating fills (the class colour, then
+            // lighter), so neighbouring pieces can be told apart.
+            let mode = geometry.mode();
+            for (i, shape) in geometry.shapes().enumerate() {
+                match mode {
+                    Mode::Outlines => out.write_all(br#"<path fill-rule="evenodd" d=""#)?,
+                    Mode::Bridged => out.write_all(br#"<path fill-rule="nonzero" d=""#)?,
+                    _ => write!(
+                        out,
+                        r#"<path fill-opacity="{}" d=""#,
+                        ["1", "0.6", "0.8"][i % 3]
+                    )?,
                 }
-                Geometry::Bridged(b) => {
-                    for ring in b.rings() {
-                        out.write_all(br#"<path fill-rule="nonzero" d=""#)?;
-                        path(out, ring)?;
-                        out.write_all(b"\"/>\n")?;
-                    }
+                for ring in shape.rings() {
+                    path(out, ring)?;
                 }
-                Geometry::Pieces(_, p) => {
-                    // Alternating fills (the class colour, then lighter), so
-                    // neighbouring pieces can be told apart.
-                    for (i, piece) in p.pieces().enumerate() {
-                        let shade = ["1", "0.6", "0.8"][i % 3];
-                        write!(out, r#"<path fill-opacity="{shade}" d=""#)?;
-                        path(out, piece)?;
-                        out.write_all(b"\"/>\n")?;
-                    }
-                }
+                out.write_all(b"\"/>\n")?;
             }
             writeln!(out, r#"<g stroke="none" fill="{stroke}">"#)?;
             let r = unit * 0.11;
-            let vertices = match geometry {
-                Geometry::Outlines(o) => o.points(),
-                Geometry::Bridged(b) => b.points(),
-                Geometry::Pieces(_, p) => p.points(),
-            };
-            for &p in vertices {
+            for &p in geometry.points() {
                 let (x, y) = xy(p);
                 writeln!(out, r#"<circle cx="{x}" cy="{y}" r="{r}"/>"#)?;
             }

@@ -1,7 +1,7 @@
 //! Tiled write-back: the input map, unchanged, with one object layer per class
 //! holding the geometry as polygon objects in pixel coordinates.
 
-use super::{xml_escape, Document, Geometry, Mode};
+use super::{xml_escape, Document, Mode};
 use crate::Transform;
 use std::io::{self, Write};
 use tilepoly::Point;
@@ -36,51 +36,43 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
     let pixels = Transform::default()
         .with_tile_size(tw as f64, th as f64)
         .for_map(map.origin, map.height);
-    let ring = |r: &[Point]| r.iter().map(|&p| pixels.apply_int(p)).collect::<Vec<_>>();
+    if !pixels.is_integral() {
+        return Err(invalid(
+            "the map's tile size or origin is too large for Tiled pixels",
+        ));
+    }
+    let ring = |r: &[Point]| {
+        r.iter()
+            .filter_map(|&p| pixels.apply_int(p))
+            .map(|[x, y]| (x, y))
+            .collect::<Vec<_>>()
+    };
     Ok(map
         .classes
         .iter()
         .map(|(class, geometry)| {
+            let mode = geometry.mode();
             let mut objects = Vec::new();
-            match geometry {
-                Geometry::Outlines(o) => {
-                    for (i, poly) in o.polygons().enumerate() {
-                        objects.push(Object {
-                            kind: "outer",
-                            name: format!("polygon {i}"),
-                            points: ring(poly.outer()),
-                        });
-                        for (j, hole) in poly.holes().enumerate() {
-                            objects.push(Object {
-                                kind: "hole",
-                                name: format!("polygon {i} hole {j}"),
-                                points: ring(hole),
-                            });
-                        }
-                    }
-                }
-                Geometry::Bridged(b) => {
-                    for (i, r) in b.rings().enumerate() {
-                        objects.push(Object {
-                            kind: "bridged",
-                            name: format!("polygon {i}"),
-                            points: ring(r),
-                        });
-                    }
-                }
-                Geometry::Pieces(mode, p) => {
-                    let kind = match mode {
-                        Mode::Rects => "rect",
-                        Mode::Triangles => "triangle",
-                        _ => "convex",
-                    };
-                    for (i, piece) in p.pieces().enumerate() {
-                        objects.push(Object {
-                            kind,
-                            name: format!("piece {i}"),
-                            points: ring(piece),
-                        });
-                    }
+            for (i, shape) in geometry.shapes().enumerate() {
+                let (kind, name) = match mode {
+                    Mode::Outlines => ("outer", format!("polygon {i}")),
+                    Mode::Bridged => ("bridged", format!("polygon {i}")),
+                    Mode::Rects => ("rect", format!("piece {i}")),
+                    Mode::Triangles => ("triangle", format!("piece {i}")),
+                    _ => ("convex", format!("piece {i}")),
+                };
+                objects.push(Object {
+                    kind,
+                    name,
+                    points: ring(shape.outer()),
+                });
+                // Tiled polygons have no holes: each is its own object.
+                for (j, hole) in shape.holes().enumerate() {
+                    objects.push(Object {
+                        kind: "hole",
+                        name: format!("polygon {i} hole {j}"),
+                        points: ring(hole),
+                    });
                 }
             }
             (format!("tilepoly {class}"), objects)

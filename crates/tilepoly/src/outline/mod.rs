@@ -3,11 +3,12 @@
 pub(crate) mod assemble;
 pub(crate) mod scan;
 
+use crate::geom::Source;
 use crate::{Bridged, Grid, Outlines};
 use assemble::Rings;
 use scan::Trace;
 
-/// Which cells form one polygon (SPEC §2).
+/// Which cells form one polygon (`docs/coordinates.md`).
 ///
 /// # Examples
 ///
@@ -96,6 +97,7 @@ impl Tracer {
     pub fn outlines_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Outlines) {
         self.sweep(grid, options);
         self.walk(options, out);
+        out.source = Source::of(grid, options.connectivity);
     }
 
     /// Walks the swept rings (see [`assemble::walk`]).
@@ -118,6 +120,7 @@ impl Tracer {
     pub fn bridged_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Bridged) {
         self.sweep(grid, options);
         crate::bridge::bridge(grid, self, options, out);
+        out.source = Source::of(grid, options.connectivity);
     }
 
     fn sweep(&mut self, grid: &Grid, options: &OutlineOptions) {
@@ -134,7 +137,7 @@ impl Tracer {
 }
 
 /// The exact outlines of the solid cells: polygons with holes, one vertex per
-/// corner, oriented and canonically ordered (SPEC §2).
+/// corner, oriented and canonically ordered (`docs/coordinates.md`).
 ///
 /// Outer rings have positive signed area, holes negative (solid on the left of
 /// every edge). Each ring starts at its smallest vertex by (y, x); polygons are
@@ -154,7 +157,7 @@ impl Tracer {
 /// let grid = Grid::from_fn(2, 2, |x, y| !(x == 1 && y == 0))?;
 /// let out = outlines(&grid, &OutlineOptions::default());
 /// let p = |x, y| Point::new(x, y);
-/// assert_eq!(out.ring(0), &[p(0, 0), p(1, 0), p(1, 1), p(2, 1), p(2, 2), p(0, 2)]);
+/// assert_eq!(out.ring(0), Some(&[p(0, 0), p(1, 0), p(1, 1), p(2, 1), p(2, 2), p(0, 2)][..]));
 /// # Ok::<(), tilepoly::GridError>(())
 /// ```
 pub fn outlines(grid: &Grid, options: &OutlineOptions) -> Outlines {
@@ -162,7 +165,7 @@ pub fn outlines(grid: &Grid, options: &OutlineOptions) -> Outlines {
 }
 
 /// The outlines with each polygon's holes joined to its outer ring by
-/// zero-width channels: one closed ring per polygon (SPEC §2, "bridged").
+/// zero-width channels: one closed ring per polygon (`docs/modes.md`, "bridged").
 ///
 /// Each channel runs from a hole vertex to a vertex of a ring already joined
 /// (the outer ring or a hole above) that it can see: its inside lies in the
@@ -319,7 +322,7 @@ mod tests {
         ";
         for conn in [FOUR, EIGHT] {
             let out = trace(pic, conn);
-            let poly = out.polygon(0);
+            let poly = out.polygon(0).unwrap();
             assert_eq!(out.num_polygons(), 1);
             let outer: Vec<(i32, i32)> = poly.outer().iter().map(|p| (p.x, p.y)).collect();
             assert_eq!(outer, [(0, 0), (3, 0), (3, 2), (2, 2), (2, 3), (0, 3)]);
@@ -345,7 +348,12 @@ mod tests {
         for conn in [FOUR, EIGHT] {
             let out = trace(pic, conn);
             assert_eq!((out.num_polygons(), out.num_holes()), (1, 2), "{conn:?}");
-            let holes: Vec<Vec<Point>> = out.polygon(0).holes().map(<[Point]>::to_vec).collect();
+            let holes: Vec<Vec<Point>> = out
+                .polygon(0)
+                .unwrap()
+                .holes()
+                .map(<[Point]>::to_vec)
+                .collect();
             assert_eq!(holes[0][0], Point::new(1, 1));
             assert_eq!(holes[1][0], Point::new(2, 2));
         }
@@ -396,7 +404,10 @@ mod tests {
         ";
         let out = trace(pic, FOUR);
         assert_eq!((out.num_polygons(), out.num_holes()), (1, 0));
-        assert_eq!(out.polygon(0).area(), grid(pic).count_solid() as i64);
+        assert_eq!(
+            out.polygon(0).unwrap().area(),
+            grid(pic).count_solid() as i64
+        );
     }
 
     #[test]

@@ -11,9 +11,10 @@
 //! Every vertex node has one vertical and one horizontal edge. The vertical
 //! one links to the node left open in `open[x]` by an earlier row; the
 //! horizontal one to the node left `pending` earlier in this row. Edges are
-//! oriented with the solid on their left (SPEC §2), so each link sets one
-//! successor. That replaces the seed's edge list, edge cancelling and
-//! collinear merge: only corners ever become nodes.
+//! oriented with the solid on their left (`docs/coordinates.md`), so each link
+//! sets one successor. That replaces the classic method's edge list (four
+//! edges per solid tile), edge cancelling and collinear merge (see the crate
+//! docs' pipeline table): only corners ever become nodes.
 
 use crate::grid::run_start_in;
 use crate::{Grid, Point};

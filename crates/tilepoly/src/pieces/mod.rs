@@ -1,29 +1,73 @@
 //! Piece modes: the solid area as convex pieces, all starting from the same
-//! [`Outlines`]: [`rects`] (the fewest axis-aligned rectangles), and, with
-//! the `triangulate` feature, [`triangles`] (constrained Delaunay) and
-//! [`convex`] (triangles merged into convex pieces under a vertex cap).
+//! [`Outlines`](crate::Outlines): [`rects`] (the fewest axis-aligned
+//! rectangles), [`triangles`] (constrained Delaunay) and [`convex`]
+//! (triangles merged into convex pieces under a vertex cap).
 //!
 //! Every piece is a ring like an outer ring: solid on its left (positive
 //! signed area), starting at its smallest vertex by (y, x); pieces are sorted
 //! by that vertex. Pieces cover the solid cells exactly, with disjoint interiors.
+//!
+//! The functions here take the grid and the outlines traced from it; only
+//! [`crate::build`] calls them, so the two always agree.
 
-mod rects;
-#[cfg(feature = "triangulate")]
-mod triangulate;
+pub(crate) mod rects;
+pub(crate) mod triangulate;
 
-pub use rects::{rects, RectStats};
-#[cfg(feature = "triangulate")]
-pub use triangulate::{convex, hertel_mehlhorn, triangles, ConvexOptions, HM_MAX_VERTICES};
+pub(crate) use rects::rects;
+#[cfg(feature = "internals")]
+pub(crate) use triangulate::hertel_mehlhorn;
+pub(crate) use triangulate::{convex, triangles};
 
-use crate::{geom::FlatRings, Point};
+use crate::geom::{FlatRings, Source};
+use crate::{Connectivity, Mode, Point};
 
-/// Pieces in one point buffer with offsets (see the module docs).
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+/// Pieces in one point buffer with offsets: triangles, convex pieces or
+/// rectangles, made by [`crate::build`] (see [`Mode`]).
+///
+/// Every piece is a ring like an outer ring: solid on its left (positive
+/// signed area), starting at its smallest vertex by (y, x); pieces are sorted
+/// by that vertex. Pieces cover the solid cells exactly, with disjoint interiors.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{build, BuildOptions, Geometry, Grid, Mode};
+/// let grid = Grid::from_fn(2, 2, |x, y| x == 0 || y == 1)?; // an L
+/// let Geometry::Pieces(rects) = build(&grid, &BuildOptions::default().with_mode(Mode::Rects)) else {
+///     unreachable!("a piece mode gives pieces")
+/// };
+/// assert_eq!((rects.mode(), rects.num_pieces()), (Mode::Rects, 2));
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Pieces {
     pub(crate) flat: FlatRings,
+    /// One of the piece modes.
+    pub(crate) mode: Mode,
+    pub(crate) source: Source,
 }
 
 impl Pieces {
+    /// The piece mode that made them: [`Mode::Triangles`], [`Mode::Convex`] or [`Mode::Rects`].
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The connectivity of the outlines they were cut from.
+    pub fn connectivity(&self) -> Connectivity {
+        self.source.connectivity
+    }
+
+    /// Width in cells of the grid they were made from.
+    pub fn width(&self) -> u32 {
+        self.source.width
+    }
+
+    /// Height in cells of the grid they were made from.
+    pub fn height(&self) -> u32 {
+        self.source.height
+    }
+
     /// Number of pieces.
     pub fn num_pieces(&self) -> usize {
         self.flat.len()
@@ -34,9 +78,9 @@ impl Pieces {
         self.flat.points.len()
     }
 
-    /// Piece `i`.
-    pub fn piece(&self, i: usize) -> &[Point] {
-        self.flat.ring(i)
+    /// Piece `i`; `None` past the last piece.
+    pub fn piece(&self, i: usize) -> Option<&[Point]> {
+        (i < self.flat.len()).then(|| self.flat.ring(i))
     }
 
     /// The pieces in order.
@@ -52,7 +96,7 @@ impl Pieces {
     /// Builds pieces from rings in `flat`: each rotated to start at its
     /// smallest vertex by (y, x), then sorted by that vertex (ties by the
     /// following vertices).
-    pub(crate) fn from_flat(mut flat: FlatRings) -> Pieces {
+    pub(crate) fn from_flat(mut flat: FlatRings, mode: Mode, source: Source) -> Pieces {
         let n = flat.len();
         for i in 0..n {
             let (a, b) = (
@@ -86,7 +130,11 @@ impl Pieces {
         for (_, i) in order {
             out.push_ring(ring(i as usize).iter().copied());
         }
-        Pieces { flat: out }
+        Pieces {
+            flat: out,
+            mode,
+            source,
+        }
     }
 }
 

@@ -20,7 +20,7 @@
 //! Rays and walls live on the cell grid, as bit rows, so the work is linear
 //! in the cells plus the chords' lengths and the matching.
 
-use crate::{geom::FlatRings, Grid, Outlines, Point};
+use crate::{geom::FlatRings, Grid, Mode, Outlines, Point};
 use std::collections::HashMap;
 
 use super::Pieces;
@@ -147,21 +147,13 @@ fn last_set(a: &[u64], from: usize, to: usize) -> Option<usize> {
 /// `grid`, interiors disjoint, with `outlines` the outlines of `grid` (any
 /// connectivity: rectangles never join cells that touch only at a corner).
 /// Each rectangle is the ring (x0, y0), (x1, y0), (x1, y1), (x0, y1).
-///
-/// # Examples
-///
-/// ```
-/// use tilepoly::{outlines, pieces::rects, Grid, OutlineOptions};
-/// // An L: one concave vertex, no chord, so two rectangles.
-/// let grid = Grid::from_fn(2, 2, |x, y| x == 0 || y == 1)?;
-/// let (pieces, stats) = rects(&grid, &outlines(&grid, &OutlineOptions::default()));
-/// assert_eq!((pieces.num_pieces(), stats.concave), (2, 1));
-/// # Ok::<(), tilepoly::GridError>(())
-/// ```
-pub fn rects(grid: &Grid, outlines: &Outlines) -> (Pieces, RectStats) {
+pub(crate) fn rects(grid: &Grid, outlines: &Outlines) -> (Pieces, RectStats) {
     let (rings, stats) = rect_rings(grid, outlines);
     // Raster order of top-left corners is already the canonical order.
-    (Pieces::from_flat(rings), stats)
+    (
+        Pieces::from_flat(rings, Mode::Rects, outlines.source),
+        stats,
+    )
 }
 
 /// The rectangles of [`rects`], in raster order of their top-left corners.

@@ -4,7 +4,7 @@
 
 use super::{turn, Pieces};
 use crate::geom::FlatRings;
-use crate::{Connectivity, Grid, Outlines, Point, PolygonRef};
+use crate::{Connectivity, Grid, Mode, Outlines, Point, PolygonRef};
 use i_triangle::advanced::delaunay::IntDelaunay;
 use i_triangle::i_overlay::i_float::int::point::IntPoint;
 use i_triangle::int::triangulator::IntTriangulator;
@@ -114,17 +114,7 @@ thread_local! {
 /// interiors disjoint, union exactly the polygon. Per polygon there are
 /// `n + 2h − 2 − 2t` triangles (`n` vertices counting a pinch point twice,
 /// `h` holes, `t` pinch points).
-///
-/// # Examples
-///
-/// ```
-/// use tilepoly::{outlines, pieces::triangles, Grid, OutlineOptions};
-/// // A 3 × 3 square with a hole: 8 vertices, 1 hole, so 8 triangles.
-/// let grid = Grid::from_fn(3, 3, |x, y| (x, y) != (1, 1))?;
-/// assert_eq!(triangles(&outlines(&grid, &OutlineOptions::default())).num_pieces(), 8);
-/// # Ok::<(), tilepoly::GridError>(())
-/// ```
-pub fn triangles(outlines: &Outlines) -> Pieces {
+pub(crate) fn triangles(outlines: &Outlines) -> Pieces {
     let mut t = Triangulated::default();
     let mut rings = FlatRings::empty();
     for poly in outlines.polygons() {
@@ -133,7 +123,7 @@ pub fn triangles(outlines: &Outlines) -> Pieces {
             rings.push_ring(tri.iter().map(|&i| t.verts[i as usize]));
         }
     }
-    Pieces::from_flat(rings)
+    Pieces::from_flat(rings, Mode::Triangles, outlines.source)
 }
 
 /// [`convex`] tries Hertel–Mehlhorn on polygons of at most this many
@@ -145,41 +135,8 @@ pub fn triangles(outlines: &Outlines) -> Pieces {
 /// on noise 256², none on caves, platformer or the real grids.
 pub const HM_MAX_VERTICES: usize = 32;
 
-/// Options of [`convex`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[non_exhaustive]
-pub struct ConvexOptions {
-    /// The most vertices a piece may have (Box2D: 8). At least 3.
-    pub max_vertices: usize,
-    /// The connectivity the outlines were traced with. Default: 4.
-    pub connectivity: Connectivity,
-}
-
-impl Default for ConvexOptions {
-    fn default() -> Self {
-        ConvexOptions {
-            max_vertices: 8,
-            connectivity: Connectivity::Four,
-        }
-    }
-}
-
-impl ConvexOptions {
-    /// Sets [`ConvexOptions::connectivity`].
-    pub fn with_connectivity(mut self, connectivity: Connectivity) -> Self {
-        self.connectivity = connectivity;
-        self
-    }
-
-    /// Sets [`ConvexOptions::max_vertices`] (values below 3 count as 3).
-    pub fn with_max_vertices(mut self, n: usize) -> Self {
-        self.max_vertices = n.max(3);
-        self
-    }
-}
-
-/// Convex pieces of at most `max_vertices` vertices covering each polygon
-/// of `grid` (whose outlines are `outlines`) exactly, interiors disjoint.
+/// Convex pieces of at most `cap` vertices (at least 3) covering each
+/// polygon of `grid` (whose outlines are `outlines`) exactly, interiors disjoint.
 ///
 /// Hertel–Mehlhorn over a triangulation (i_triangle's monotone sweep, about
 /// 2–3× faster than its Delaunay one; merging makes the triangles'
@@ -191,21 +148,13 @@ impl ConvexOptions {
 /// ([`rects`](super::rects), 4 vertices each) are usually fewer still: with a
 /// cap of at least 4, each polygon gets whichever of the two has fewer
 /// pieces (the rectangles on a tie), Hertel–Mehlhorn being tried only on
-/// polygons of at most [`HM_MAX_VERTICES`] vertices. [`ConvexOptions::connectivity`] must
-/// be the one the outlines were traced with.
-///
-/// # Examples
-///
-/// ```
-/// use tilepoly::{outlines, pieces::{convex, ConvexOptions}, Grid, OutlineOptions};
-/// // A plus sign: 12 vertices, concave, so more than one piece.
-/// let grid = Grid::from_fn(3, 3, |x, y| x == 1 || y == 1)?;
-/// let out = outlines(&grid, &OutlineOptions::default());
-/// assert_eq!(convex(&grid, &out, &ConvexOptions::default()).num_pieces(), 3);
-/// # Ok::<(), tilepoly::GridError>(())
-/// ```
-pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Pieces {
-    let cap = options.max_vertices.max(3);
+/// polygons of at most [`HM_MAX_VERTICES`] vertices.
+pub(crate) fn convex(grid: &Grid, outlines: &Outlines, cap: usize) -> Pieces {
+    debug_assert_eq!(
+        (grid.width(), grid.height()),
+        (outlines.width(), outlines.height())
+    );
+    let cap = cap.max(3);
     // With a cap of 4 or more the rectangles compete, and Hertel–Mehlhorn
     // runs only where it has a chance.
     let limit = if cap >= 4 {
@@ -217,13 +166,13 @@ pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Piec
     let np = outlines.num_polygons();
     let of = |p: usize| start[p]..start[p + 1];
     if cap < 4 {
-        return Pieces::from_flat(hm);
+        return Pieces::from_flat(hm, Mode::Convex, outlines.source);
     }
     let (rects, _) = super::rects::rect_rings(grid, outlines);
     let cells = super::rects::CellPolygons::new(
         grid,
         outlines,
-        options.connectivity == Connectivity::Eight,
+        outlines.connectivity() == Connectivity::Eight,
     );
     let rect_poly: Vec<usize> = rects
         .rings()
@@ -248,13 +197,14 @@ pub fn convex(grid: &Grid, outlines: &Outlines, options: &ConvexOptions) -> Piec
             chosen.push_ring(r.iter().copied());
         }
     }
-    Pieces::from_flat(chosen)
+    Pieces::from_flat(chosen, Mode::Convex, outlines.source)
 }
 
 /// Hertel–Mehlhorn alone, on every polygon (see [`convex`]).
-pub fn hertel_mehlhorn(outlines: &Outlines, options: &ConvexOptions) -> Pieces {
-    let (rings, _) = merged_by_polygon(outlines, options.max_vertices.max(3), usize::MAX);
-    Pieces::from_flat(rings)
+#[cfg(feature = "internals")]
+pub(crate) fn hertel_mehlhorn(outlines: &Outlines, cap: usize) -> Pieces {
+    let (rings, _) = merged_by_polygon(outlines, cap.max(3), usize::MAX);
+    Pieces::from_flat(rings, Mode::Convex, outlines.source)
 }
 
 /// The Hertel–Mehlhorn pieces of every polygon of at most `limit` vertices,

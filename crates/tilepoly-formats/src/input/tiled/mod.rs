@@ -10,8 +10,47 @@ mod tmx;
 pub use tmj::read_tmj;
 pub use tmx::read_tmx;
 
-use super::{claim, quoted, select_layers, InputFormat, Loaded, ReadError, ReadOptions, SolidRule};
+use super::{
+    check_rules, claim, class_of, quoted, select_layers, Cell, InputFormat, Loaded, ReadError,
+    ReadOptions, SolidRule,
+};
 use std::collections::HashMap;
+
+/// Refuses a map that is not orthogonal (isometric, staggered, hexagonal).
+pub(crate) fn check_orthogonal(orientation: &str) -> Result<(), ReadError> {
+    if orientation == "orthogonal" {
+        return Ok(());
+    }
+    Err(ReadError::Unsupported(format!(
+        "the map is {}; tilepoly traces orthogonal maps only",
+        if orientation.is_empty() {
+            "of no orientation"
+        } else {
+            orientation
+        }
+    )))
+}
+
+/// Refuses a tileset's first gid of 0 or with flip flags set.
+pub(crate) fn check_firstgid(firstgid: u32) -> Result<(), String> {
+    if firstgid == 0 || firstgid & data::FLAGS != 0 {
+        return Err(format!(
+            "tileset firstgid {firstgid} is not a valid tile id"
+        ));
+    }
+    Ok(())
+}
+
+/// The farthest a chunk of an infinite map may lie from tile (0, 0), in tiles.
+const MAX_CHUNK_COORD: i64 = 1 << 30;
+
+/// Refuses a chunk farther out than [`MAX_CHUNK_COORD`].
+pub(crate) fn check_chunk_at(x: i64, y: i64) -> Result<(), String> {
+    if x.abs() > MAX_CHUNK_COORD || y.abs() > MAX_CHUNK_COORD {
+        return Err(format!("chunk at ({x}, {y}) is too far out"));
+    }
+    Ok(())
+}
 
 /// All the layer data a map may decode, over all its layers and chunks:
 /// four times the cell limit, so a small file of repeated or compressed
@@ -64,7 +103,6 @@ impl Budget {
 /// A Tiled map as far as collision needs it.
 #[derive(Debug, Default)]
 pub(crate) struct TileMap {
-    pub orientation: String,
     pub width: u32,
     pub height: u32,
     pub tile_width: u32,
@@ -170,23 +208,10 @@ impl TileMap {
         select_layers(&all, |l| (&l.name, &l.class), &options.layers, "tile layer")
     }
 
-    /// The grids of `options`' classes over the selected layers.
+    /// The grids of `options`' classes over the selected layers (the
+    /// readers have checked the orientation).
     pub(crate) fn to_loaded(&self, options: &ReadOptions) -> Result<Loaded, ReadError> {
-        if self.orientation != "orthogonal" {
-            return Err(ReadError::Unsupported(format!(
-                "the map is {}; tilepoly traces orthogonal maps only",
-                if self.orientation.is_empty() {
-                    "of no orientation"
-                } else {
-                    &self.orientation
-                }
-            )));
-        }
-        for c in &options.classes {
-            if matches!(c.rule, SolidRule::Alpha(_) | SolidRule::Color(_)) {
-                return Err(c.rule.not_for(InputFormat::Tiled));
-            }
-        }
+        check_rules(&options.classes, InputFormat::Tiled)?;
         let layers = self.select(options)?;
         // The extent: the map for a finite map, the chunks' bounding box for an infinite one.
         let (x0, y0, x1, y1) = if self.infinite {
@@ -234,7 +259,7 @@ impl TileMap {
             }
         }
         // Each distinct gid is classified once.
-        let mut class_of: HashMap<u32, Option<usize>> = HashMap::new();
+        let mut classified: HashMap<u32, Option<usize>> = HashMap::new();
         for layer in &layers {
             for chunk in &layer.chunks {
                 let w = chunk.width as usize;
@@ -247,32 +272,24 @@ impl TileMap {
                     if x < x0 || y < y0 || x >= x1 || y >= y1 {
                         continue; // a finite layer larger than its map
                     }
-                    let class = match class_of.get(&gid) {
+                    let class = match classified.get(&gid) {
                         Some(&c) => c,
                         None => {
                             let (ts, id) = self.lookup(gid, &layer.name, x, y)?;
                             let tile = ts.tiles.get(&id);
-                            let c = options.classes.iter().position(|c| match &c.rule {
-                                SolidRule::Any => true,
-                                SolidRule::Values(v) => v.contains(&(gid as i64)),
-                                SolidRule::Gids(v) => v.contains(&gid),
-                                SolidRule::Property { name, value } => tile.is_some_and(|t| {
-                                    t.properties.iter().any(|(n, v)| {
-                                        n == name && v == value.as_deref().unwrap_or("true")
-                                    })
-                                }),
-                                SolidRule::Shapes => tile.is_some_and(|t| t.has_shapes),
-                                SolidRule::TileClass(want) => {
-                                    tile.is_some_and(|t| &t.class == want)
-                                }
-                                SolidRule::Alpha(_) | SolidRule::Color(_) => false,
-                            });
-                            class_of.insert(gid, c);
+                            let cell = Cell::Tile {
+                                gid,
+                                properties: tile.map_or(&[], |t| &t.properties[..]),
+                                has_shapes: tile.is_some_and(|t| t.has_shapes),
+                                class: tile.map_or("", |t| &t.class),
+                            };
+                            let c = class_of(&options.classes, &cell);
+                            classified.insert(gid, c);
                             c
                         }
                     };
                     if let Some(k) = class {
-                        claim(&mut grids, k, (x - x0) as u32, (y - y0) as u32);
+                        claim(&mut grids, k, (x - x0) as u32, (y - y0) as u32)?;
                     }
                 }
             }

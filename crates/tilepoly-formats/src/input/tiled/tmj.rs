@@ -2,8 +2,12 @@
 //! `.tsj` external tilesets, with serde structs of our own.
 
 use super::data;
-use super::{Bounds, Budget, Chunk, TileInfo, TileLayer, TileMap, TilesetInfo};
-use crate::input::{json_error, Loaded, ReadError, ReadOptions, Resources};
+use super::tmx::{tileset_info, tsx_tileset};
+use super::{
+    check_chunk_at, check_firstgid, check_orthogonal, Bounds, Budget, Chunk, TileInfo, TileLayer,
+    TileMap, TilesetInfo,
+};
+use crate::input::{Loaded, ReadError, ReadOptions, Resources};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -81,7 +85,7 @@ struct JTileset {
     body: JTilesetBody,
 }
 
-#[derive(Deserialize, Default)]
+#[derive(Deserialize)]
 struct JTilesetBody {
     #[serde(default)]
     name: String,
@@ -145,66 +149,24 @@ pub fn read_tmj(
     resources: &mut dyn Resources,
     options: &ReadOptions,
 ) -> Result<Loaded, ReadError> {
-    let map: JMap = serde_json::from_slice(bytes).map_err(|e| json_error("", &e))?;
-    if map.orientation != "orthogonal" {
-        return Err(ReadError::Unsupported(format!(
-            "the map is {}; tilepoly traces orthogonal maps only",
-            if map.orientation.is_empty() {
-                "of no orientation"
-            } else {
-                &map.orientation
-            }
-        )));
-    }
+    let map: JMap = serde_json::from_slice(bytes).map_err(ReadError::json)?;
+    check_orthogonal(&map.orientation)?;
     if !map.infinite {
         options.check_size(map.width as u64, map.height as u64)?;
     }
     let dir = source.parent().unwrap_or(Path::new(""));
     let mut tilesets = Vec::new();
     for ts in map.tilesets {
-        if ts.firstgid == 0 || ts.firstgid & data::FLAGS != 0 {
-            return Err(ReadError::Syntax(format!(
-                "tileset firstgid {} is not a valid tile id",
-                ts.firstgid
-            )));
-        }
-        let body = match &ts.source {
-            None => ts.body,
-            Some(rel) => external_tileset(&dir.join(rel), resources)?,
-        };
-        tilesets.push(TilesetInfo {
-            firstgid: ts.firstgid,
-            name: body.name,
-            tilecount: body.tilecount,
-            collection: body.image.is_none(),
-            unknown_size: false,
-            tiles: body
-                .tiles
-                .into_iter()
-                .map(|t| {
-                    let properties = t
-                        .properties
-                        .into_iter()
-                        .filter_map(|p| value_text(&p.value).map(|v| (p.name, v)))
-                        .collect();
-                    let has_shapes = t.objectgroup.is_some_and(|g| !g.objects.is_empty());
-                    (
-                        t.id,
-                        TileInfo {
-                            properties,
-                            has_shapes,
-                            class: t.class,
-                        },
-                    )
-                })
-                .collect(),
+        check_firstgid(ts.firstgid).map_err(ReadError::Syntax)?;
+        tilesets.push(match &ts.source {
+            None => ts.body.info(ts.firstgid),
+            Some(rel) => external_tileset(&dir.join(rel), ts.firstgid, resources)?,
         });
     }
     let mut layers = Vec::new();
     let mut budget = Budget::default();
     flatten(map.layers, map.infinite, options, &mut budget, &mut layers)?;
     TileMap {
-        orientation: map.orientation,
         width: map.width,
         height: map.height,
         tile_width: map.tilewidth,
@@ -259,12 +221,10 @@ fn flatten(
                 if infinite {
                     let mut bounds = Bounds::default();
                     for c in l.chunks {
-                        if c.x.abs() > 1 << 30 || c.y.abs() > 1 << 30 {
-                            return Err(ReadError::LayerData {
-                                layer: l.name.clone(),
-                                message: format!("chunk at ({}, {}) is too far out", c.x, c.y),
-                            });
-                        }
+                        check_chunk_at(c.x, c.y).map_err(|message| ReadError::LayerData {
+                            layer: l.name.clone(),
+                            message,
+                        })?;
                         budget.chunk(&mut bounds, (c.x, c.y, c.width, c.height), options)?;
                         let gids = decode(c.data, c.width, c.height)?;
                         chunks.push(Chunk {
@@ -303,73 +263,59 @@ fn flatten(
     Ok(())
 }
 
+impl JTilesetBody {
+    /// What the tileset says, starting at `firstgid`.
+    fn info(self, firstgid: u32) -> TilesetInfo {
+        TilesetInfo {
+            firstgid,
+            name: self.name,
+            tilecount: self.tilecount,
+            collection: self.image.is_none(),
+            unknown_size: false,
+            tiles: self
+                .tiles
+                .into_iter()
+                .map(|t| {
+                    let properties = t
+                        .properties
+                        .into_iter()
+                        .filter_map(|p| value_text(&p.value).map(|v| (p.name, v)))
+                        .collect();
+                    let has_shapes = t.objectgroup.is_some_and(|g| !g.objects.is_empty());
+                    (
+                        t.id,
+                        TileInfo {
+                            properties,
+                            has_shapes,
+                            class: t.class,
+                        },
+                    )
+                })
+                .collect(),
+        }
+    }
+}
+
 /// An external tileset: JSON (`.tsj`, `.json`) here, XML (`.tsx`) through the `tiled` crate.
-fn external_tileset(path: &Path, resources: &mut dyn Resources) -> Result<JTilesetBody, ReadError> {
+fn external_tileset(
+    path: &Path,
+    firstgid: u32,
+    resources: &mut dyn Resources,
+) -> Result<TilesetInfo, ReadError> {
     let what = "external tileset";
-    let bytes = resources.read(path).map_err(|e| ReadError::Resource {
-        path: path.display().to_string(),
-        what,
-        message: e.to_string(),
-    })?;
+    let bytes = resources
+        .read(path)
+        .map_err(|e| ReadError::resource(path, what, e))?;
     let is_xml = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("tsx"));
-    if !is_xml {
-        return serde_json::from_slice(&bytes).map_err(|e| ReadError::Resource {
-            path: path.display().to_string(),
-            what,
-            message: json_error("", &e).to_string(),
-        });
+    if is_xml {
+        let ts = tsx_tileset(path, bytes).map_err(|e| ReadError::resource(path, what, e))?;
+        return Ok(tileset_info(&ts, firstgid, false));
     }
-    struct One(Vec<u8>);
-    impl tiled::ResourceReader for One {
-        type Resource = std::io::Cursor<Vec<u8>>;
-        type Error = std::io::Error;
-        fn read_from(&mut self, _: &Path) -> std::io::Result<Self::Resource> {
-            Ok(std::io::Cursor::new(std::mem::take(&mut self.0)))
-        }
-    }
-    let ts = tiled::Loader::with_reader(One(bytes))
-        .load_tsx_tileset(path)
-        .map_err(|e| ReadError::Resource {
-            path: path.display().to_string(),
-            what,
-            message: e.to_string(),
-        })?;
-    Ok(JTilesetBody {
-        name: ts.name.clone(),
-        tilecount: ts.tilecount,
-        image: ts.image.as_ref().map(|i| i.source.display().to_string()),
-        tiles: ts
-            .tiles()
-            .map(|(id, t)| JTile {
-                id,
-                class: t.user_type.clone(),
-                properties: t
-                    .properties
-                    .iter()
-                    .filter_map(|(k, v)| {
-                        let value = match v {
-                            tiled::PropertyValue::BoolValue(b) => serde_json::Value::Bool(*b),
-                            tiled::PropertyValue::IntValue(i) => (*i).into(),
-                            tiled::PropertyValue::FloatValue(f) => (*f as f64).into(),
-                            tiled::PropertyValue::StringValue(s)
-                            | tiled::PropertyValue::FileValue(s) => s.clone().into(),
-                            tiled::PropertyValue::ObjectValue(o) => (*o).into(),
-                            _ => return None,
-                        };
-                        Some(JProperty {
-                            name: k.clone(),
-                            value,
-                        })
-                    })
-                    .collect(),
-                objectgroup: t.collision.as_ref().map(|c| JObjectGroup {
-                    objects: vec![serde_json::Value::Null; c.object_data().len()],
-                }),
-            })
-            .collect(),
-    })
+    serde_json::from_slice::<JTilesetBody>(&bytes)
+        .map(|body| body.info(firstgid))
+        .map_err(|e| ReadError::resource(path, what, ReadError::json(e)))
 }
 
 fn value_text(v: &serde_json::Value) -> Option<String> {

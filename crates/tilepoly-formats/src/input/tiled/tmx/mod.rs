@@ -1,0 +1,351 @@
+//! `.tmx` maps through the `tiled` crate.
+//!
+//! The crate reads the map: its tilesets (embedded, or external `.tsx`
+//! through our [`Resources`]), their tiles' properties, classes and
+//! collision shapes, and the layer tree with names and classes. A pass of our
+//! own over the XML comes first and supplies the cells: the crate's tile
+//! lookup indexes its decoded data without checking its length (found by
+//! fuzzing: a malformed attribute made the two disagree, and the lookup
+//! panicked), so the cells come from our decoding, which checks every layer
+//! and chunk against its declared size, refuses absurd sizes before
+//! decoding, bounds decompression, and rejects gids below the first tileset
+//! (which the crate reads as empty). It also records what the crate does not
+//! expose: each tileset's first gid and each chunk's rectangle. The crate's
+//! tile layers must match ours in number, order and names.
+
+mod adapt;
+mod scan;
+
+pub(crate) use adapt::adapt;
+
+use super::{check_orthogonal, TileInfo, TileLayer, TileMap, TilesetInfo};
+use crate::input::{Loaded, Position, ReadError, ReadOptions, Resources};
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Reads a Tiled `.tmx` map. `source` is its path (external tilesets `.tsx`
+/// and templates are resolved relative to it and read through `resources`);
+/// `bytes` its content. Which layers and which tiles are solid come from
+/// `options` (see [`ReadOptions::layers`] and [`crate::SolidRule`]).
+///
+/// # Errors
+///
+/// Malformed XML (with line and column), undecodable layer data, a tile id no
+/// tileset holds, an external file that cannot be read, a non-orthogonal map,
+/// a layer that does not exist, a map over `max_cells`.
+///
+/// # Examples
+///
+/// ```
+/// use std::path::Path;
+/// use tilepoly_formats::{input::read_tmx, NoResources, ReadOptions};
+/// let tmx = br#"<map version="1.10" orientation="orthogonal" width="3" height="1" tilewidth="16" tileheight="16">
+///  <tileset firstgid="1" name="t" tilewidth="16" tileheight="16" tilecount="4" columns="4"/>
+///  <layer name="walls" width="3" height="1"><data encoding="csv">1,0,2</data></layer>
+/// </map>"#;
+/// let loaded = read_tmx(Path::new("a.tmx"), tmx, &mut NoResources, &ReadOptions::default())?;
+/// assert_eq!(loaded.maps[0].classes[0].grid.count_solid(), 2);
+/// # Ok::<(), tilepoly_formats::ReadError>(())
+/// ```
+pub fn read_tmx(
+    source: &Path,
+    bytes: &[u8],
+    resources: &mut dyn Resources,
+    options: &ReadOptions,
+) -> Result<Loaded, ReadError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| ReadError::NotUtf8 {
+        at: Position::of(bytes, e.valid_up_to()),
+    })?;
+    let scan = scan::scan(text, options)?;
+    check_orthogonal(&scan.orientation)?;
+    let reader = Reader {
+        source: source.to_path_buf(),
+        bytes,
+        resources,
+        unknown_embedded: Vec::new(),
+        unknown_external: Vec::new(),
+    };
+    let mut loader = tiled::Loader::with_reader(reader);
+    let map = loader.load_tmx_map(source).map_err(tiled_error)?;
+    let (_, reader) = loader.into_inner();
+    if map.tilesets().len() != scan.firstgids.len() {
+        return Err(ReadError::Syntax(format!(
+            "{} tilesets declared, {} read",
+            scan.firstgids.len(),
+            map.tilesets().len()
+        )));
+    }
+    let tilesets = map
+        .tilesets()
+        .iter()
+        .zip(&scan.firstgids)
+        .enumerate()
+        .map(|(i, (ts, &firstgid))| {
+            let unknown_size = if scan.external[i] {
+                reader.unknown_external.contains(&ts.source)
+            } else {
+                reader.unknown_embedded.contains(&i)
+            };
+            tileset_info(ts, firstgid, unknown_size)
+        })
+        .collect();
+
+    // The crate's tile layers, in document order, matched with the scan's.
+    let mut crate_layers = Vec::new();
+    collect(map.layers(), &mut crate_layers);
+    if crate_layers.len() != scan.layers.len() {
+        return Err(ReadError::Syntax(format!(
+            "{} tile layers found, {} read",
+            scan.layers.len(),
+            crate_layers.len()
+        )));
+    }
+    let mut layers = Vec::with_capacity(scan.layers.len());
+    for (scanned, (name, class)) in scan.layers.into_iter().zip(crate_layers) {
+        if scanned.name != name {
+            return Err(ReadError::Syntax(format!(
+                "tile layer '{}' read as '{name}'",
+                scanned.name
+            )));
+        }
+        layers.push(TileLayer {
+            name,
+            class,
+            chunks: scanned.chunks,
+        });
+    }
+    TileMap {
+        width: map.width,
+        height: map.height,
+        tile_width: map.tile_width,
+        tile_height: map.tile_height,
+        infinite: map.infinite(),
+        tilesets,
+        layers,
+    }
+    .to_loaded(options)
+}
+
+/// Tile layers at any depth, in document order: name and class.
+fn collect<'m>(layers: impl Iterator<Item = tiled::Layer<'m>>, out: &mut Vec<(String, String)>) {
+    for layer in layers {
+        let (name, class) = (layer.name.clone(), layer.user_type.clone());
+        match layer.layer_type() {
+            tiled::LayerType::Tiles(_) => out.push((name, class)),
+            tiled::LayerType::Group(g) => collect(g.layers(), out),
+            _ => {}
+        }
+    }
+}
+
+fn property_text(v: &tiled::PropertyValue) -> Option<String> {
+    use tiled::PropertyValue as P;
+    Some(match v {
+        P::BoolValue(b) => b.to_string(),
+        P::FloatValue(f) => f.to_string(),
+        P::IntValue(i) => i.to_string(),
+        P::StringValue(s) | P::FileValue(s) => s.clone(),
+        P::ObjectValue(o) => o.to_string(),
+        _ => return None,
+    })
+}
+
+/// What the crate says of a tileset, as [`TilesetInfo`]: the one route from
+/// a `tiled::Tileset` (embedded or external, from a `.tmx` or a `.tmj`).
+pub(crate) fn tileset_info(ts: &tiled::Tileset, firstgid: u32, unknown_size: bool) -> TilesetInfo {
+    TilesetInfo {
+        firstgid,
+        name: ts.name.clone(),
+        tilecount: ts.tilecount,
+        collection: ts.image.is_none(),
+        unknown_size,
+        tiles: ts
+            .tiles()
+            .map(|(id, tile)| {
+                let properties = tile
+                    .properties
+                    .iter()
+                    .filter_map(|(k, v)| property_text(v).map(|v| (k.clone(), v)))
+                    .collect();
+                let has_shapes = tile
+                    .collision
+                    .as_ref()
+                    .is_some_and(|c| !c.object_data().is_empty());
+                (
+                    id,
+                    TileInfo {
+                        properties,
+                        has_shapes,
+                        class: tile.user_type.clone(),
+                    },
+                )
+            })
+            .collect(),
+    }
+}
+
+/// An external `.tsx` tileset (of a `.tmj` map) read by the crate.
+pub(crate) fn tsx_tileset(path: &Path, bytes: Vec<u8>) -> Result<tiled::Tileset, ReadError> {
+    struct One(Vec<u8>);
+    impl tiled::ResourceReader for One {
+        type Resource = Cursor<Vec<u8>>;
+        type Error = std::io::Error;
+        fn read_from(&mut self, _: &Path) -> std::io::Result<Self::Resource> {
+            Ok(Cursor::new(std::mem::take(&mut self.0)))
+        }
+    }
+    tiled::Loader::with_reader(One(bytes))
+        .load_tsx_tileset(path)
+        .map_err(tiled_error)
+}
+
+fn tiled_error(e: tiled::Error) -> ReadError {
+    match e {
+        tiled::Error::ResourceLoadingError { path, err } => ReadError::Resource {
+            path: path.display().to_string(),
+            what: "a file the map refers to",
+            source: Arc::from(err),
+        },
+        other => ReadError::Tiled {
+            source: Arc::new(other),
+        },
+    }
+}
+
+/// The `tiled` crate's view of our [`Resources`]: the map itself from memory,
+/// everything else through `resources`.
+struct Reader<'a> {
+    source: PathBuf,
+    bytes: &'a [u8],
+    resources: &'a mut dyn Resources,
+    /// Embedded tilesets (file-order indices) and external ones (paths) of unknown size.
+    unknown_embedded: Vec<usize>,
+    unknown_external: Vec<PathBuf>,
+}
+
+impl tiled::ResourceReader for Reader<'_> {
+    type Resource = Cursor<Vec<u8>>;
+    type Error = std::io::Error;
+
+    fn read_from(&mut self, path: &Path) -> std::io::Result<Self::Resource> {
+        let is_map = path == self.source;
+        let bytes = if is_map {
+            self.bytes.to_vec()
+        } else {
+            self.resources.read(path)?
+        };
+        let patched = adapt(bytes).map_err(std::io::Error::other)?;
+        if is_map {
+            self.unknown_embedded = patched.unknown;
+        } else if !patched.unknown.is_empty() {
+            self.unknown_external.push(path.to_path_buf());
+        }
+        Ok(Cursor::new(patched.bytes))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::NoResources;
+
+    fn read(xml: &str) -> Result<Loaded, ReadError> {
+        let options = ReadOptions::default().with_layers(["*"]);
+        read_tmx(
+            Path::new("m.tmx"),
+            xml.as_bytes(),
+            &mut NoResources,
+            &options,
+        )
+    }
+
+    const HEAD: &str = r#"<map version="1.10" orientation="orthogonal" width="2" height="1" tilewidth="8" tileheight="8">
+ <tileset firstgid="1" name="t" tilewidth="8" tileheight="8" tilecount="4" columns="4"/>"#;
+
+    #[test]
+    fn layers_where_the_crate_does_not_read_them_do_not_panic() {
+        // Found by the tmx_reader fuzzer: a layer inside an unclosed tileset.
+        let nested = r#"<map version="1.10" orientation="orthogonal" width="2" height="1" tilewidth="8" tileheight="8">
+ <tileset firstgid="1" name="t" tilewidth="8" tileheight="8" tilecount="4" columns="4">
+ <layer name="x" width="2" height="1"><data encoding="csv">1,2</data></layer>
+ </tileset></map>"#;
+        assert!(read(nested).is_ok_and(|l| l.maps[0].classes[0].grid.count_solid() == 0));
+        // A layer without data: read, and empty.
+        let empty = format!(r#"{HEAD}<layer name="x" width="2" height="1"/></map>"#);
+        assert_eq!(
+            read(&empty).unwrap().maps[0].classes[0].grid.count_solid(),
+            0
+        );
+        // Data that is short of the layer's size is an error, not an out-of-bounds index.
+        let short = format!(
+            r#"{HEAD}<layer name="x" width="2" height="1"><data encoding="csv">1</data></layer></map>"#
+        );
+        assert!(read(&short).unwrap_err().to_string().contains("truncated"));
+    }
+
+    #[test]
+    fn fuzzer_regressions() {
+        // The crate's tile lookup disagreed with its data here and panicked;
+        // the cells now come from our checked decoding.
+        let map =
+            include_bytes!("../../../../../../fuzz/seeds/tmx_reader/regression-crate-lookup.tmx");
+        let tsx = include_bytes!("../../../../../../testdata/maps/rs-tiled/assets/tilesheet.tsx");
+        let mut files: std::collections::HashMap<PathBuf, Vec<u8>> = Default::default();
+        files.insert("tilesheet.tsx".into(), tsx.to_vec());
+        let options = ReadOptions::default().with_layers(["*"]);
+        let loaded = read_tmx(Path::new("m.tmx"), map, &mut files, &options).unwrap();
+        assert_eq!((loaded.maps[0].width, loaded.maps[0].height), (6, 4));
+        let nested = include_bytes!(
+            "../../../../../../fuzz/seeds/tmx_reader/regression-data-outside-layer.tmx"
+        );
+        let _ = read_tmx(Path::new("m.tmx"), nested, &mut files, &options);
+    }
+
+    #[test]
+    fn infinite_maps_are_bounded_before_decoding() {
+        let chunk = |x: i64| {
+            format!(
+                r#"<chunk x="{x}" y="0" width="16" height="16">{}</chunk>"#,
+                "0,".repeat(255) + "0"
+            )
+        };
+        let map = |chunks: String| {
+            format!(
+                r#"<map version="1.10" orientation="orthogonal" width="16" height="16" tilewidth="8" tileheight="8" infinite="1">
+ <tileset firstgid="1" name="t" tilewidth="8" tileheight="8" tilecount="4" columns="4"/>
+ <layer name="x" width="16" height="16"><data encoding="csv">{chunks}</data></layer></map>"#
+            )
+        };
+        let small = ReadOptions::default()
+            .with_layers(["*"])
+            .with_max_cells(4096);
+        let read =
+            |xml: &str| read_tmx(Path::new("m.tmx"), xml.as_bytes(), &mut NoResources, &small);
+        // Two chunks 1,000 tiles apart: their bounding box is over the limit.
+        let far = map(chunk(0) + &chunk(1000));
+        assert!(matches!(read(&far), Err(ReadError::TooLarge { .. })));
+        // The same chunk 100 times: over 4 × the limit of data in all.
+        let repeated = map((0..100).map(|_| chunk(0)).collect());
+        assert!(read(&repeated)
+            .unwrap_err()
+            .to_string()
+            .contains("4 × --max-cells"));
+        assert!(read(&map(chunk(0) + &chunk(16))).is_ok());
+    }
+
+    #[test]
+    fn old_tilesets_and_xml_data_are_adapted_for_the_crate() {
+        let old = r#"<map version="0.9" orientation="orthogonal" width="3" height="1" tilewidth="8" tileheight="8">
+ <tileset firstgid="1" name="t" tilewidth="8" tileheight="8"><image source="t.png" width="16" height="8"/></tileset>
+ <layer name="x" width="3" height="1"><data><tile gid="1"/><tile/><tile gid="2"/></data></layer></map>"#;
+        let map = &read(old).unwrap().maps[0];
+        assert_eq!(map.classes[0].grid.count_solid(), 2);
+        // gid 3 is past the 2 tiles a 16 × 8 image of 8 × 8 tiles holds.
+        let past = old.replace(r#"<tile gid="2"/>"#, r#"<tile gid="3"/>"#);
+        assert!(matches!(
+            read(&past),
+            Err(ReadError::UnknownGid { gid: 3, .. })
+        ));
+    }
+}

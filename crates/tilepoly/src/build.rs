@@ -1,0 +1,378 @@
+//! One build step: a grid and [`BuildOptions`] in, a [`Geometry`] of the chosen [`Mode`] out.
+
+use crate::pieces::{self, Pieces};
+use crate::{Bridged, Connectivity, Grid, OutlineOptions, Outlines, Point, PolygonRef, Tracer};
+use crate::{Transform, WorldRing};
+use std::fmt;
+use std::str::FromStr;
+
+/// What [`build`] makes of the solid cells (the contract: `docs/modes.md`).
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::Mode;
+/// assert_eq!("convex".parse::<Mode>(), Ok(Mode::Convex));
+/// assert_eq!(Mode::Rects.name(), "rects");
+/// assert!(Mode::Triangles.is_pieces() && !Mode::Bridged.is_pieces());
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum Mode {
+    /// Polygons with holes: one outer ring and its holes per polygon.
+    #[default]
+    Outlines,
+    /// One ring per polygon, its holes joined by zero-width channels.
+    Bridged,
+    /// Constrained Delaunay triangles over the outline vertices.
+    Triangles,
+    /// Convex pieces of at most [`BuildOptions::max_vertices`] corners.
+    Convex,
+    /// The fewest axis-aligned rectangles.
+    Rects,
+}
+
+impl Mode {
+    /// Every mode, in the order above.
+    pub const ALL: [Mode; 5] = [
+        Mode::Outlines,
+        Mode::Bridged,
+        Mode::Triangles,
+        Mode::Convex,
+        Mode::Rects,
+    ];
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Outlines => "outlines",
+            Mode::Bridged => "bridged",
+            Mode::Triangles => "triangles",
+            Mode::Convex => "convex",
+            Mode::Rects => "rects",
+        }
+    }
+
+    /// Whether the mode cuts the solid into pieces (triangles, convex, rects).
+    pub fn is_pieces(self) -> bool {
+        matches!(self, Mode::Triangles | Mode::Convex | Mode::Rects)
+    }
+}
+
+impl fmt::Display for Mode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A mode name that is not one of [`Mode::ALL`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownMode(pub String);
+
+impl fmt::Display for UnknownMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "'{}' is not a mode (expected outlines, bridged, triangles, convex or rects)",
+            self.0
+        )
+    }
+}
+
+impl std::error::Error for UnknownMode {}
+
+impl FromStr for Mode {
+    type Err = UnknownMode;
+
+    fn from_str(s: &str) -> Result<Mode, UnknownMode> {
+        Mode::ALL
+            .into_iter()
+            .find(|m| m.name().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| UnknownMode(s.to_string()))
+    }
+}
+
+/// Options of [`build`].
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{BuildOptions, Connectivity, Mode};
+/// let opts = BuildOptions::default()
+///     .with_mode(Mode::Convex)
+///     .with_connectivity(Connectivity::Eight)
+///     .with_max_vertices(6);
+/// assert_eq!((opts.mode, opts.max_vertices), (Mode::Convex, 6));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub struct BuildOptions {
+    /// What to make. Default: [`Mode::Outlines`].
+    pub mode: Mode,
+    /// Which cells form one polygon. Default: [`Connectivity::Four`].
+    pub connectivity: Connectivity,
+    /// [`Mode::Convex`]: the most corners a piece may have (Box2D's limit is
+    /// 8); values below 3 count as 3. Other modes ignore it. Default: 8.
+    pub max_vertices: usize,
+}
+
+impl Default for BuildOptions {
+    fn default() -> Self {
+        BuildOptions {
+            mode: Mode::Outlines,
+            connectivity: Connectivity::Four,
+            max_vertices: 8,
+        }
+    }
+}
+
+impl BuildOptions {
+    /// Sets [`BuildOptions::mode`].
+    pub fn with_mode(mut self, mode: Mode) -> Self {
+        self.mode = mode;
+        self
+    }
+
+    /// Sets [`BuildOptions::connectivity`].
+    pub fn with_connectivity(mut self, connectivity: Connectivity) -> Self {
+        self.connectivity = connectivity;
+        self
+    }
+
+    /// Sets [`BuildOptions::max_vertices`].
+    pub fn with_max_vertices(mut self, max_vertices: usize) -> Self {
+        self.max_vertices = max_vertices;
+        self
+    }
+
+    /// The tracing part of these options.
+    fn outline_options(&self) -> OutlineOptions {
+        OutlineOptions::default().with_connectivity(self.connectivity)
+    }
+}
+
+/// The geometry of one grid in one [`Mode`], as [`build`] makes it. Each
+/// variant records the connectivity and the grid size it was made with, and
+/// a [`Pieces`] value records which piece mode made it, so a `Geometry`
+/// cannot hold a combination that [`build`] would not make.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{build, BuildOptions, Grid, Mode};
+/// let grid = Grid::from_fn(3, 3, |x, y| (x, y) != (1, 1))?; // a frame
+/// let outlines = build(&grid, &BuildOptions::default());
+/// assert_eq!(outlines.rings().count(), 2); // the outer ring, then its hole
+/// let bridged = build(&grid, &BuildOptions::default().with_mode(Mode::Bridged));
+/// assert_eq!(bridged.rings().count(), 1);
+/// let rects = build(&grid, &BuildOptions::default().with_mode(Mode::Rects));
+/// assert_eq!((rects.mode(), rects.rings().count()), (Mode::Rects, 4));
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Geometry {
+    /// [`Mode::Outlines`]: polygons with holes.
+    Outlines(Outlines),
+    /// [`Mode::Bridged`]: one ring per polygon.
+    Bridged(Bridged),
+    /// [`Mode::Triangles`], [`Mode::Convex`] or [`Mode::Rects`] ([`Pieces::mode`] says which).
+    Pieces(Pieces),
+}
+
+/// One shape of a [`Geometry`]: a polygon with its holes (outlines), or a
+/// single ring (a bridged ring, a piece). Writers put one shape per feature.
+#[derive(Clone, Copy, Debug)]
+pub struct Shape<'a>(ShapeKind<'a>);
+
+#[derive(Clone, Copy, Debug)]
+enum ShapeKind<'a> {
+    Polygon(PolygonRef<'a>),
+    Ring(&'a [Point]),
+}
+
+impl<'a> Shape<'a> {
+    /// The outer ring (the only ring of a bridged ring or a piece).
+    pub fn outer(&self) -> &'a [Point] {
+        match self.0 {
+            ShapeKind::Polygon(p) => p.outer(),
+            ShapeKind::Ring(r) => r,
+        }
+    }
+
+    /// The holes (none but in [`Mode::Outlines`]).
+    pub fn holes(&self) -> impl Iterator<Item = &'a [Point]> + 'a {
+        let polygon = match self.0 {
+            ShapeKind::Polygon(p) => Some(p),
+            ShapeKind::Ring(_) => None,
+        };
+        polygon.into_iter().flat_map(|p| p.holes())
+    }
+
+    /// The outer ring, then the holes.
+    pub fn rings(&self) -> impl Iterator<Item = &'a [Point]> + 'a {
+        std::iter::once(self.outer()).chain(self.holes())
+    }
+}
+
+impl Geometry {
+    /// Its mode.
+    pub fn mode(&self) -> Mode {
+        match self {
+            Geometry::Outlines(_) => Mode::Outlines,
+            Geometry::Bridged(_) => Mode::Bridged,
+            Geometry::Pieces(p) => p.mode(),
+        }
+    }
+
+    /// The connectivity it was traced with.
+    pub fn connectivity(&self) -> Connectivity {
+        match self {
+            Geometry::Outlines(o) => o.connectivity(),
+            Geometry::Bridged(b) => b.connectivity(),
+            Geometry::Pieces(p) => p.connectivity(),
+        }
+    }
+
+    /// Width and height in cells of the grid it was made from.
+    pub fn size(&self) -> (u32, u32) {
+        match self {
+            Geometry::Outlines(o) => (o.width(), o.height()),
+            Geometry::Bridged(b) => (b.width(), b.height()),
+            Geometry::Pieces(p) => (p.width(), p.height()),
+        }
+    }
+
+    /// The shapes in order: each polygon with its holes (outlines), each
+    /// ring (bridged), each piece.
+    pub fn shapes(&self) -> Box<dyn ExactSizeIterator<Item = Shape<'_>> + '_> {
+        match self {
+            Geometry::Outlines(o) => Box::new(o.polygons().map(|p| Shape(ShapeKind::Polygon(p)))),
+            Geometry::Bridged(b) => Box::new(b.rings().map(|r| Shape(ShapeKind::Ring(r)))),
+            Geometry::Pieces(p) => Box::new(p.pieces().map(|r| Shape(ShapeKind::Ring(r)))),
+        }
+    }
+
+    /// Every ring as lattice points, without a closing point: in
+    /// [`Mode::Outlines`] each outer ring followed by its holes; in
+    /// [`Mode::Bridged`] one ring per polygon; in the piece modes one ring per piece.
+    pub fn rings(&self) -> Box<dyn Iterator<Item = &[Point]> + '_> {
+        match self {
+            Geometry::Outlines(o) => Box::new(o.polygons().flat_map(|p| p.rings())),
+            Geometry::Bridged(b) => Box::new(b.rings()),
+            Geometry::Pieces(p) => Box::new(p.pieces()),
+        }
+    }
+
+    /// Every vertex, shape after shape (bridged channel ends counted each time they occur).
+    pub fn points(&self) -> &[Point] {
+        match self {
+            Geometry::Outlines(o) => o.points(),
+            Geometry::Bridged(b) => b.points(),
+            Geometry::Pieces(p) => p.points(),
+        }
+    }
+
+    /// Shapes (polygons, bridged rings or pieces), holes, and vertices.
+    pub fn counts(&self) -> (usize, usize, usize) {
+        match self {
+            Geometry::Outlines(o) => (o.num_polygons(), o.num_holes(), o.num_vertices()),
+            Geometry::Bridged(b) => (b.num_rings(), b.num_holes(), b.num_vertices()),
+            Geometry::Pieces(p) => (p.num_pieces(), 0, p.num_vertices()),
+        }
+    }
+
+    /// Every ring of [`Geometry::rings`] in world units, in the order and
+    /// orientation `transform` promises (with y up, rings are reversed so the
+    /// solid stays on the left). A transform without an extent of its own
+    /// ([`Transform::for_map`]) flips y within this geometry's grid.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use tilepoly::{build, BuildOptions, Grid, Transform};
+    /// let grid = Grid::from_fn(2, 1, |_, _| true)?;
+    /// let world = build(&grid, &BuildOptions::default())
+    ///     .to_world(&Transform::default().with_tile_size(16.0, 16.0).with_y_up());
+    /// assert_eq!(world, [vec![[0.0, 16.0], [0.0, 0.0], [32.0, 0.0], [32.0, 16.0]]]);
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn to_world(&self, transform: &Transform) -> Vec<WorldRing> {
+        let t = transform.or_extent((0, 0), self.size().1);
+        self.rings().map(|r| t.ring(r)).collect()
+    }
+}
+
+/// The solid cells of `grid` as a [`Geometry`] of `options.mode`.
+///
+/// Every piece mode starts from the same outlines, traced here from `grid`
+/// with `options.connectivity`, so the inputs of each step always agree.
+///
+/// # Complexity
+///
+/// Outlines and bridged: see [`crate::outlines`] and [`crate::bridged`].
+/// Pieces: about linear in the outline vertices (triangles, convex) or the
+/// cells plus the chords (rects).
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{build, BuildOptions, Connectivity, Grid, Mode};
+/// // A plus sign: concave, so more than one convex piece.
+/// let grid = Grid::from_fn(3, 3, |x, y| x == 1 || y == 1)?;
+/// let convex = build(&grid, &BuildOptions::default().with_mode(Mode::Convex));
+/// assert_eq!((convex.mode(), convex.counts().0), (Mode::Convex, 3));
+/// let eight = build(&grid, &BuildOptions::default().with_connectivity(Connectivity::Eight));
+/// assert_eq!(eight.connectivity(), Connectivity::Eight);
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+pub fn build(grid: &Grid, options: &BuildOptions) -> Geometry {
+    Tracer::new().build(grid, options)
+}
+
+impl Tracer {
+    /// As [`build`], reusing this tracer's buffers.
+    pub fn build(&mut self, grid: &Grid, options: &BuildOptions) -> Geometry {
+        let opts = options.outline_options();
+        match options.mode {
+            Mode::Outlines => Geometry::Outlines(self.outlines(grid, &opts)),
+            Mode::Bridged => Geometry::Bridged(self.bridged(grid, &opts)),
+            Mode::Triangles => Geometry::Pieces(pieces::triangles(&self.outlines(grid, &opts))),
+            Mode::Convex => Geometry::Pieces(pieces::convex(
+                grid,
+                &self.outlines(grid, &opts),
+                options.max_vertices,
+            )),
+            Mode::Rects => Geometry::Pieces(pieces::rects(grid, &self.outlines(grid, &opts)).0),
+        }
+    }
+}
+
+/// Entry points for tilepoly's own test kit and examples (cargo feature
+/// `internals`): not part of the API, and they may change in any release.
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod internals {
+    use super::*;
+    pub use crate::pieces::rects::RectStats;
+
+    /// Hertel–Mehlhorn alone on every polygon, under a cap of `cap` corners.
+    pub fn hertel_mehlhorn(grid: &Grid, connectivity: Connectivity, cap: usize) -> Pieces {
+        let o = crate::outlines(
+            grid,
+            &OutlineOptions::default().with_connectivity(connectivity),
+        );
+        pieces::hertel_mehlhorn(&o, cap)
+    }
+
+    /// The fewest rectangles and what their construction found.
+    pub fn rects_with_stats(grid: &Grid, connectivity: Connectivity) -> (Pieces, RectStats) {
+        let o = crate::outlines(
+            grid,
+            &OutlineOptions::default().with_connectivity(connectivity),
+        );
+        pieces::rects(grid, &o)
+    }
+
+    pub use crate::pieces::triangulate::HM_MAX_VERTICES;
+}
