@@ -1,5 +1,5 @@
 //! Arbitrary grids through `outlines` and `bridged`, both connectivities: every
-//! invariant of SPEC §2 must hold, and small grids must match the reference.
+//! invariant of docs/coordinates.md must hold, and small grids must match the reference.
 //! Bytes: width, height (each mod 40), then the cells, one bit each.
 #![no_main]
 

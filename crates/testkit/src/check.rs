@@ -1,4 +1,4 @@
-//! The invariants of SPEC §2, checked exactly on any output.
+//! The invariants of docs/coordinates.md and docs/modes.md, checked exactly on any output.
 
 use crate::reference::components;
 use std::collections::HashMap;
@@ -37,7 +37,7 @@ fn is_pinch(grid: &Grid, p: Point) -> bool {
     matches!(code(grid, p.x as i64, p.y as i64), 0b1001 | 0b0110)
 }
 
-/// SPEC §2's vertex count: each lattice point with one or three solid cells
+/// The vertex count of docs/coordinates.md: each lattice point with one or three solid cells
 /// around it counts once, each with two diagonal solid cells twice.
 pub fn corner_vertex_count(grid: &Grid) -> usize {
     let mut n = 0;
@@ -96,7 +96,7 @@ pub fn rasterize<'a>(w: u32, h: u32, rings: impl IntoIterator<Item = &'a [Point]
     out
 }
 
-/// Checks every invariant of an [`Outlines`] of `grid` (SPEC §2): exact cover,
+/// Checks every invariant of an [`Outlines`] of `grid` (docs/coordinates.md): exact cover,
 /// one component per polygon, orientation, corners only, the vertex-count
 /// formula, simplicity (4) or pinch-only self-touching (8), canonical order.
 ///

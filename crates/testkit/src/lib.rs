@@ -1,7 +1,7 @@
 //! tilepoly's test kit: map generators, the classic method as a reference,
 //! the invariants every output must meet, and a golden-file harness.
 //!
-//! The reference ([`reference_outlines`]) is the seed's method written plainly,
+//! The reference ([`reference_outlines`]) is the classic method (docs/modes.md) written plainly,
 //! one step after another, with sets and maps, so that it is easy to believe;
 //! property tests compare the fast tracer against it.
 

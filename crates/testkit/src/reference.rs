@@ -1,6 +1,6 @@
 //! The classic method, plainly: the oracle for the fast tracer.
 //!
-//! 1. Four clockwise (on screen; positive in SPEC §2 terms) unit edges per solid tile.
+//! 1. Four clockwise (on screen; positive in docs/coordinates.md terms) unit edges per solid tile.
 //! 2. Cancel every edge whose reverse exists (shared by two solid tiles).
 //! 3. Walk the remaining unit edges into loops. A point with two outgoing edges
 //!    is a pinch (two diagonal solid tiles); the rule there:
@@ -184,7 +184,7 @@ fn canonical_ring(mut ring: Vec<Point>) -> Vec<Point> {
     ring
 }
 
-/// Step 8, the seed's last: join each polygon's holes to one ring by
+/// Step 8, the classic method's last: join each polygon's holes to one ring by
 /// zero-width channels, plainly and slowly (for small grids). Holes are taken
 /// in order of their first vertex; each is joined by the shortest channel
 /// from one of its vertices to a vertex of the ring built so far that lies in

@@ -1,4 +1,4 @@
-//! The real binary: outputs, error messages and exit codes (SPEC §4).
+//! The real binary: outputs, error messages and exit codes (docs/cli.md).
 
 use std::io::Read;
 use std::path::{Path, PathBuf};

@@ -1,5 +1,5 @@
 //! Every hard case, and every real map grid in `testdata/maps/grids/`, traced
-//! in both connectivities: fast == reference, and all invariants of SPEC §2
+//! in both connectivities: fast == reference, and all invariants of docs/coordinates.md
 //! for outlines and bridged.
 
 use std::path::{Path, PathBuf};

@@ -1,5 +1,5 @@
 //! Property tests: the fast tracer against the classic reference, and every
-//! invariant of SPEC §2 for every mode (outlines, bridged, triangles, convex,
+//! invariant of docs/coordinates.md for every mode (outlines, bridged, triangles, convex,
 //! rects), on random grids of both connectivities. Rectangle counts are
 //! checked against the exhaustive minimum on grids of up to 36 cells.
 
