@@ -159,8 +159,8 @@ impl Transform {
         ]
         .iter()
         .all(|v| v.fract() == 0.0 && v.abs() < (1u64 << 28) as f64)
-            && offset.0.abs() < 1 << 31
-            && offset.1.abs() < 1 << 31
+            && offset.0.unsigned_abs() < 1 << 31
+            && offset.1.unsigned_abs() < 1 << 31
     }
 
     /// World coordinates as integers, when [`Transform::is_integral`]; `None` otherwise.
