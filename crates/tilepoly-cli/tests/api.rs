@@ -16,25 +16,26 @@ struct Case {
     options: fn() -> ReadOptions,
 }
 
+/// Tuxemon town's collision: layer World, tiles with `collides`.
+fn tuxemon() -> ReadOptions {
+    ReadOptions::default()
+        .with_layers(["World"])
+        .with_solid("property:collides".parse().unwrap())
+}
+
+const TUXEMON: &[&str] = &["--layer", "World", "--solid", "property:collides"];
+
 const CASES: &[Case] = &[
     Case {
         file: "phaser3-tilemap-blog-posts/post-1/assets/tilemaps/tuxemon-town.tmx",
-        args: &["--layer", "World", "--solid", "property:collides"],
-        options: || {
-            ReadOptions::default()
-                .with_layers(["World"])
-                .with_solid("property:collides".parse().unwrap())
-        },
+        args: TUXEMON,
+        options: tuxemon,
     },
     Case {
         // The JSON twin, read as `.json` by content.
         file: "phaser3-tilemap-blog-posts/post-1/assets/tilemaps/tuxemon-town.json",
-        args: &["--layer", "World", "--solid", "property:collides"],
-        options: || {
-            ReadOptions::default()
-                .with_layers(["World"])
-                .with_solid("property:collides".parse().unwrap())
-        },
+        args: TUXEMON,
+        options: tuxemon,
     },
     Case {
         // Infinite, chunks at negative coordinates: the origin must carry through.

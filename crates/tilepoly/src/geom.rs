@@ -147,6 +147,32 @@ impl Source {
     }
 }
 
+/// `connectivity()`, `width()` and `height()` for a type with a `source: Source` field.
+macro_rules! source_accessors {
+    ($ty:ty, $made:literal) => {
+        impl $ty {
+            #[doc = concat!("The connectivity ", $made, " with.")]
+            pub fn connectivity(&self) -> crate::Connectivity {
+                self.source.connectivity
+            }
+
+            #[doc = concat!("Width in cells of the grid ", $made, " from.")]
+            pub fn width(&self) -> u32 {
+                self.source.width
+            }
+
+            #[doc = concat!("Height in cells of the grid ", $made, " from.")]
+            pub fn height(&self) -> u32 {
+                self.source.height
+            }
+        }
+    };
+}
+pub(crate) use source_accessors;
+
+source_accessors!(Outlines, "it was traced");
+source_accessors!(Bridged, "it was traced");
+
 /// Rings in one point buffer with offsets: ring `i` is
 /// `points[ring_starts[i]..ring_starts[i + 1]]`. Shared by [`Outlines`] and [`Bridged`].
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
@@ -187,21 +213,6 @@ impl FlatRings {
 }
 
 impl Outlines {
-    /// The connectivity it was traced with.
-    pub fn connectivity(&self) -> Connectivity {
-        self.source.connectivity
-    }
-
-    /// Width in cells of the grid it was traced from.
-    pub fn width(&self) -> u32 {
-        self.source.width
-    }
-
-    /// Height in cells of the grid it was traced from.
-    pub fn height(&self) -> u32 {
-        self.source.height
-    }
-
     /// Number of polygons.
     pub fn num_polygons(&self) -> usize {
         self.polygon_starts.len().saturating_sub(1)
@@ -329,21 +340,6 @@ pub struct Bridged {
 }
 
 impl Bridged {
-    /// The connectivity it was traced with.
-    pub fn connectivity(&self) -> Connectivity {
-        self.source.connectivity
-    }
-
-    /// Width in cells of the grid it was traced from.
-    pub fn width(&self) -> u32 {
-        self.source.width
-    }
-
-    /// Height in cells of the grid it was traced from.
-    pub fn height(&self) -> u32 {
-        self.source.height
-    }
-
     /// Number of rings (= polygons).
     pub fn num_rings(&self) -> usize {
         self.flat.len()

@@ -19,7 +19,7 @@ pub(crate) use triangulate::hertel_mehlhorn;
 pub(crate) use triangulate::{convex, triangles};
 
 use crate::geom::{FlatRings, Source};
-use crate::{Connectivity, Mode, Point};
+use crate::{Mode, Point};
 
 /// Pieces in one point buffer with offsets: triangles, convex pieces or
 /// rectangles, made by [`crate::build`] (see [`Mode`]).
@@ -47,25 +47,12 @@ pub struct Pieces {
     pub(crate) source: Source,
 }
 
+crate::geom::source_accessors!(Pieces, "they were cut");
+
 impl Pieces {
     /// The piece mode that made them: [`Mode::Triangles`], [`Mode::Convex`] or [`Mode::Rects`].
     pub fn mode(&self) -> Mode {
         self.mode
-    }
-
-    /// The connectivity of the outlines they were cut from.
-    pub fn connectivity(&self) -> Connectivity {
-        self.source.connectivity
-    }
-
-    /// Width in cells of the grid they were made from.
-    pub fn width(&self) -> u32 {
-        self.source.width
-    }
-
-    /// Height in cells of the grid they were made from.
-    pub fn height(&self) -> u32 {
-        self.source.height
     }
 
     /// Number of pieces.
