@@ -19,8 +19,8 @@ pub use check::{
 pub use gen::{caves, checker, noise, platformer, solid, MapKind, Rng};
 pub use golden::golden_dir;
 pub use pieces::{
-    brute_min_rects, check_piece_modes, check_pieces, concave_vertices, interiors_disjoint,
-    polygon_counts, PieceKind,
+    brute_min_rects, check_floor_safe, check_piece_modes, check_pieces, concave_vertices,
+    interiors_disjoint, polygon_counts, PieceKind,
 };
 pub use reference::{components, reference_bridged, reference_outlines};
 

@@ -330,6 +330,19 @@ pub fn check_piece_modes(
             tris.num_pieces()
         );
     }
+    // Slabs: rectangles, as many as greedy row merging (the same runs merged
+    // down), and floor-safe: no two share a vertical edge, so no seam ends on
+    // a floor.
+    let slabs = pieces(Mode::Slabs, 8)?;
+    check_pieces(grid, conn, out, &slabs, PieceKind::Rects, pairwise)
+        .map_err(tag("slabs".into()))?;
+    ensure!(
+        slabs.num_pieces() == crate::greedy_rows(grid),
+        "slabs: {} pieces, greedy rows make {}",
+        slabs.num_pieces(),
+        crate::greedy_rows(grid)
+    );
+    check_floor_safe(&slabs).map_err(tag("slabs".into()))?;
     let (r, stats) = rects_with_stats(grid, conn);
     check_pieces(grid, conn, out, &r, PieceKind::Rects, pairwise).map_err(tag("rects".into()))?;
     let counts = polygon_counts(out);
@@ -356,6 +369,39 @@ pub fn check_piece_modes(
             "rects: {} rectangles, the minimum is {best}",
             r.num_pieces()
         );
+    }
+    Ok(())
+}
+
+/// Checks that no two rectangles of `pieces` share a vertical edge of
+/// positive length: then every seam is horizontal, and none ends on a floor.
+///
+/// # Errors
+///
+/// The first two rectangles that do.
+pub fn check_floor_safe(pieces: &Pieces) -> Result<(), CheckError> {
+    // Vertical edges (x, y0, y1, left side?) of every rectangle, sorted by x then y.
+    let mut edges: Vec<(i32, i32, i32, bool, usize)> = Vec::new();
+    for (k, p) in pieces.pieces().enumerate() {
+        let (x0, y0, x1, y1) = (p[0].x, p[0].y, p[2].x, p[2].y);
+        edges.push((x0, y0, y1, true, k));
+        edges.push((x1, y0, y1, false, k));
+    }
+    edges.sort_unstable();
+    for (i, a) in edges.iter().enumerate() {
+        for b in edges[i + 1..]
+            .iter()
+            .take_while(|b| b.0 == a.0 && b.1 < a.2)
+        {
+            // Same line, overlapping spans: a left side against a right side is a seam.
+            ensure!(
+                a.3 == b.3,
+                "pieces {} and {} share a vertical edge at x = {}",
+                a.4,
+                b.4,
+                a.0
+            );
+        }
     }
     Ok(())
 }

@@ -168,6 +168,8 @@ pub enum ModeArg {
     Convex,
     /// The fewest axis-aligned rectangles.
     Rects,
+    /// Floor-safe rectangles: no seam between two pieces ends on a floor, so nothing bumps there.
+    Slabs,
 }
 
 impl ModeArg {
@@ -179,6 +181,7 @@ impl ModeArg {
             ModeArg::Triangles => Mode::Triangles,
             ModeArg::Convex => Mode::Convex,
             ModeArg::Rects => Mode::Rects,
+            ModeArg::Slabs => Mode::Slabs,
         }
     }
 }

@@ -288,7 +288,12 @@ fn png_input() {
 fn piece_modes_in_every_format() {
     let cave = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/examples/cave.txt");
     let solid = std::fs::read_to_string(&cave).unwrap().matches('#').count() as i64;
-    for (mode, corners) in [("triangles", 3..=3), ("convex", 3..=8), ("rects", 4..=4)] {
+    for (mode, corners) in [
+        ("triangles", 3..=3),
+        ("convex", 3..=8),
+        ("rects", 4..=4),
+        ("slabs", 4..=4),
+    ] {
         let doc = json(&run(&[path(&cave), "--mode", mode]));
         assert_eq!(doc["mode"], mode);
         let pieces = doc["maps"][0]["classes"][0]["pieces"].as_array().unwrap();

@@ -30,16 +30,21 @@ pub enum Mode {
     Convex,
     /// The fewest axis-aligned rectangles.
     Rects,
+    /// Floor-safe rectangles: each row's runs of solid cells merged down while
+    /// the next row has the same run, so no seam between two pieces ends on a
+    /// floor (a surface facing up in a y-up world) and nothing bumps there.
+    Slabs,
 }
 
 impl Mode {
     /// Every mode, in the order above.
-    pub const ALL: [Mode; 5] = [
+    pub const ALL: [Mode; 6] = [
         Mode::Outlines,
         Mode::Bridged,
         Mode::Triangles,
         Mode::Convex,
         Mode::Rects,
+        Mode::Slabs,
     ];
 
     /// The name used in files and on the command line.
@@ -50,12 +55,16 @@ impl Mode {
             Mode::Triangles => "triangles",
             Mode::Convex => "convex",
             Mode::Rects => "rects",
+            Mode::Slabs => "slabs",
         }
     }
 
-    /// Whether the mode cuts the solid into pieces (triangles, convex, rects).
+    /// Whether the mode cuts the solid into pieces (triangles, convex, rects, slabs).
     pub fn is_pieces(self) -> bool {
-        matches!(self, Mode::Triangles | Mode::Convex | Mode::Rects)
+        matches!(
+            self,
+            Mode::Triangles | Mode::Convex | Mode::Rects | Mode::Slabs
+        )
     }
 }
 
@@ -73,7 +82,7 @@ impl fmt::Display for UnknownMode {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "'{}' is not a mode (expected outlines, bridged, triangles, convex or rects)",
+            "'{}' is not a mode (expected outlines, bridged, triangles, convex, rects or slabs)",
             self.0
         )
     }
@@ -176,7 +185,7 @@ pub enum Geometry {
     Outlines(Outlines),
     /// [`Mode::Bridged`]: one ring per polygon.
     Bridged(Bridged),
-    /// [`Mode::Triangles`], [`Mode::Convex`] or [`Mode::Rects`] ([`Pieces::mode`] says which).
+    /// [`Mode::Triangles`], [`Mode::Convex`], [`Mode::Rects`] or [`Mode::Slabs`] ([`Pieces::mode`] says which).
     Pieces(Pieces),
 }
 
@@ -344,6 +353,7 @@ impl Tracer {
                 options.max_vertices,
             )),
             Mode::Rects => Geometry::Pieces(pieces::rects(grid, &self.outlines(grid, &opts)).0),
+            Mode::Slabs => Geometry::Pieces(pieces::slabs(grid, &self.outlines(grid, &opts))),
         }
     }
 }

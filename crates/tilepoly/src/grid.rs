@@ -347,6 +347,30 @@ impl Grid {
         }
     }
 
+    /// The runs of solid cells of row `y` (which must be a row), left to right, as `[x0, x1)`.
+    pub(crate) fn runs(&self, y: u32) -> impl Iterator<Item = (u32, u32)> + '_ {
+        let w = self.width;
+        let mut x = 0u32;
+        std::iter::from_fn(move || {
+            if x >= w {
+                return None;
+            }
+            // The first solid cell at or after x, then the cell past its run.
+            let x0 = if self.get(x, y) {
+                x
+            } else {
+                self.run_end(y, x) + 1
+            };
+            if x0 >= w {
+                x = w;
+                return None;
+            }
+            let x1 = self.run_end(y, x0) + 1;
+            x = x1;
+            Some((x0, x1))
+        })
+    }
+
     /// Whether cells `x0..=x1` of row `y` are all solid (`y` must be a row).
     pub(crate) fn all_solid(&self, y: u32, x0: u32, x1: u32) -> bool {
         debug_assert!(x0 <= x1 && x1 < self.width);

@@ -237,3 +237,20 @@ fn convex_on_eight_connected_grids_does_not_panic() {
         assert!(g.rings().all(|r| r.len() <= cap));
     }
 }
+
+#[test]
+fn slabs_are_floor_safe_where_the_fewest_rectangles_are_not() {
+    // A floor with a flat top and a stepped underside: the fewest rectangles
+    // cut it vertically, and those seams reach the floor; slabs do not.
+    let grid = Grid::from_fn(12, 3, |x, y| {
+        y == 0 || (y == 1 && x < 8) || (y == 2 && x < 4)
+    })
+    .unwrap();
+    let pieces = |mode| match build(&grid, &BuildOptions::default().with_mode(mode)) {
+        Geometry::Pieces(p) => p,
+        _ => unreachable!("a piece mode"),
+    };
+    assert!(testkit::check_floor_safe(&pieces(Mode::Slabs)).is_ok());
+    assert!(testkit::check_floor_safe(&pieces(Mode::Rects)).is_err());
+    assert_eq!(pieces(Mode::Slabs).num_pieces(), 3);
+}

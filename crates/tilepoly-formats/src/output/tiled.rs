@@ -17,7 +17,7 @@ pub enum TiledForm {
 }
 
 /// One object to add: a ring in pixels, its name and type (a rectangle
-/// object for type `rect`, else a polygon).
+/// object for types `rect` and `slab`, else a polygon).
 struct Object {
     kind: &'static str,
     name: String,
@@ -58,6 +58,7 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
                     Mode::Outlines => ("outer", format!("polygon {i}")),
                     Mode::Bridged => ("bridged", format!("polygon {i}")),
                     Mode::Rects => ("rect", format!("piece {i}")),
+                    Mode::Slabs => ("slab", format!("piece {i}")),
                     Mode::Triangles => ("triangle", format!("piece {i}")),
                     _ => ("convex", format!("piece {i}")),
                 };
@@ -80,6 +81,13 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
         .collect())
 }
 
+impl Object {
+    /// Whether it is written as a Tiled rectangle object.
+    fn is_rect(&self) -> bool {
+        matches!(self.kind, "rect" | "slab")
+    }
+}
+
 fn invalid(message: &str) -> io::Error {
     io::Error::new(io::ErrorKind::InvalidData, message.to_string())
 }
@@ -90,7 +98,7 @@ fn invalid(message: &str) -> io::Error {
 /// the outer ring has type `outer` and each hole is its own object of type
 /// `hole` (Tiled polygons have no holes); in bridged mode each ring is one
 /// object of type `bridged`; in the piece modes each piece is one object of
-/// type `triangle` or `convex` (polygons) or `rect` (Tiled rectangle
+/// type `triangle` or `convex` (polygons) or `rect` or `slab` (Tiled rectangle
 /// objects, x/y/width/height). The map's `nextlayerid` and `nextobjectid` are
 /// advanced; nothing else of the original changes (in `.tmx` not a byte
 /// outside the `<map>` tag).
@@ -165,7 +173,7 @@ fn write_tmx(
         layer_id += 1;
         for o in objects {
             let (x0, y0) = o.points[0];
-            if o.kind == "rect" {
+            if o.is_rect() {
                 let (x1, y1) = o.points[2];
                 writeln!(
                     added,
@@ -250,7 +258,7 @@ fn write_tmj(
                 let (x0, y0) = o.points[0];
                 let id = object_id;
                 object_id += 1;
-                if o.kind == "rect" {
+                if o.is_rect() {
                     let (x1, y1) = o.points[2];
                     return json!({
                         "id": id, "name": o.name, "type": o.kind,

@@ -1,7 +1,8 @@
 //! Piece modes: the solid area as convex pieces, all starting from the same
 //! [`Outlines`](crate::Outlines): [`rects`] (the fewest axis-aligned
-//! rectangles), [`triangles`] (constrained Delaunay) and [`convex`]
-//! (triangles merged into convex pieces under a vertex cap).
+//! rectangles), [`slabs`] (floor-safe rectangles: runs merged down),
+//! [`triangles`] (constrained Delaunay) and [`convex`] (triangles merged into
+//! convex pieces under a vertex cap).
 //!
 //! Every piece is a ring like an outer ring: solid on its left (positive
 //! signed area), starting at its smallest vertex by (y, x); pieces are sorted
@@ -11,9 +12,11 @@
 //! [`crate::build`] calls them, so the two always agree.
 
 pub(crate) mod rects;
+mod slabs;
 pub(crate) mod triangulate;
 
 pub(crate) use rects::rects;
+pub(crate) use slabs::slabs;
 #[cfg(feature = "internals")]
 pub(crate) use triangulate::hertel_mehlhorn;
 pub(crate) use triangulate::{convex, triangles};
@@ -50,7 +53,7 @@ pub struct Pieces {
 crate::geom::source_accessors!(Pieces, "they were cut");
 
 impl Pieces {
-    /// The piece mode that made them: [`Mode::Triangles`], [`Mode::Convex`] or [`Mode::Rects`].
+    /// The piece mode that made them: [`Mode::Triangles`], [`Mode::Convex`], [`Mode::Rects`] or [`Mode::Slabs`].
     pub fn mode(&self) -> Mode {
         self.mode
     }

@@ -388,26 +388,12 @@ pub(crate) struct CellPolygons {
 
 impl CellPolygons {
     pub(crate) fn new(grid: &Grid, outlines: &Outlines, eight: bool) -> CellPolygons {
-        let (w, h) = (grid.width(), grid.height());
+        let h = grid.height();
         let mut runs = Vec::new();
         let mut row = Vec::with_capacity(h as usize + 1);
         for y in 0..h {
             row.push(runs.len());
-            let mut x = 0u32;
-            // Each run: its first solid cell at or after x, to the cell past its end.
-            while x < w {
-                let x0 = if grid.get(x, y) {
-                    x
-                } else {
-                    grid.run_end(y, x) + 1
-                };
-                if x0 >= w {
-                    break;
-                }
-                let x1 = grid.run_end(y, x0) + 1;
-                runs.push((x0, x1));
-                x = x1;
-            }
+            runs.extend(grid.runs(y));
         }
         row.push(runs.len());
         let mut parent: Vec<u32> = (0..runs.len() as u32).collect();
