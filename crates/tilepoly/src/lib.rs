@@ -21,6 +21,6 @@ pub use grid::{Grid, GridError};
 #[doc(inline)]
 pub use outline::{bridged, outlines, Connectivity, OutlineOptions, Tracer};
 #[doc(inline)]
-pub use pieces::Pieces;
+pub use pieces::{Mesh, Meshes, Pieces};
 #[doc(inline)]
 pub use transform::{Transform, WorldRing};

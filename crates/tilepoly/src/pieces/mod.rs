@@ -20,6 +20,7 @@ pub(crate) use slabs::slabs;
 #[cfg(feature = "internals")]
 pub(crate) use triangulate::hertel_mehlhorn;
 pub(crate) use triangulate::{convex, triangles};
+pub use triangulate::{Mesh, Meshes};
 
 use crate::geom::{FlatRings, Source};
 use crate::{Mode, Point};

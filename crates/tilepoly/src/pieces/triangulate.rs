@@ -328,3 +328,91 @@ fn merge(t: &Triangulated, cap: usize, out: &mut FlatRings) {
         out.ring_starts.push(out.points.len() as u32);
     }
 }
+
+/// Constrained Delaunay triangle meshes, one per polygon of an [`Outlines`]:
+/// each mesh's vertices (the polygon's outline vertices, each once) and its
+/// triangles as indices into them, counterclockwise in the lattice (solid on
+/// the left). The triangles are those of [`crate::Mode::Triangles`], grouped
+/// by polygon with shared vertices, as engines' triangle-mesh colliders want.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{outlines, Grid, OutlineOptions};
+/// // A 3 × 3 square with a hole: one polygon, 8 vertices, 8 triangles.
+/// let grid = Grid::from_fn(3, 3, |x, y| (x, y) != (1, 1))?;
+/// let meshes = outlines(&grid, &OutlineOptions::default()).meshes();
+/// let mesh = meshes.mesh(0).unwrap();
+/// assert_eq!((meshes.len(), mesh.vertices.len(), mesh.triangles.len()), (1, 8, 8));
+/// assert!(mesh.triangles.iter().flatten().all(|&i| (i as usize) < mesh.vertices.len()));
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Meshes {
+    points: Vec<Point>,
+    triangles: Vec<[u32; 3]>,
+    /// Mesh `i` is `points[point_starts[i]..point_starts[i + 1]]` and likewise its triangles.
+    point_starts: Vec<u32>,
+    triangle_starts: Vec<u32>,
+}
+
+/// One polygon's triangle mesh (see [`Meshes`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Mesh<'a> {
+    /// Its vertices.
+    pub vertices: &'a [Point],
+    /// Its triangles, as indices into [`Mesh::vertices`].
+    pub triangles: &'a [[u32; 3]],
+}
+
+impl Meshes {
+    /// Number of meshes (= polygons).
+    pub fn len(&self) -> usize {
+        self.point_starts.len().saturating_sub(1)
+    }
+
+    /// Whether there is no mesh.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Mesh `i`; `None` past the last.
+    pub fn mesh(&self, i: usize) -> Option<Mesh<'_>> {
+        (i < self.len()).then(|| self.mesh_at(i))
+    }
+
+    /// Mesh `i`, which exists.
+    fn mesh_at(&self, i: usize) -> Mesh<'_> {
+        Mesh {
+            vertices: &self.points
+                [self.point_starts[i] as usize..self.point_starts[i + 1] as usize],
+            triangles: &self.triangles
+                [self.triangle_starts[i] as usize..self.triangle_starts[i + 1] as usize],
+        }
+    }
+
+    /// The meshes in polygon order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = Mesh<'_>> + '_ {
+        (0..self.len()).map(|i| self.mesh_at(i))
+    }
+}
+
+impl Outlines {
+    /// The triangle mesh of each polygon ([`Meshes`]).
+    pub fn meshes(&self) -> Meshes {
+        let mut t = Triangulated::default();
+        let mut out = Meshes {
+            point_starts: vec![0],
+            triangle_starts: vec![0],
+            ..Meshes::default()
+        };
+        for poly in self.polygons() {
+            triangulate(poly, &mut t, true);
+            out.points.extend_from_slice(&t.verts);
+            out.triangles.extend_from_slice(&t.tris);
+            out.point_starts.push(out.points.len() as u32);
+            out.triangle_starts.push(out.triangles.len() as u32);
+        }
+        out
+    }
+}
