@@ -41,9 +41,7 @@
 use rapier2d::geometry::{ColliderBuilder, SharedShape, TriMeshBuilderError};
 use rapier2d::math::{Pose, Vector};
 use rapier2d::parry::shape::PolylineFlags;
-use tilepoly::{
-    build, BuildOptions, Connectivity, Geometry, Grid, Mode, Point, Shape, Transform,
-};
+use tilepoly::{build, BuildOptions, Connectivity, Geometry, Grid, Mode, Point, Shape, Transform};
 
 /// Which colliders to make.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -74,9 +72,9 @@ impl ColliderShape {
     /// The geometry mode it is made from.
     pub fn mode(self) -> Mode {
         match self {
-            ColliderShape::OrientedPolylines | ColliderShape::Polylines | ColliderShape::Trimesh => {
-                Mode::Outlines
-            }
+            ColliderShape::OrientedPolylines
+            | ColliderShape::Polylines
+            | ColliderShape::Trimesh => Mode::Outlines,
             ColliderShape::Rects => Mode::Rects,
             ColliderShape::Convex => Mode::Convex,
             ColliderShape::FloorSafeRects => Mode::Slabs,
@@ -320,7 +318,10 @@ pub fn colliders(
     };
     Ok(out
         .into_iter()
-        .map(|c| c.friction(options.friction).restitution(options.restitution))
+        .map(|c| {
+            c.friction(options.friction)
+                .restitution(options.restitution)
+        })
         .collect())
 }
 
@@ -405,7 +406,8 @@ impl World {
             .iter()
             .map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] })
             .collect();
-        ColliderBuilder::trimesh(world, indices).map_err(|source| Error::Trimesh { polygon, source })
+        ColliderBuilder::trimesh(world, indices)
+            .map_err(|source| Error::Trimesh { polygon, source })
     }
 
     /// A piece as a cuboid (rects, slabs) or a convex polygon, with its pose.
@@ -418,7 +420,10 @@ impl World {
         let points = self.ring(i, ring)?;
         if shape != ColliderShape::Convex {
             let (lo, hi) = points.iter().fold(
-                (Vector::splat(f32::INFINITY), Vector::splat(f32::NEG_INFINITY)),
+                (
+                    Vector::splat(f32::INFINITY),
+                    Vector::splat(f32::NEG_INFINITY),
+                ),
                 |(lo, hi), &p| (lo.min(p), hi.max(p)),
             );
             let half = (hi - lo) * 0.5;
@@ -453,7 +458,10 @@ pub fn load_colliders(
         let mut classes = Vec::new();
         for class in &map.classes {
             let geometry = build(&class.grid, &options.build_options());
-            classes.push((class.name.clone(), colliders(&geometry, &transform, options)?));
+            classes.push((
+                class.name.clone(),
+                colliders(&geometry, &transform, options)?,
+            ));
         }
         maps.push(classes);
     }

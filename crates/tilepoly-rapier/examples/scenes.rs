@@ -1,0 +1,79 @@
+//! The README's physics table: every collider shape and per-tile cuboids in
+//! the scenes of `tests/physics.rs`, each body's upward-velocity spikes and
+//! distance lost (rapier 0.36, 60 Hz, friction 0).
+//!
+//! `cargo run --release -p tilepoly-rapier --example scenes`
+
+#[path = "../tests/scenes/mod.rs"]
+mod scenes;
+
+use rapier2d::prelude::*;
+use scenes::*;
+use tilepoly_rapier::ColliderShape;
+
+fn main() {
+    let grounds = [
+        Ground::Shape(ColliderShape::OrientedPolylines),
+        Ground::Shape(ColliderShape::FloorSafeRects),
+        Ground::Shape(ColliderShape::Trimesh),
+        Ground::Shape(ColliderShape::Polylines),
+        Ground::Shape(ColliderShape::Rects),
+        Ground::Shape(ColliderShape::Convex),
+        Ground::TileCuboids,
+    ];
+    let flat = floor(1000, 1);
+    let stepped = stepped_underside(1000);
+    let steps = steps_down(250);
+    let steps_top = (steps.height() - 10) as f32;
+    println!("| colliders | ball, 1000-tile floor | capsule, same | box, same | ball, flat top over a stepped underside | box pushed over 4 steps down |");
+    println!("|---|---|---|---|---|---|");
+    for ground in grounds {
+        let mut cells = Vec::new();
+        for body in Body::ALL {
+            let (_, half) = body.collider(1.0);
+            let m = Motion {
+                at: Vector::new(5.0, 1.0 + half + 0.01),
+                v: Vector::new(8.0, 0.0),
+                seconds: 10.0,
+                pushed: false,
+            };
+            let run = slide(&flat, ground, body, 1.0, m);
+            cells.push(format!(
+                "{} spikes, {:.1} m lost",
+                run.spikes,
+                lost(&run, 8.0, 10.0)
+            ));
+        }
+        let (_, half) = Body::Ball.collider(1.0);
+        let m = Motion {
+            at: Vector::new(5.0, 4.0 + half + 0.01),
+            v: Vector::new(8.0, 0.0),
+            seconds: 10.0,
+            pushed: false,
+        };
+        let run = slide(&stepped, ground, Body::Ball, 1.0, m);
+        cells.push(format!(
+            "{} spikes, {:.1} m lost",
+            run.spikes,
+            lost(&run, 8.0, 10.0)
+        ));
+        let (_, half) = Body::Box.collider(1.0);
+        let m = Motion {
+            at: Vector::new(5.0, steps_top + half + 0.01),
+            v: Vector::new(8.0, 0.0),
+            seconds: 32.0,
+            pushed: true,
+        };
+        let run = slide(&steps, ground, Body::Box, 1.0, m);
+        cells.push(if run.end.x > 248.0 {
+            format!("passes, {} spikes", run.spikes)
+        } else {
+            format!("stuck at x = {:.1}", run.end.x)
+        });
+        let name = match ground {
+            Ground::Shape(s) => format!("{s:?}"),
+            Ground::TileCuboids => "one cuboid per tile".into(),
+        };
+        println!("| {name} | {} |", cells.join(" | "));
+    }
+}
