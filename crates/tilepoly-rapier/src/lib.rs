@@ -439,18 +439,35 @@ impl World {
     }
 }
 
+/// One map's colliders: per collision class, its name and colliders.
 #[cfg(feature = "formats")]
-/// Colliders for every class of every map of a file (Tiled, LDtk, PNG, …):
-/// per map, per class, its name and colliders in the map's pixels, y up.
+pub type MapColliders = Vec<(String, Vec<ColliderBuilder>)>;
+
+/// Why [`load_colliders`] failed.
+#[cfg(feature = "formats")]
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoadError {
+    /// The map could not be read.
+    #[error(transparent)]
+    Read(#[from] tilepoly_formats::ReadError),
+    /// Its colliders could not be made.
+    #[error(transparent)]
+    Colliders(#[from] Error),
+}
+
+#[cfg(feature = "formats")]
+/// Colliders for every class of every map of a file (Tiled, LDtk, PNG, …),
+/// in the map's pixels, y up: per map, per class, its name and colliders.
 ///
 /// # Errors
 ///
-/// The reader's error, as text, or [`colliders`]' error.
+/// [`LoadError::Read`] from the reader, [`LoadError::Colliders`] from [`colliders`].
 pub fn load_colliders(
     path: impl AsRef<std::path::Path>,
     read: &tilepoly_formats::ReadOptions,
     options: &RapierOptions,
-) -> Result<Vec<Vec<(String, Vec<ColliderBuilder>)>>, Box<dyn std::error::Error + Send + Sync>> {
+) -> Result<Vec<MapColliders>, LoadError> {
     let loaded = tilepoly_formats::load(path, read)?;
     let mut maps = Vec::new();
     for map in &loaded.maps {
