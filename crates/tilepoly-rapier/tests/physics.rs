@@ -139,6 +139,33 @@ fn bodies_pushed_over_steps_down_pass_every_step() {
 }
 
 #[test]
+fn a_step_up_stops_a_pushed_body_at_its_wall() {
+    // Down at x = 50, up again at x = 100: a body under a tile tall passes
+    // the step down and is stopped by the step up's wall, not inside it.
+    let grid = steps_down_and_up(300);
+    let top = (grid.height() - 10) as f32;
+    for shape in DEFAULT_SHAPES {
+        for body in Body::ALL {
+            let (_, half) = body.collider(1.0);
+            let at = Vector::new(5.0, top + half + 0.01);
+            let m = Motion {
+                at,
+                v: Vector::new(8.0, 0.0),
+                seconds: 15.0,
+                pushed: true,
+            };
+            let run = slide(&grid, Ground::Shape(shape), body, 1.0, m);
+            assert!(
+                (98.0..100.0).contains(&run.end.x),
+                "{shape:?} {body:?}: should rest against the wall at x = 100: {run:?}"
+            );
+            assert_eq!(run.spikes, 0, "{shape:?} {body:?}: {run:?}");
+            assert!(!inside_solid(&grid, run.end), "{shape:?} {body:?}: {run:?}");
+        }
+    }
+}
+
+#[test]
 fn bodies_pushed_over_one_tile_pits_pass_every_pit() {
     // A floor 3 tiles thick with a pit one tile wide and one deep every 10 tiles.
     let grid = Grid::from_fn(600, 13, |x, y| {

@@ -191,3 +191,13 @@ pub fn inside_solid(grid: &Grid, p: Vector) -> bool {
     );
     grid.get_i(x, y)
 }
+
+/// A floor 2 tiles thick whose top steps down one tile at x = 50 and back up
+/// one tile at x = 100, and so on every 50 tiles.
+pub fn steps_down_and_up(len: u32) -> Grid {
+    Grid::from_fn(len, 13, |x, y| {
+        let top = 10 + (x / 50) % 2; // row of the floor's top
+        (top..top + 2).contains(&y) || x == len - 1
+    })
+    .unwrap()
+}
