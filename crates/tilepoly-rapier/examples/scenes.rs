@@ -7,7 +7,6 @@
 #[path = "../tests/scenes/mod.rs"]
 mod scenes;
 
-use rapier2d::prelude::*;
 use scenes::*;
 use tilepoly_rapier::ColliderShape;
 
@@ -30,13 +29,7 @@ fn main() {
     for ground in grounds {
         let mut cells = Vec::new();
         for body in Body::ALL {
-            let (_, half) = body.collider(1.0);
-            let m = Motion {
-                at: Vector::new(5.0, 1.0 + half + 0.01),
-                v: Vector::new(8.0, 0.0),
-                seconds: 10.0,
-                pushed: false,
-            };
+            let m = Motion::on_floor(body, 1.0, 5.0, 1.0, 8.0, 10.0);
             let run = slide(&flat, ground, body, 1.0, m);
             cells.push(format!(
                 "{} spikes, {:.1} m lost",
@@ -44,26 +37,14 @@ fn main() {
                 lost(&run, 8.0, 10.0)
             ));
         }
-        let (_, half) = Body::Ball.collider(1.0);
-        let m = Motion {
-            at: Vector::new(5.0, 4.0 + half + 0.01),
-            v: Vector::new(8.0, 0.0),
-            seconds: 10.0,
-            pushed: false,
-        };
+        let m = Motion::on_floor(Body::Ball, 1.0, 5.0, 4.0, 8.0, 10.0);
         let run = slide(&stepped, ground, Body::Ball, 1.0, m);
         cells.push(format!(
             "{} spikes, {:.1} m lost",
             run.spikes,
             lost(&run, 8.0, 10.0)
         ));
-        let (_, half) = Body::Box.collider(1.0);
-        let m = Motion {
-            at: Vector::new(5.0, steps_top + half + 0.01),
-            v: Vector::new(8.0, 0.0),
-            seconds: 32.0,
-            pushed: true,
-        };
+        let m = Motion::on_floor(Body::Box, 1.0, 5.0, steps_top, 8.0, 32.0).pushed();
         let run = slide(&steps, ground, Body::Box, 1.0, m);
         cells.push(if run.end.x > 248.0 {
             format!("passes, {} spikes", run.spikes)

@@ -15,20 +15,8 @@ fn flat_floors_do_not_snag_with_the_default_shapes() {
         let grid = floor(1000, thick);
         for shape in DEFAULT_SHAPES {
             for body in Body::ALL {
-                let (_, half) = body.collider(1.0);
-                let at = Vector::new(5.0, thick as f32 + half + 0.01);
-                let run = slide(
-                    &grid,
-                    Ground::Shape(shape),
-                    body,
-                    1.0,
-                    Motion {
-                        at,
-                        v: Vector::new(8.0, 0.0),
-                        seconds: 10.0,
-                        pushed: false,
-                    },
-                );
+                let m = Motion::on_floor(body, 1.0, 5.0, thick as f32, 8.0, 10.0);
+                let run = slide(&grid, Ground::Shape(shape), body, 1.0, m);
                 assert_eq!(run.spikes, 0, "{shape:?} {body:?} thick {thick}: {run:?}");
                 assert!(
                     lost(&run, 8.0, 10.0) < 0.5,
@@ -45,20 +33,8 @@ fn per_tile_cuboids_snag_on_the_same_floor() {
     // between tile cuboids and lose distance, or stop dead.
     let grid = floor(1000, 1);
     for body in [Body::Ball, Body::Capsule] {
-        let (_, half) = body.collider(1.0);
-        let at = Vector::new(5.0, 1.0 + half + 0.01);
-        let run = slide(
-            &grid,
-            Ground::TileCuboids,
-            body,
-            1.0,
-            Motion {
-                at,
-                v: Vector::new(8.0, 0.0),
-                seconds: 10.0,
-                pushed: false,
-            },
-        );
+        let m = Motion::on_floor(body, 1.0, 5.0, 1.0, 8.0, 10.0);
+        let run = slide(&grid, Ground::TileCuboids, body, 1.0, m);
         assert!(run.spikes > 10, "{body:?}: {run:?}");
         assert!(lost(&run, 8.0, 10.0) > 1.0, "{body:?}: {run:?}");
     }
@@ -70,20 +46,8 @@ fn a_flat_top_over_a_stepped_underside_does_not_snag() {
     let top = 4.0; // the floor's top, in the y-up world: height 14, solid from row 10
     for shape in DEFAULT_SHAPES {
         for body in Body::ALL {
-            let (_, half) = body.collider(1.0);
-            let at = Vector::new(5.0, top + half + 0.01);
-            let run = slide(
-                &grid,
-                Ground::Shape(shape),
-                body,
-                1.0,
-                Motion {
-                    at,
-                    v: Vector::new(8.0, 0.0),
-                    seconds: 10.0,
-                    pushed: false,
-                },
-            );
+            let m = Motion::on_floor(body, 1.0, 5.0, top, 8.0, 10.0);
+            let run = slide(&grid, Ground::Shape(shape), body, 1.0, m);
             assert_eq!(run.spikes, 0, "{shape:?} {body:?}: {run:?}");
             assert!(lost(&run, 8.0, 10.0) < 0.5, "{shape:?} {body:?}: {run:?}");
         }
@@ -96,20 +60,8 @@ fn bodies_pushed_over_steps_down_pass_every_step() {
     let top = (grid.height() - 10) as f32; // y-up top of the first floor
     for shape in DEFAULT_SHAPES {
         for body in Body::ALL {
-            let (_, half) = body.collider(1.0);
-            let at = Vector::new(5.0, top + half + 0.01);
-            let run = slide(
-                &grid,
-                Ground::Shape(shape),
-                body,
-                1.0,
-                Motion {
-                    at,
-                    v: Vector::new(8.0, 0.0),
-                    seconds: 32.0,
-                    pushed: true,
-                },
-            );
+            let m = Motion::on_floor(body, 1.0, 5.0, top, 8.0, 32.0).pushed();
+            let run = slide(&grid, Ground::Shape(shape), body, 1.0, m);
             // Past all four steps, against the far wall, and no bump on the way.
             assert!(
                 run.end.x > 248.0,
@@ -121,20 +73,8 @@ fn bodies_pushed_over_steps_down_pass_every_step() {
         }
     }
     // Per-tile cuboids: the pushed box stops at the first seam.
-    let (_, half) = Body::Box.collider(1.0);
-    let at = Vector::new(5.0, top + half + 0.01);
-    let run = slide(
-        &grid,
-        Ground::TileCuboids,
-        Body::Box,
-        1.0,
-        Motion {
-            at,
-            v: Vector::new(8.0, 0.0),
-            seconds: 32.0,
-            pushed: true,
-        },
-    );
+    let m = Motion::on_floor(Body::Box, 1.0, 5.0, top, 8.0, 32.0).pushed();
+    let run = slide(&grid, Ground::TileCuboids, Body::Box, 1.0, m);
     assert!(run.end.x < 10.0, "per-tile cuboids: {run:?}");
 }
 
@@ -146,14 +86,7 @@ fn a_step_up_stops_a_pushed_body_at_its_wall() {
     let top = (grid.height() - 10) as f32;
     for shape in DEFAULT_SHAPES {
         for body in Body::ALL {
-            let (_, half) = body.collider(1.0);
-            let at = Vector::new(5.0, top + half + 0.01);
-            let m = Motion {
-                at,
-                v: Vector::new(8.0, 0.0),
-                seconds: 15.0,
-                pushed: true,
-            };
+            let m = Motion::on_floor(body, 1.0, 5.0, top, 8.0, 15.0).pushed();
             let run = slide(&grid, Ground::Shape(shape), body, 1.0, m);
             assert!(
                 (98.0..100.0).contains(&run.end.x),
@@ -174,20 +107,8 @@ fn bodies_pushed_over_one_tile_pits_pass_every_pit() {
     .unwrap();
     for shape in DEFAULT_SHAPES {
         for body in Body::ALL {
-            let (_, half) = body.collider(1.0);
-            let at = Vector::new(3.0, 3.0 + half + 0.01);
-            let run = slide(
-                &grid,
-                Ground::Shape(shape),
-                body,
-                1.0,
-                Motion {
-                    at,
-                    v: Vector::new(8.0, 0.0),
-                    seconds: 8.0,
-                    pushed: true,
-                },
-            );
+            let m = Motion::on_floor(body, 1.0, 3.0, 3.0, 8.0, 8.0).pushed();
+            let run = slide(&grid, Ground::Shape(shape), body, 1.0, m);
             assert!(
                 run.end.x > 66.0,
                 "{shape:?} {body:?}: stuck at x = {}",
@@ -201,20 +122,8 @@ fn bodies_pushed_over_one_tile_pits_pass_every_pit() {
             }
         }
     }
-    let (_, half) = Body::Box.collider(1.0);
-    let at = Vector::new(3.0, 3.0 + half + 0.01);
-    let run = slide(
-        &grid,
-        Ground::TileCuboids,
-        Body::Box,
-        1.0,
-        Motion {
-            at,
-            v: Vector::new(8.0, 0.0),
-            seconds: 8.0,
-            pushed: true,
-        },
-    );
+    let m = Motion::on_floor(Body::Box, 1.0, 3.0, 3.0, 8.0, 8.0).pushed();
+    let run = slide(&grid, Ground::TileCuboids, Body::Box, 1.0, m);
     assert!(run.end.x < 10.0, "per-tile cuboids: {run:?}");
 }
 

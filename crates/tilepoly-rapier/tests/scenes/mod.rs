@@ -113,6 +113,28 @@ pub struct Motion {
     pub pushed: bool,
 }
 
+impl Motion {
+    /// A body of `body` × `scale` resting on a floor whose top is at
+    /// `floor`, at x, sent along x at `vx` for `seconds`.
+    pub fn on_floor(body: Body, scale: f32, x: f32, floor: f32, vx: f32, seconds: f32) -> Motion {
+        let (_, half) = body.collider(scale);
+        Motion {
+            at: Vector::new(x, floor + half + 0.01),
+            v: Vector::new(vx, 0.0),
+            seconds,
+            pushed: false,
+        }
+    }
+
+    /// The same, its horizontal velocity held.
+    pub fn pushed(self) -> Motion {
+        Motion {
+            pushed: true,
+            ..self
+        }
+    }
+}
+
 /// Runs one body over `grid`'s colliders, its rotation locked (a pushed
 /// crate, a player's capsule) unless it is a ball.
 pub fn slide(grid: &Grid, ground: Ground, body: Body, scale: f32, m: Motion) -> Run {
