@@ -29,7 +29,8 @@ fn main() -> ExitCode {
                 return ExitCode::SUCCESS;
             }
             eprintln!("tilepoly: {err:#}");
-            ExitCode::from(1)
+            let usage = err.downcast_ref::<run::Usage>().is_some();
+            ExitCode::from(if usage { 2 } else { 1 })
         }
     }
 }

@@ -42,6 +42,7 @@ pub fn run(args: &Args) -> Result<()> {
     let traced = Instant::now();
     let doc = build(args, &loaded);
     let trace_time = traced.elapsed();
+    check_finite(&doc)?;
     if matches!(out, Out::Tiled(_)) && doc.maps.len() != 1 {
         bail!("{}: Tiled output holds one map", input.name);
     }
@@ -188,6 +189,37 @@ fn build(args: &Args, loaded: &Loaded) -> Document {
         transform = transform.with_y_up();
     }
     Document::of_maps(transform, maps)
+}
+
+/// A usage error found after reading the map (exit status 2, as clap's).
+#[derive(Debug)]
+pub struct Usage(pub String);
+
+impl std::fmt::Display for Usage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Usage {}
+
+/// Refuses a tile size and origin that put some map's corners at infinite
+/// (or NaN) world coordinates: nothing would be written but `inf`.
+fn check_finite(doc: &Document) -> Result<()> {
+    for map in &doc.maps {
+        let t = doc.transform_for(map);
+        let (w, h) = (map.width as i32, map.height as i32);
+        let corners =
+            [(0, 0), (w, 0), (0, h), (w, h)].map(|(x, y)| t.apply(tilepoly::Point::new(x, y)));
+        if corners.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(Usage(format!(
+                "--tile-size {} × {} and --origin {},{} put the map's world coordinates out of range (not finite)",
+                doc.transform.tile_width, doc.transform.tile_height, doc.transform.origin_x, doc.transform.origin_y
+            ))
+            .into());
+        }
+    }
+    Ok(())
 }
 
 /// Writes the document to `-o` (atomically) or standard output.

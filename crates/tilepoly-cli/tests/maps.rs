@@ -385,3 +385,39 @@ fn json_input_is_read_by_content() {
     assert_eq!(as_json, as_ldtk);
     assert!(as_json["maps"].as_array().unwrap().len() > 1);
 }
+
+#[test]
+fn write_back_keeps_map_attributes_that_hold_quotes() {
+    // A legal class='say "hi"' on <map>: written back, the map still parses
+    // and the attribute reads the same.
+    let (dir, input) = map_with_external_tileset();
+    let text = std::fs::read_to_string(&input).unwrap();
+    let quoted = text.replacen("<map ", "<map class='say \"hi\" &amp; go' ", 1);
+    std::fs::write(&input, quoted).unwrap();
+    let out = dir.join("quoted.tmx");
+    let o = run(&[path(&input), "--layer", "Tile Layer 1", "-o", path(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let map = tiled::Loader::new().load_tmx_map(&out).unwrap();
+    assert_eq!(map.user_type, "say \"hi\" & go");
+}
+
+#[test]
+fn world_coordinates_that_overflow_are_a_usage_error() {
+    let cave = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/examples/cave.txt");
+    let cases: [&[&str]; 2] = [
+        &["--tile-size", "1e308"],
+        &["--tile-size", "1e306", "--origin", "1.7e308,0"],
+    ];
+    for args in cases {
+        let dir = scratch();
+        let out = dir.join("out.json");
+        let o = run(&[&[path(&cave)][..], args, &["-o", path(&out)]].concat());
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("not finite"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+        assert!(!out.exists(), "{args:?}: nothing written");
+    }
+}

@@ -30,6 +30,7 @@ use super::{
 /// ```
 pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
     check_rules(&options.classes, InputFormat::Csv)?;
+    let bytes = super::strip_bom(bytes);
     if let Err(e) = std::str::from_utf8(bytes) {
         return Err(ReadError::NotUtf8 {
             at: Position::of(bytes, e.valid_up_to()),
@@ -132,6 +133,13 @@ mod tests {
             .to_string()
             .contains("given twice"));
         assert_eq!(read("").unwrap().width, 0);
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_a_value() {
+        let map = read("\u{feff}0,1\n1,0\n").unwrap();
+        assert_eq!((map.width, map.height), (2, 2));
+        assert_eq!(map.classes[0].grid.count_solid(), 2);
     }
 
     #[test]

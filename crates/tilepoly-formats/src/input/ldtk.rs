@@ -111,6 +111,7 @@ pub fn read_ldtk(
     options: &ReadOptions,
 ) -> Result<Loaded, ReadError> {
     check_rules(&options.classes, InputFormat::Ldtk)?;
+    let bytes = super::strip_bom(bytes);
     let project: Project = serde_json::from_slice(bytes).map_err(ReadError::json)?;
     let intgrid: Vec<&LayerDef> = project
         .defs

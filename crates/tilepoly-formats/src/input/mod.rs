@@ -41,6 +41,12 @@ use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
 
+/// `bytes` without a leading UTF-8 byte-order mark, which editors on Windows
+/// write and no format here means.
+pub(crate) fn strip_bom(bytes: &[u8]) -> &[u8] {
+    bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
+}
+
 /// Reads the map file at `path` and the files it refers to (tilesets,
 /// templates, LDtk levels, relative to the map's folder) from the file
 /// system. The format comes from the extension (`txt`, `csv`, `tmx`, `tmj`,
@@ -149,7 +155,7 @@ impl InputFormat {
                 orientation: Option<serde::de::IgnoredAny>,
                 tiledversion: Option<serde::de::IgnoredAny>,
             }
-            let s: Sniff = serde_json::from_slice(bytes).map_err(ReadError::json)?;
+            let s: Sniff = serde_json::from_slice(strip_bom(bytes)).map_err(ReadError::json)?;
             if s.json_version.is_some() || s.header.is_some() {
                 return Ok(InputFormat::Ldtk);
             }

@@ -137,10 +137,13 @@ fn write_tmx(
                     .attributes()
                     .flatten()
                     .map(|a| {
-                        (
-                            String::from_utf8_lossy(a.key.as_ref()).into_owned(),
-                            String::from_utf8_lossy(&a.value).into_owned(),
-                        )
+                        // The value as it reads, quotes and entities resolved; written
+                        // back escaped, since the file may have quoted it with '.
+                        let value = a.unescape_value().map_or_else(
+                            |_| String::from_utf8_lossy(&a.value).into_owned(),
+                            |v| v.into_owned(),
+                        );
+                        (String::from_utf8_lossy(a.key.as_ref()).into_owned(), value)
                     })
                     .collect();
                 break (before, reader.buffer_position(), attrs);
@@ -218,7 +221,7 @@ fn write_tmx(
             }
             _ => v.clone(),
         };
-        tag.push_str(&format!(" {k}=\"{v}\""));
+        tag.push_str(&format!(" {k}=\"{}\"", xml_escape(&v)));
     }
     if !seen.0 {
         tag.push_str(&format!(" nextlayerid=\"{layer_id}\""));

@@ -149,7 +149,8 @@ pub fn read_tmj(
     resources: &mut dyn Resources,
     options: &ReadOptions,
 ) -> Result<Loaded, ReadError> {
-    let map: JMap = serde_json::from_slice(bytes).map_err(ReadError::json)?;
+    let map: JMap =
+        serde_json::from_slice(crate::input::strip_bom(bytes)).map_err(ReadError::json)?;
     check_orthogonal(&map.orientation)?;
     if !map.infinite {
         options.check_size(map.width as u64, map.height as u64)?;
@@ -332,6 +333,19 @@ mod tests {
     use super::*;
     use std::collections::HashMap;
     use std::path::PathBuf;
+
+    #[test]
+    fn a_byte_order_mark_before_the_json_is_skipped() {
+        let tmj = "\u{feff}{\"orientation\":\"orthogonal\",\"width\":1,\"height\":1,\"tilesets\":[{\"firstgid\":1,\"tilecount\":1}],\"layers\":[{\"type\":\"tilelayer\",\"name\":\"walls\",\"width\":1,\"height\":1,\"data\":[1]}]}";
+        let loaded = read_tmj(
+            Path::new("m.tmj"),
+            tmj.as_bytes(),
+            &mut crate::NoResources,
+            &ReadOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(loaded.maps[0].classes[0].grid.count_solid(), 1);
+    }
 
     #[test]
     fn external_tilesets_in_json_and_xml() {
