@@ -62,18 +62,6 @@ pub fn signed_area2(ring: &[Point]) -> i128 {
     sum
 }
 
-/// Twice the signed area of a ring traced from a grid: every coordinate is
-/// at most 2^24, so `i64` holds it.
-pub(crate) fn traced_area2(ring: &[Point]) -> i64 {
-    let n = ring.len();
-    let mut sum = 0i64;
-    for i in 0..n {
-        let (p, q) = (ring[i], ring[(i + 1) % n]);
-        sum += p.x as i64 * q.y as i64 - q.x as i64 * p.y as i64;
-    }
-    sum
-}
-
 /// An owned polygon: one outer ring and its holes, each without a closing point.
 ///
 /// # Examples
@@ -303,7 +291,8 @@ impl<'a> PolygonRef<'a> {
 
     /// The area in cells.
     pub fn area(&self) -> i64 {
-        self.rings().map(traced_area2).sum::<i64>() / 2
+        // A traced grid's area is at most 2^30 cells: it fits i64.
+        (self.rings().map(signed_area2).sum::<i128>() / 2) as i64
     }
 
     /// An owned copy.
