@@ -10,16 +10,20 @@
 //! piece (or one compound, [`RapierOptions::compound`]).
 //!
 //! Which shape ([`ColliderShape`]), measured in rapier 0.36 (60 Hz, friction
-//! 0; the physics tests in `tests/` run these scenes):
+//! 0; `examples/scenes.rs` prints the table, `tests/physics.rs` asserts the
+//! default and floor-safe rows):
 //!
-//! | shape | bodies sliding over a floor | pushed over a step down |
+//! | shape | ball, capsule, box sliding 80 m over a floor | box pushed over 4 steps down |
 //! |---|---|---|
-//! | [`OrientedPolylines`](ColliderShape::OrientedPolylines) (default) | no bump | passes |
-//! | [`Trimesh`](ColliderShape::Trimesh) | no bump | passes |
-//! | [`FloorSafeRects`](ColliderShape::FloorSafeRects) | no bump | passes |
-//! | [`Rects`](ColliderShape::Rects), [`Convex`](ColliderShape::Convex) | bumps where a seam reaches the floor | passes |
-//! | [`Polylines`](ColliderShape::Polylines) (two-sided) | no bump | can stick at a ledge |
-//! | one cuboid per tile (what this crate replaces) | bumps at every tile seam | sticks at the first seam |
+//! | [`OrientedPolylines`](ColliderShape::OrientedPolylines) (default) | 0 bumps | passes, 0 bumps |
+//! | [`FloorSafeRects`](ColliderShape::FloorSafeRects) | 0 bumps | passes, 0 bumps |
+//! | [`Trimesh`](ColliderShape::Trimesh) | 0 bumps | passes, 26 bumps (landing after each step) |
+//! | [`Polylines`](ColliderShape::Polylines), [`Rects`](ColliderShape::Rects), [`Convex`](ColliderShape::Convex) | 0 bumps | passes, 0 bumps |
+//! | one cuboid per tile (what this crate replaces) | about 155 bumps and 39 m lost (ball, capsule); the box stops | stuck at the first seam |
+//!
+//! `Rects` and `Convex` have seams that can end on a floor; rapier 0.36 did
+//! not bump on them in these scenes, but nothing promises that, and
+//! `FloorSafeRects` has no such seams at all.
 //!
 //! # Examples
 //!
@@ -54,11 +58,11 @@ pub enum ColliderShape {
     OrientedPolylines,
     /// One triangle mesh per polygon (constrained Delaunay, shared vertices).
     Trimesh,
-    /// As [`ColliderShape::OrientedPolylines`], two-sided: a body can catch
-    /// on the far side of a corner (stuck at a ledge).
+    /// As [`ColliderShape::OrientedPolylines`], two-sided: contacts may push
+    /// from either side of an edge.
     Polylines,
     /// The fewest axis-aligned rectangles, one cuboid each. Seams between
-    /// them can reach a floor, where bodies bump.
+    /// them can end on a floor (see the crate docs' table).
     Rects,
     /// Convex pieces of at most [`RapierOptions::max_vertices`] corners, one
     /// convex polygon each. Seams can reach a floor, as with `Rects`.
