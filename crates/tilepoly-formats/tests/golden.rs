@@ -144,3 +144,16 @@ fn golden_outputs() {
         });
     }
 }
+
+#[test]
+fn writers_refuse_coordinates_that_overflow() {
+    let map = tilepoly_formats::input::read_text(b"##\n#.\n", &ReadOptions::default()).unwrap();
+    let geometry = tilepoly::build(&map.classes[0].grid, &BuildOptions::default());
+    let huge = Transform::default().with_tile_size(1e308, 1e308);
+    let doc = Document::new(&map, huge, vec![("solid".into(), geometry)]);
+    for format in [OutputFormat::Json, OutputFormat::GeoJson, OutputFormat::Svg] {
+        let mut out = Vec::new();
+        let err = format.write(&mut out, &doc).unwrap_err();
+        assert_eq!(err.kind(), std::io::ErrorKind::InvalidInput, "{format:?}");
+    }
+}

@@ -176,6 +176,9 @@ impl Coords {
             }
             None => {
                 let [x, y] = self.t.apply(p);
+                if !(x.is_finite() && y.is_finite()) {
+                    return Err(not_finite());
+                }
                 write!(out, "{x}")?;
                 out.write_all(sep)?;
                 write!(out, "{y}")
@@ -198,6 +201,14 @@ impl Coords {
         }
         out.write_all(b"]")
     }
+}
+
+/// The error of a writer whose transform overflows `f64` (written instead of `inf`).
+pub(crate) fn not_finite() -> io::Error {
+    io::Error::new(
+        io::ErrorKind::InvalidInput,
+        "a world coordinate is not finite (tile size or origin too large)",
+    )
 }
 
 /// Writes `s` as a JSON string.

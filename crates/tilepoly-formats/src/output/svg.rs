@@ -50,6 +50,12 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
     if doc.maps.is_empty() {
         ext = (0.0, 0.0, 0.0, 0.0);
     }
+    if ![ext.0, ext.1, ext.2, ext.3, tw, th]
+        .iter()
+        .all(|v| v.is_finite())
+    {
+        return Err(super::not_finite());
+    }
     let (w, h) = (ext.2 - ext.0, ext.3 - ext.1);
     let unit = tw.min(th).max(f64::MIN_POSITIVE);
     let px = (800.0 / w.max(h).max(1.0)).clamp(0.05, 64.0);
