@@ -64,7 +64,7 @@ pub enum ReadError {
         found: usize,
     },
     /// A CSV field that is not an integer.
-    #[error("{at}: '{field}' is not an integer")]
+    #[error("{at}: {} is not an integer", super::shown(.field))]
     NotAnInteger {
         /// The field's first character.
         at: Position,

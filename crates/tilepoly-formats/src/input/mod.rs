@@ -47,6 +47,21 @@ pub(crate) fn strip_bom(bytes: &[u8]) -> &[u8] {
     bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
 }
 
+/// `text` quoted for a message: control characters (a NUL, an escape)
+/// escaped so they reach the terminal as text, and at most 40 characters.
+pub(crate) fn shown(text: &str) -> String {
+    let mut out = String::from("'");
+    for (i, c) in text.chars().enumerate() {
+        if i == 40 {
+            out.push('…');
+            break;
+        }
+        out.extend(c.escape_debug());
+    }
+    out.push('\'');
+    out
+}
+
 /// Reads the map file at `path` and the files it refers to (tilesets,
 /// templates, LDtk levels, relative to the map's folder) from the file
 /// system. The format comes from the extension (`txt`, `csv`, `tmx`, `tmj`,

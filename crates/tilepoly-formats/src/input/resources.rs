@@ -52,7 +52,7 @@ impl Resources for HashMap<PathBuf, Vec<u8>> {
 }
 
 /// `path` with `.` removed and `..` applied lexically.
-fn normalize(path: &Path) -> PathBuf {
+pub(crate) fn normalize(path: &Path) -> PathBuf {
     let mut out = PathBuf::new();
     for c in path.components() {
         match c {

@@ -24,7 +24,8 @@ use std::str::FromStr;
 #[non_exhaustive]
 pub enum SolidRule {
     /// The format's default: `#` (text), any non-zero value (CSV, LDtk
-    /// IntGrid), any non-empty tile (Tiled), alpha ≥ 128 (images).
+    /// IntGrid), any non-empty tile (Tiled), alpha ≥ 128 (images with
+    /// transparency) or [`SolidRule::Dark`] (opaque images, which have none).
     #[default]
     Any,
     /// These values: CSV values, LDtk IntGrid values, Tiled global tile ids.
@@ -47,6 +48,12 @@ pub enum SolidRule {
     Alpha(u8),
     /// Images: exactly this colour (red, green, blue), alpha not zero.
     Color([u8; 3]),
+    /// Images: dark pixels, luminance below 50 % (Rec. 709 weights, in
+    /// integers: 2126 R + 7152 G + 722 B < 1,275,000), alpha ≥ 128.
+    Dark,
+    /// LDtk: IntGrid values by their identifiers in the layer's definition
+    /// (`walls`, `walls,ice`).
+    Names(Vec<String>),
 }
 
 /// Why a rule (`--solid`) or a class (`--class NAME=RULE`) does not parse.
@@ -66,7 +73,7 @@ pub enum RuleError {
     #[error("'{0}' is not a colour (expected #rrggbb)")]
     NotAColor(String),
     /// None of the rule forms.
-    #[error("'{0}' is not a rule (expected any, 1,3, gids:2,3, property:NAME[=VALUE], shapes, class:NAME, alpha:N or color:#rrggbb)")]
+    #[error("'{0}' is not a rule (expected any, 1,3, gids:2,3, property:NAME[=VALUE], shapes, class:NAME, alpha:N, color:#rrggbb, dark, or LDtk IntGrid value names such as walls,ice)")]
     Unknown(String),
     /// A class without `=`.
     #[error("'{0}' is not NAME=RULE (e.g. solid=property:collides)")]
@@ -81,7 +88,8 @@ impl FromStr for SolidRule {
 
     /// Parses a rule: `any`; a list `1,3` (or `values:1,3`); `gids:2,3`;
     /// `property:NAME` or `property:NAME=VALUE`; `shapes`; `class:NAME`;
-    /// `alpha:N`; `color:#rrggbb`.
+    /// `alpha:N`; `color:#rrggbb`; `dark`; `names:walls,ice` or just
+    /// `walls,ice` (LDtk IntGrid identifiers: letters, digits, `_`, `-`).
     fn from_str(spec: &str) -> Result<SolidRule, RuleError> {
         let spec = spec.trim();
         let list = |s: &str| -> Result<Vec<i64>, RuleError> {
@@ -100,6 +108,8 @@ impl FromStr for SolidRule {
         match (kind.as_str(), arg) {
             ("any" | "nonempty" | "non-empty", None) => Ok(SolidRule::Any),
             ("shapes", None) => Ok(SolidRule::Shapes),
+            ("dark", None) => Ok(SolidRule::Dark),
+            ("names", Some(a)) => names(a).ok_or_else(|| RuleError::Unknown(spec.to_string())),
             ("values", Some(a)) => list(a).map(SolidRule::Values),
             ("gids", Some(a)) => list(a)?
                 .into_iter()
@@ -130,9 +140,21 @@ impl FromStr for SolidRule {
             _ if arg.is_none() && spec.starts_with(|c: char| c.is_ascii_digit() || c == '-') => {
                 list(spec).map(SolidRule::Values)
             }
+            _ if arg.is_none() => names(spec).ok_or_else(|| RuleError::Unknown(spec.to_string())),
             _ => Err(RuleError::Unknown(spec.to_string())),
         }
     }
+}
+
+/// `walls,ice` as identifiers (LDtk's: a letter or `_` first, then letters,
+/// digits, `_` or `-`).
+fn names(list: &str) -> Option<SolidRule> {
+    let ok = |n: &str| {
+        n.starts_with(|c: char| c.is_alphabetic() || c == '_')
+            && n.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '-')
+    };
+    let names: Vec<String> = list.split(',').map(|n| n.trim().to_string()).collect();
+    names.iter().all(|n| ok(n)).then_some(SolidRule::Names(names))
 }
 
 impl fmt::Display for SolidRule {
@@ -152,6 +174,8 @@ impl fmt::Display for SolidRule {
             SolidRule::TileClass(c) => write!(f, "class:{c}"),
             SolidRule::Alpha(a) => write!(f, "alpha:{a}"),
             SolidRule::Color([r, g, b]) => write!(f, "color:#{r:02x}{g:02x}{b:02x}"),
+            SolidRule::Dark => f.write_str("dark"),
+            SolidRule::Names(n) => write!(f, "names:{}", n.join(",")),
         }
     }
 }
@@ -195,7 +219,8 @@ impl SolidRule {
             | SolidRule::Property { .. }
             | SolidRule::Shapes
             | SolidRule::TileClass(_) => matches!(format, F::Tiled | F::TiledJson),
-            SolidRule::Alpha(_) | SolidRule::Color(_) => format == F::Png,
+            SolidRule::Alpha(_) | SolidRule::Color(_) | SolidRule::Dark => format == F::Png,
+            SolidRule::Names(_) => format == F::Ldtk,
         }
     }
 
@@ -215,6 +240,9 @@ impl SolidRule {
             (SolidRule::TileClass(want), Cell::Tile { class, .. }) => class == want,
             (SolidRule::Alpha(t), Cell::Pixel { alpha, .. }) => alpha >= *t,
             (SolidRule::Color(c), Cell::Pixel { rgb, alpha }) => alpha > 0 && rgb == *c,
+            (SolidRule::Dark, Cell::Pixel { rgb: [r, g, b], alpha }) => {
+                alpha >= 128 && 2126 * r as u32 + 7152 * g as u32 + 722 * b as u32 < 1_275_000
+            }
             _ => false,
         }
     }
@@ -223,11 +251,14 @@ impl SolidRule {
     fn not_for(&self, format: InputFormat) -> ReadError {
         let expected = match format {
             InputFormat::Text => "a text grid has only '#' cells: no rule applies",
-            InputFormat::Csv | InputFormat::Ldtk => "expected any or a list of values such as 1,3",
+            InputFormat::Csv => "expected any or a list of values such as 1,3",
+            InputFormat::Ldtk => {
+                "expected any, a list of values such as 1,3, or of value names such as walls,ice"
+            }
             InputFormat::Tiled | InputFormat::TiledJson => {
                 "expected any, gids:2,3, property:NAME[=VALUE], shapes or class:NAME"
             }
-            InputFormat::Png => "expected any, alpha:N or color:#rrggbb",
+            InputFormat::Png => "expected any, alpha:N, color:#rrggbb or dark",
         };
         ReadError::Rule {
             rule: self.to_string(),

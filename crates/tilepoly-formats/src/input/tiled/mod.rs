@@ -114,7 +114,7 @@ pub(crate) struct TileMap {
 }
 
 /// One tileset: its first gid, its size and what its tiles say.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct TilesetInfo {
     pub firstgid: u32,
     pub name: String,
@@ -130,7 +130,7 @@ pub(crate) struct TilesetInfo {
 }
 
 /// What a tileset says of one tile.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct TileInfo {
     /// Custom properties, values as text (`true`, `12`, `lava`).
     pub properties: Vec<(String, String)>,
@@ -155,7 +155,70 @@ pub(crate) struct Chunk {
     pub y: i64,
     pub width: u32,
     pub height: u32,
-    pub gids: Vec<u32>,
+    pub cells: Cells,
+}
+
+/// A chunk's gids, kept as the file stores them until its layer is read:
+/// decoding hands each gid to the grids and stores none, so memory is the
+/// file's size plus the grids, not 4 bytes per cell.
+#[derive(Debug)]
+pub(crate) enum Cells {
+    /// Already parsed (the XML encoding's `<tile>` elements), checked to be
+    /// the chunk's size.
+    Gids(Vec<u32>),
+    /// Tiled's data text: `csv` or `base64` (`compression` none, zlib, gzip,
+    /// zstd), or `json` (a `.tmj` array); see [`data::visit`].
+    Encoded {
+        encoding: Option<String>,
+        compression: Option<String>,
+        text: String,
+    },
+}
+
+impl Default for Cells {
+    fn default() -> Self {
+        Cells::Gids(Vec::new())
+    }
+}
+
+impl Chunk {
+    /// Hands every gid to `cell` with its index, decoding if need be.
+    fn visit(
+        &self,
+        layer: &TileLayer,
+        infinite: bool,
+        mut cell: impl FnMut(usize, u32) -> Result<(), ReadError>,
+    ) -> Result<(), ReadError> {
+        let expected = self.width as usize * self.height as usize;
+        match &self.cells {
+            Cells::Gids(gids) => gids.iter().enumerate().try_for_each(|(i, &g)| cell(i, g)),
+            Cells::Encoded {
+                encoding,
+                compression,
+                text,
+            } => data::visit(
+                encoding.as_deref(),
+                compression.as_deref(),
+                text,
+                expected,
+                cell,
+            )
+            .map_err(|f| match f {
+                data::Failure::Visitor(e) => e,
+                data::Failure::Data(m) => ReadError::LayerData {
+                    layer: layer.name.clone(),
+                    message: if infinite {
+                        format!(
+                            "chunk at ({}, {}), {} × {}: {m}",
+                            self.x, self.y, self.width, self.height
+                        )
+                    } else {
+                        m
+                    },
+                },
+            }),
+        }
+    }
 }
 
 impl TilesetInfo {
@@ -258,40 +321,49 @@ impl TileMap {
                 }
             }
         }
-        // Each distinct gid is classified once.
+        // Each distinct gid is classified once; runs of one gid skip the table.
         let mut classified: HashMap<u32, Option<usize>> = HashMap::new();
+        let mut last: Option<(u32, Option<usize>)> = None;
         for layer in &layers {
             for chunk in &layer.chunks {
-                let w = chunk.width as usize;
-                for (i, &raw) in chunk.gids.iter().enumerate() {
+                let w = chunk.width.max(1) as usize;
+                chunk.visit(layer, self.infinite, |i, raw| {
                     let gid = raw & !data::FLAGS;
                     if gid == 0 {
-                        continue;
+                        return Ok(());
                     }
                     let (x, y) = (chunk.x + (i % w) as i64, chunk.y + (i / w) as i64);
                     if x < x0 || y < y0 || x >= x1 || y >= y1 {
-                        continue; // a finite layer larger than its map
+                        return Ok(()); // a finite layer larger than its map
                     }
-                    let class = match classified.get(&gid) {
-                        Some(&c) => c,
-                        None => {
-                            let (ts, id) = self.lookup(gid, &layer.name, x, y)?;
-                            let tile = ts.tiles.get(&id);
-                            let cell = Cell::Tile {
-                                gid,
-                                properties: tile.map_or(&[], |t| &t.properties[..]),
-                                has_shapes: tile.is_some_and(|t| t.has_shapes),
-                                class: tile.map_or("", |t| &t.class),
+                    let class = match last {
+                        Some((g, c)) if g == gid => c,
+                        _ => {
+                            let c = match classified.get(&gid) {
+                                Some(&c) => c,
+                                None => {
+                                    let (ts, id) = self.lookup(gid, &layer.name, x, y)?;
+                                    let tile = ts.tiles.get(&id);
+                                    let cell = Cell::Tile {
+                                        gid,
+                                        properties: tile.map_or(&[], |t| &t.properties[..]),
+                                        has_shapes: tile.is_some_and(|t| t.has_shapes),
+                                        class: tile.map_or("", |t| &t.class),
+                                    };
+                                    let c = class_of(&options.classes, &cell);
+                                    classified.insert(gid, c);
+                                    c
+                                }
                             };
-                            let c = class_of(&options.classes, &cell);
-                            classified.insert(gid, c);
+                            last = Some((gid, c));
                             c
                         }
                     };
                     if let Some(k) = class {
                         claim(&mut grids, k, (x - x0) as u32, (y - y0) as u32)?;
                     }
-                }
+                    Ok(())
+                })?;
             }
         }
         let mut map = options.map(grids);

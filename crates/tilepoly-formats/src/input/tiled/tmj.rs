@@ -1,10 +1,9 @@
 //! `.tmj` maps (Tiled's JSON form, which the `tiled` crate does not read) and
 //! `.tsj` external tilesets, with serde structs of our own.
 
-use super::data;
 use super::tmx::{tileset_info, tsx_tileset};
 use super::{
-    check_chunk_at, check_firstgid, check_orthogonal, Bounds, Budget, Chunk, TileInfo, TileLayer,
+    check_chunk_at, check_firstgid, check_orthogonal, Bounds, Budget, Cells, Chunk, TileInfo, TileLayer,
     TileMap, TilesetInfo,
 };
 use crate::input::{Loaded, ReadError, ReadOptions, Resources};
@@ -56,12 +55,9 @@ struct JLayer {
     layers: Vec<JLayer>,
 }
 
-#[derive(Deserialize)]
-#[serde(untagged)]
-enum JData {
-    Gids(Vec<u32>),
-    Text(String),
-}
+/// A layer's or chunk's `data`, kept as JSON text until the layer is read:
+/// an array of gids, or a string (base64).
+type JData = Box<serde_json::value::RawValue>;
 
 #[derive(Deserialize)]
 struct JChunk {
@@ -191,32 +187,26 @@ fn flatten(
         match l.kind.as_str() {
             "group" => flatten(l.layers, infinite, options, budget, out)?,
             "tilelayer" => {
-                // Sizes are checked (and counted in `budget`) before each decode.
-                let decode = |data: JData, w: u32, h: u32| -> Result<Vec<u32>, ReadError> {
-                    let expected = w as usize * h as usize;
-                    let gids = match data {
-                        JData::Gids(g) => g,
-                        JData::Text(t) => data::decode(
-                            Some(l.encoding.as_deref().unwrap_or("base64")),
-                            l.compression.as_deref(),
-                            &t,
-                            expected,
-                        )
-                        .map_err(|message| ReadError::LayerData {
-                            layer: l.name.clone(),
-                            message,
-                        })?,
-                    };
-                    if gids.len() != expected {
-                        return Err(ReadError::LayerData {
-                            layer: l.name.clone(),
-                            message: format!(
-                                "data holds {} tiles, but the layer has {expected}",
-                                gids.len()
-                            ),
+                // Sizes are checked (and counted in `budget`) before this.
+                let cells = |data: JData| -> Result<Cells, ReadError> {
+                    let raw = data.get();
+                    if raw.starts_with('[') {
+                        return Ok(Cells::Encoded {
+                            encoding: Some("json".into()),
+                            compression: None,
+                            text: raw.to_string(),
                         });
                     }
-                    Ok(gids)
+                    let text: String =
+                        serde_json::from_str(raw).map_err(|_| ReadError::LayerData {
+                            layer: l.name.clone(),
+                            message: "data is neither an array of tile ids nor a string".into(),
+                        })?;
+                    Ok(Cells::Encoded {
+                        encoding: Some(l.encoding.clone().unwrap_or_else(|| "base64".into())),
+                        compression: l.compression.clone(),
+                        text,
+                    })
                 };
                 let mut chunks = Vec::new();
                 if infinite {
@@ -227,13 +217,12 @@ fn flatten(
                             message,
                         })?;
                         budget.chunk(&mut bounds, (c.x, c.y, c.width, c.height), options)?;
-                        let gids = decode(c.data, c.width, c.height)?;
                         chunks.push(Chunk {
                             x: c.x,
                             y: c.y,
                             width: c.width,
                             height: c.height,
-                            gids,
+                            cells: cells(c.data)?,
                         });
                     }
                 } else {
@@ -243,13 +232,12 @@ fn flatten(
                     })?;
                     options.check_size(l.width as u64, l.height as u64)?;
                     budget.add(l.width, l.height, options)?;
-                    let gids = decode(data, l.width, l.height)?;
                     chunks.push(Chunk {
                         x: 0,
                         y: 0,
                         width: l.width,
                         height: l.height,
-                        gids,
+                        cells: cells(data)?,
                     });
                 }
                 out.push(TileLayer {
@@ -311,12 +299,23 @@ fn external_tileset(
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("tsx"));
     if is_xml {
-        let ts = tsx_tileset(path, bytes).map_err(|e| ReadError::resource(path, what, e))?;
+        let adapted = super::tmx::adapt(bytes)
+            .map_err(|m| ReadError::resource(path, what, ReadError::Invalid(m)))?;
+        let ts = tsx_tileset(path, adapted.bytes)
+            .map_err(|e| ReadError::resource(path, what, e))?;
         return Ok(tileset_info(&ts, firstgid, false));
     }
-    serde_json::from_slice::<JTilesetBody>(&bytes)
-        .map(|body| body.info(firstgid))
-        .map_err(|e| ReadError::resource(path, what, ReadError::json(e)))
+    json_tileset(&bytes)
+        .map(|info| TilesetInfo { firstgid, ..info })
+        .map_err(|e| ReadError::resource(path, what, e))
+}
+
+/// A JSON tileset (`.tsj`) referred to from a `.tmx`; its first gid is 0
+/// until the map sets it.
+pub(super) fn json_tileset(bytes: &[u8]) -> Result<TilesetInfo, ReadError> {
+    serde_json::from_slice::<JTilesetBody>(crate::input::strip_bom(bytes))
+        .map(|body| body.info(0))
+        .map_err(ReadError::json)
 }
 
 fn value_text(v: &serde_json::Value) -> Option<String> {

@@ -40,9 +40,14 @@ impl Open {
 /// - tilesets without `tilecount` (Tiled before 1.0), which the crate
 ///   requires: it is added (and `columns`), computed from the image as Tiled
 ///   does (or, for an image collection, the number of tiles);
-/// - layer data in the XML encoding (`<tile gid=…/>` elements), which the
-///   crate refuses: it is rewritten as the same gids in CSV.
+/// - an `<image>` without `source` (a tile of an image collection whose
+///   image is embedded or was removed), which the crate refuses: it gets an
+///   empty `source`.
 ///
+/// And it removes every tile layer's `<data>`: the cells come from our own
+/// scan, and the crate would decode them again at 16 bytes a cell. It
+/// refuses elements nested deeper than [`MAX_DEPTH`] (the crate recurses
+/// into groups, properties and templates and would overflow its stack).
 /// Everything else passes unchanged.
 pub(crate) fn adapt(bytes: Vec<u8>) -> Result<Patched, String> {
     let Ok(text) = std::str::from_utf8(&bytes) else {
@@ -57,39 +62,62 @@ pub(crate) fn adapt(bytes: Vec<u8>) -> Result<Patched, String> {
     let mut open: Option<Open> = None;
     let mut inserts: Vec<(usize, usize, String)> = Vec::new();
     let mut unknown = Vec::new();
-    // XML-encoded data: the container's depth, and the span and gids of its <tile>s.
-    let mut xml_data: Option<usize> = None;
-    let mut xml_tiles: Option<(usize, usize, Vec<String>)> = None;
-    let mut container: Option<usize> = None;
+    // The element names from the root down, and a layer's <data> being removed: its depth and start.
+    let mut names: Vec<Vec<u8>> = Vec::new();
+    let mut data: Option<(usize, usize)> = None;
     let mut tileset_index = 0;
+    let mut seen_root = false;
     loop {
         let before = reader.buffer_position();
         let (e, empty) = match reader.read_event() {
-            Err(_) => return Ok(Patched { bytes, unknown }), // malformed: the crate reports it
+            Err(e) => return Err(format!("malformed XML: {e}")),
+            Ok(Event::Eof) if depth > 0 => {
+                return Err(format!(
+                    "the file ends inside <{}> (truncated?)",
+                    String::from_utf8_lossy(names.last().map_or(&b""[..], |n| n))
+                ))
+            }
+            Ok(Event::Eof) if !seen_root => {
+                return Err("no XML element in it (not a Tiled file?)".into())
+            }
             Ok(Event::Eof) => break,
             Ok(Event::Start(e)) => (e, false),
             Ok(Event::Empty(e)) => (e, true),
             Ok(Event::End(_)) => {
                 depth = depth.saturating_sub(1);
+                names.pop();
                 if let Some(o) = open.take_if(|o| o.depth == depth) {
                     if o.sizeless_image {
                         unknown.push(tileset_index - 1);
                     }
                     inserts.push((o.at, o.at, o.attrs()));
                 }
-                if container == Some(depth) {
-                    container = None;
-                    if let Some((from, to, gids)) = xml_tiles.take() {
-                        inserts.push((from, to, gids.join(",")));
-                    }
-                }
-                if xml_data == Some(depth) {
-                    xml_data = None;
+                if let Some((_, from)) = data.take_if(|d| d.0 == depth) {
+                    inserts.push((from, reader.buffer_position(), String::new()));
                 }
                 continue;
             }
             Ok(_) => continue,
         };
+        if depth >= MAX_DEPTH {
+            return Err(format!(
+                "elements are nested more than {MAX_DEPTH} deep (at <{}>)",
+                String::from_utf8_lossy(e.name().as_ref())
+            ));
+        }
+        seen_root = true;
+        let parent = names.last().map(Vec::as_slice);
+        if e.name().as_ref() == b"data" && parent == Some(b"layer") && data.is_none() {
+            if empty {
+                inserts.push((before, reader.buffer_position(), String::new()));
+            } else {
+                data = Some((depth, before));
+            }
+        }
+        if e.name().as_ref() == b"image" && attr(&e, "source").is_none() {
+            let at = before + "<image".len();
+            inserts.push((at, at, " source=\"\"".into()));
+        }
         if e.name().as_ref() == b"tileset" && depth <= 1 {
             tileset_index += 1;
             if let Some(c) = n(&e, "tilecount").filter(|&c| c > MAX_TILECOUNT) {
@@ -121,22 +149,6 @@ pub(crate) fn adapt(bytes: Vec<u8>) -> Result<Patched, String> {
             } else {
                 open = Some(o);
             }
-        } else if e.name().as_ref() == b"data" && attr(&e, "encoding").is_none() && !empty {
-            let at = before + "<data".len();
-            inserts.push((at, at, " encoding=\"csv\"".into()));
-            xml_data = Some(depth);
-            container = Some(depth);
-        } else if e.name().as_ref() == b"chunk"
-            && xml_data.is_some_and(|d| depth == d + 1)
-            && !empty
-        {
-            container = Some(depth);
-        } else if e.name().as_ref() == b"tile" && container.is_some_and(|d| depth == d + 1) {
-            let end = reader.buffer_position();
-            let gid = attr(&e, "gid").unwrap_or_else(|| "0".into());
-            let t = xml_tiles.get_or_insert_with(|| (before, end, Vec::new()));
-            t.1 = end;
-            t.2.push(gid.trim().to_string());
         } else if let Some(o) = open.as_mut().filter(|o| depth == o.depth + 1) {
             match e.name().as_ref() {
                 b"image" => match (n(&e, "width"), n(&e, "height")) {
@@ -156,6 +168,7 @@ pub(crate) fn adapt(bytes: Vec<u8>) -> Result<Patched, String> {
         }
         if !empty {
             depth += 1;
+            names.push(e.name().as_ref().to_vec());
         }
     }
     if inserts.is_empty() {
@@ -180,6 +193,10 @@ pub(crate) fn adapt(bytes: Vec<u8>) -> Result<Patched, String> {
         unknown,
     })
 }
+
+/// How deep elements may nest in a map, tileset or template: Tiled's own
+/// files nest a group or class property per level, a handful deep.
+pub(crate) const MAX_DEPTH: usize = 100;
 
 /// The most tiles a tileset may declare: the `tiled` crate allocates an entry
 /// per declared tile, so an absurd `tilecount` is refused before it sees it.

@@ -65,9 +65,13 @@ pub fn read_tmx(
         resources,
         unknown_embedded: Vec::new(),
         unknown_external: Vec::new(),
+        json_tilesets: Vec::new(),
+        reads: Vec::new(),
     };
     let mut loader = tiled::Loader::with_reader(reader);
-    let map = loader.load_tmx_map(source).map_err(tiled_error)?;
+    let map = loader
+        .load_tmx_map(source)
+        .map_err(|e| tiled_error(e, source))?;
     let (_, reader) = loader.into_inner();
     if map.tilesets().len() != scan.firstgids.len() {
         return Err(ReadError::Syntax(format!(
@@ -82,6 +86,12 @@ pub fn read_tmx(
         .zip(&scan.firstgids)
         .enumerate()
         .map(|(i, (ts, &firstgid))| {
+            if let Some((_, info)) = reader.json_tilesets.iter().find(|(p, _)| *p == ts.source) {
+                return TilesetInfo {
+                    firstgid,
+                    ..info.clone()
+                };
+            }
             let unknown_size = if scan.external[i] {
                 reader.unknown_external.contains(&ts.source)
             } else {
@@ -185,26 +195,40 @@ pub(crate) fn tileset_info(ts: &tiled::Tileset, firstgid: u32, unknown_size: boo
     }
 }
 
-/// An external `.tsx` tileset (of a `.tmj` map) read by the crate.
+/// An external `.tsx` tileset read by the crate on its own. The files it
+/// refers to (templates of its tiles' objects) are not read: they fail as
+/// [`ReadError::Resource`].
 pub(crate) fn tsx_tileset(path: &Path, bytes: Vec<u8>) -> Result<tiled::Tileset, ReadError> {
-    struct One(Vec<u8>);
+    struct One(PathBuf, Vec<u8>);
     impl tiled::ResourceReader for One {
         type Resource = Cursor<Vec<u8>>;
         type Error = std::io::Error;
-        fn read_from(&mut self, _: &Path) -> std::io::Result<Self::Resource> {
-            Ok(Cursor::new(std::mem::take(&mut self.0)))
+        fn read_from(&mut self, path: &Path) -> std::io::Result<Self::Resource> {
+            if path != self.0 || self.1.is_empty() {
+                return Err(std::io::Error::other("not read here"));
+            }
+            Ok(Cursor::new(std::mem::take(&mut self.1)))
         }
     }
-    tiled::Loader::with_reader(One(bytes))
+    tiled::Loader::with_reader(One(path.to_path_buf(), bytes))
         .load_tsx_tileset(path)
-        .map_err(tiled_error)
+        .map_err(|e| tiled_error(e, Path::new("")))
 }
 
-fn tiled_error(e: tiled::Error) -> ReadError {
+/// The crate's error; `source` is the file it was asked to load, whose own
+/// problems are not "a file the map refers to".
+fn tiled_error(e: tiled::Error, source: &Path) -> ReadError {
     match e {
+        tiled::Error::ResourceLoadingError { path, err } if path == source => {
+            ReadError::Invalid(err.to_string())
+        }
         tiled::Error::ResourceLoadingError { path, err } => ReadError::Resource {
             path: path.display().to_string(),
-            what: "a file the map refers to",
+            what: match path.extension().and_then(|e| e.to_str()) {
+                Some("tsx" | "tsj") => "external tileset",
+                Some("tx" | "tj") => "template",
+                _ => "a file the map refers to",
+            },
             source: Arc::from(err),
         },
         other => ReadError::Tiled {
@@ -214,7 +238,7 @@ fn tiled_error(e: tiled::Error) -> ReadError {
 }
 
 /// The `tiled` crate's view of our [`Resources`]: the map itself from memory,
-/// everything else through `resources`.
+/// everything else through `resources`, checked and adapted first.
 struct Reader<'a> {
     source: PathBuf,
     bytes: &'a [u8],
@@ -222,6 +246,59 @@ struct Reader<'a> {
     /// Embedded tilesets (file-order indices) and external ones (paths) of unknown size.
     unknown_embedded: Vec<usize>,
     unknown_external: Vec<PathBuf>,
+    /// External JSON tilesets (`.tsj`), read here: the crate gets a stub.
+    json_tilesets: Vec<(PathBuf, TilesetInfo)>,
+    /// How often each file was read: the crate caches what it has loaded,
+    /// so a file read again and again is one that refers back to itself.
+    reads: Vec<(PathBuf, u32)>,
+}
+
+/// The most times one referenced file is read while loading a map.
+const MAX_READS: u32 = 8;
+
+impl Reader<'_> {
+    /// A referenced file's bytes for the crate, or why not (an error naming
+    /// nothing: the crate adds the path).
+    fn referenced(&mut self, path: &Path) -> Result<Vec<u8>, String> {
+        let key = crate::input::resources::normalize(path);
+        let count = match self.reads.iter_mut().find(|(p, _)| *p == key) {
+            Some((_, n)) => n,
+            None => {
+                self.reads.push((key, 0));
+                &mut self.reads.last_mut().expect("just pushed").1
+            }
+        };
+        *count += 1;
+        if *count > MAX_READS {
+            return Err(
+                "it refers back to itself (through its templates or tilesets): a cycle".into(),
+            );
+        }
+        let bytes = self.resources.read(path).map_err(|e| e.to_string())?;
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if ext.eq_ignore_ascii_case("tsj") || ext.eq_ignore_ascii_case("json") {
+            let info = super::tmj::json_tileset(&bytes).map_err(|e| e.to_string())?;
+            let stub = format!(
+                r#"<tileset name="" tilewidth="1" tileheight="1" tilecount="{}" columns="0"/>"#,
+                info.tilecount
+            );
+            self.json_tilesets.push((path.to_path_buf(), info));
+            return Ok(stub.into_bytes());
+        }
+        let patched = adapt(bytes)?;
+        if ext.eq_ignore_ascii_case("tsx") {
+            // Parsed alone first, so that its own errors name it (the crate's do not).
+            if let Err(e) = tsx_tileset(path, patched.bytes.clone()) {
+                if !matches!(e, ReadError::Resource { .. }) {
+                    return Err(e.to_string());
+                }
+            }
+        }
+        if !patched.unknown.is_empty() {
+            self.unknown_external.push(path.to_path_buf());
+        }
+        Ok(patched.bytes)
+    }
 }
 
 impl tiled::ResourceReader for Reader<'_> {
@@ -229,19 +306,13 @@ impl tiled::ResourceReader for Reader<'_> {
     type Error = std::io::Error;
 
     fn read_from(&mut self, path: &Path) -> std::io::Result<Self::Resource> {
-        let is_map = path == self.source;
-        let bytes = if is_map {
-            self.bytes.to_vec()
-        } else {
-            self.resources.read(path)?
-        };
-        let patched = adapt(bytes).map_err(std::io::Error::other)?;
-        if is_map {
+        if path == self.source {
+            let patched = adapt(self.bytes.to_vec()).map_err(std::io::Error::other)?;
             self.unknown_embedded = patched.unknown;
-        } else if !patched.unknown.is_empty() {
-            self.unknown_external.push(path.to_path_buf());
+            return Ok(Cursor::new(patched.bytes));
         }
-        Ok(Cursor::new(patched.bytes))
+        let bytes = self.referenced(path).map_err(std::io::Error::other)?;
+        Ok(Cursor::new(bytes))
     }
 }
 

@@ -4,8 +4,7 @@
 //! first tileset) and records what the crate does not expose (each tileset's
 //! first gid, each chunk's rectangle). The cells come from here.
 
-use super::super::data::{self, FLAGS};
-use super::super::{check_chunk_at, check_firstgid, Bounds, Budget, Chunk};
+use super::super::{check_chunk_at, check_firstgid, Bounds, Budget, Cells, Chunk};
 use crate::input::{Position, ReadError, ReadOptions};
 use quick_xml::events::{BytesStart, Event};
 
@@ -118,6 +117,15 @@ pub(super) fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError>
             _ => continue,
         };
         let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+        if stack.len() >= super::adapt::MAX_DEPTH {
+            return Err(at(
+                &reader,
+                format!(
+                    "elements are nested more than {} deep (at <{name}>)",
+                    super::adapt::MAX_DEPTH
+                ),
+            ));
+        }
         let parent = stack.last().map(String::as_str);
         let err = |m: String| at(&reader, m);
         match (name.as_str(), parent) {
@@ -214,7 +222,9 @@ pub(super) fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError>
     Ok(out)
 }
 
-/// Checks one data block (a finite layer's, or a chunk) and records its rectangle.
+/// Records one data block (a finite layer's, or a chunk): its rectangle and
+/// its data as stored, decoded only if its layer is read
+/// ([`super::super::Chunk::visit`]).
 fn finish(out: &mut Scan, pending: Option<Pending>) -> Result<(), String> {
     let Some(p) = pending else { return Ok(()) };
     let Some(layer) = out.layers.last_mut() else {
@@ -222,7 +232,7 @@ fn finish(out: &mut Scan, pending: Option<Pending>) -> Result<(), String> {
     };
     let (x, y, w, h) = p.rect;
     let expected = w as usize * h as usize;
-    let gids = match p.encoding.as_deref() {
+    let cells = match p.encoding.as_deref() {
         None | Some("xml") if p.compression.is_none() => {
             if p.xml_gids.len() != expected {
                 return Err(format!(
@@ -231,35 +241,20 @@ fn finish(out: &mut Scan, pending: Option<Pending>) -> Result<(), String> {
                     p.xml_gids.len()
                 ));
             }
-            p.xml_gids
+            Cells::Gids(p.xml_gids)
         }
-        enc => data::decode(enc, p.compression.as_deref(), &p.text, expected)
-            .map_err(|m| format!("layer '{}': {m}", layer.name))?,
+        _ => Cells::Encoded {
+            encoding: p.encoding,
+            compression: p.compression,
+            text: p.text,
+        },
     };
-    let first = out.firstgids.iter().copied().min().unwrap_or(u32::MAX);
-    if let Some(i) = gids
-        .iter()
-        .position(|&g| g & !FLAGS != 0 && g & !FLAGS < first)
-    {
-        return Err(format!(
-            "layer '{}': tile ({}, {}) has global tile id {}, which no tileset holds ({})",
-            layer.name,
-            x + (i % w.max(1) as usize) as i64,
-            y + (i / w.max(1) as usize) as i64,
-            gids[i] & !FLAGS,
-            if out.firstgids.is_empty() {
-                "the map has no tileset".to_string()
-            } else {
-                format!("the first tileset starts at {first}")
-            }
-        ));
-    }
     layer.chunks.push(Chunk {
         x,
         y,
         width: w,
         height: h,
-        gids,
+        cells,
     });
     Ok(())
 }
