@@ -8,7 +8,13 @@ use tilepoly_formats::{ClassSpec, InputFormat, SolidRule};
 /// Collision geometry from tile maps: exact outlines, zero-width-channel rings, triangles,
 /// convex pieces and the fewest rectangles.
 #[derive(Parser, Debug)]
-#[command(name = "tilepoly", version, about, max_term_width = 100)]
+#[command(
+    name = "tilepoly",
+    version,
+    about,
+    max_term_width = 100,
+    allow_negative_numbers = true
+)]
 pub struct Args {
     /// The map: text grid (.txt), CSV (.csv), Tiled (.tmx, .tmj), LDtk (.ldtk), PNG (.png),
     /// or .json (a Tiled map or an LDtk project, told apart by content).
@@ -82,6 +88,16 @@ pub struct Args {
     /// Print polygons, holes, vertices and elapsed time to standard error.
     #[arg(long)]
     pub stats: bool,
+
+    /// Treat warnings (a property no tile has, a class that comes out empty or solid
+    /// everywhere) as errors: exit 1 before writing anything. For build scripts.
+    #[arg(long)]
+    pub strict: bool,
+
+    /// LDtk: place each level at its world position (worldX, worldY) in the output's
+    /// coordinates, instead of every level at the origin.
+    #[arg(long)]
+    pub place_levels: bool,
 }
 
 impl Args {

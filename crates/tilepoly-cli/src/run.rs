@@ -30,8 +30,19 @@ pub fn run(args: &Args) -> Result<()> {
     let loaded = format
         .read(&args.input, &bytes, &mut FsResources, &options)
         .map_err(|e| input.error(&e))?;
+    for n in &loaded.notes {
+        eprintln!("tilepoly: note: {}: {n}", input.name);
+    }
     for w in &loaded.warnings {
         eprintln!("tilepoly: warning: {}: {w}", input.name);
+    }
+    if args.strict && !loaded.warnings.is_empty() {
+        bail!(
+            "{}: {} warning{} with --strict; nothing written",
+            input.name,
+            loaded.warnings.len(),
+            if loaded.warnings.len() == 1 { "" } else { "s" }
+        );
     }
     // Only Tiled output needs the input again.
     let original = if matches!(out, Out::Tiled(_)) {
@@ -60,6 +71,13 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
+/// The most read from a map that is not a regular file (standard input, a FIFO, a device).
+const MAX_STREAM_BYTES: u64 = 1 << 30;
+
+fn is_regular(path: &Path) -> bool {
+    fs::metadata(path).is_ok_and(|m| m.is_file())
+}
+
 /// Where the map comes from: a file or standard input, and its name in messages.
 struct Input {
     stdin: bool,
@@ -77,15 +95,36 @@ impl Input {
         Input { stdin, name }
     }
 
+    /// The map's bytes. A file that is not a regular one (standard input, a
+    /// FIFO, `/dev/zero`) is read up to [`MAX_STREAM_BYTES`].
     fn bytes(&self, args: &Args) -> Result<Vec<u8>> {
+        let cannot = || format!("{}: cannot read", self.name);
+        let mut b = Vec::new();
         if self.stdin {
-            let mut b = Vec::new();
             io::stdin()
+                .take(MAX_STREAM_BYTES + 1)
                 .read_to_end(&mut b)
-                .context("<stdin>: cannot read")?;
-            return Ok(b);
+                .with_context(cannot)?;
+        } else {
+            let file = fs::File::open(&args.input).with_context(cannot)?;
+            let meta = file.metadata().with_context(cannot)?;
+            if meta.is_dir() {
+                bail!("{}: is a directory, not a map", self.name);
+            }
+            let limit = if meta.is_file() {
+                u64::MAX
+            } else {
+                MAX_STREAM_BYTES + 1
+            };
+            file.take(limit).read_to_end(&mut b).with_context(cannot)?;
         }
-        fs::read(&args.input).with_context(|| format!("{}: cannot read", self.name))
+        if b.len() as u64 > MAX_STREAM_BYTES && (self.stdin || !is_regular(&args.input)) {
+            bail!(
+                "{}: gives more than {MAX_STREAM_BYTES} bytes (not a regular file; tilepoly stops there)",
+                self.name
+            );
+        }
+        Ok(b)
     }
 
     /// `--input-format`, else a text grid on standard input, else the file's
@@ -188,7 +227,11 @@ fn build(args: &Args, loaded: &Loaded) -> Document {
     if args.y_up {
         transform = transform.with_y_up();
     }
-    Document::of_maps(transform, maps)
+    let mut doc = Document::of_maps(transform, maps);
+    if args.place_levels {
+        doc = doc.with_placed_levels();
+    }
+    doc
 }
 
 /// A usage error found after reading the map (exit status 2, as clap's).
@@ -332,21 +375,97 @@ fn write_atomically(
     if path.is_dir() {
         bail!("{}: is a directory", path.display());
     }
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
+    remove_stale(&dir, file_name);
+    let tmp = dir.join(temp_name(file_name, std::process::id()));
+    let old_mode = fs::metadata(path).ok().map(|m| m.permissions());
+    interrupt::arm(&tmp);
     let result = (|| -> io::Result<()> {
-        let file = fs::File::create(&tmp)?;
+        let file = fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        if let Some(mode) = old_mode {
+            file.set_permissions(mode)?;
+        }
         let mut w = BufWriter::with_capacity(1 << 16, file);
         write(&mut w)?;
         w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
         fs::rename(&tmp, path)
     })();
-    if let Err(e) = result {
+    if result.is_err() {
         let _ = fs::remove_file(&tmp);
-        return Err(e).with_context(|| format!("{}: cannot write", path.display()));
     }
-    Ok(())
+    interrupt::disarm();
+    result.with_context(|| format!("{}: cannot write", path.display()))
+}
+
+/// The temporary file for output `name` of process `pid`: short whatever
+/// the name's length (a 255-byte name still has room), and tied to the
+/// name by a hash so a later run can find and remove its own leftovers.
+fn temp_name(name: &std::ffi::OsStr, pid: u32) -> String {
+    format!(
+        ".tilepoly-{:016x}.{pid}.tmp",
+        fnv1a(name.as_encoded_bytes())
+    )
+}
+
+/// FNV-1a, 64 bits: the same name gives the same hash on every run.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// Removes the temporary files a killed run (SIGKILL, a power cut) left for
+/// output `name` in `dir`: those of processes that no longer exist.
+fn remove_stale(dir: &Path, name: &std::ffi::OsStr) {
+    let prefix = format!(".tilepoly-{:016x}.", fnv1a(name.as_encoded_bytes()));
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    // Without /proc there is no telling whether a process lives: keep them.
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    for entry in entries.flatten() {
+        let file = entry.file_name();
+        let Some(pid) = file
+            .to_str()
+            .and_then(|f| f.strip_prefix(&prefix))
+            .and_then(|f| f.strip_suffix(".tmp"))
+            .and_then(|p| p.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// SIGINT, SIGTERM or SIGHUP while a temporary file is being written:
+/// remove it, then exit 130 (as an interrupted shell command).
+mod interrupt {
+    use std::path::{Path, PathBuf};
+    use std::sync::{Mutex, Once};
+
+    static TEMP: Mutex<Option<PathBuf>> = Mutex::new(None);
+    static HANDLER: Once = Once::new();
+
+    pub fn arm(tmp: &Path) {
+        *TEMP.lock().unwrap_or_else(|e| e.into_inner()) = Some(tmp.to_path_buf());
+        HANDLER.call_once(|| {
+            // Without a handler (another one is set) a signal kills as before.
+            let _ = ctrlc::set_handler(|| {
+                if let Some(tmp) = TEMP.lock().unwrap_or_else(|e| e.into_inner()).take() {
+                    let _ = std::fs::remove_file(tmp);
+                }
+                std::process::exit(130);
+            });
+        });
+    }
+
+    pub fn disarm() {
+        *TEMP.lock().unwrap_or_else(|e| e.into_inner()) = None;
+    }
 }

@@ -124,7 +124,7 @@ fn bad_tiled_input() {
         zlib.as_bytes(),
         &[],
         &["--layer", "Nope"],
-        "no tile layer named 'Nope' (there are: 'Tile Layer 1')",
+        "no tile layer named 'Nope' (there are: 'Tile Layer 1'; not read: object layers 'Object group')",
     );
     refuses(
         "default.tmx",
@@ -255,7 +255,7 @@ fn bad_ldtk_png_and_warnings() {
         ldtk.as_bytes(),
         &[],
         &["--layer", "Nope"],
-        "no IntGrid layer named 'Nope' (there are: 'Collisions')",
+        "no IntGrid layer named 'Nope' (there are: 'Collisions'; not read: layers 'Entities'",
     );
     refuses(
         "rule.ldtk",

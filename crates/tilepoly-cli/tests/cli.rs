@@ -90,7 +90,11 @@ fn reads_standard_input_and_csv() {
         "--input-format",
         "csv",
     ]);
-    fails_with(&o, 1, "cave.txt:1:1: '######################.....#####################################' is not an integer");
+    fails_with(
+        &o,
+        1,
+        "cave.txt:1:1: '######################.....#############…' is not an integer",
+    );
 }
 
 #[test]
@@ -181,7 +185,7 @@ fn bad_input_exits_1_naming_file_and_place() {
     fails_with(
         &run(&[folder.to_str().unwrap()]),
         1,
-        "folder.txt: cannot read",
+        "folder.txt: is a directory",
     );
     let unknown = write("map.bmp", b"##");
     fails_with(

@@ -297,6 +297,45 @@ impl Grid {
         Ok(())
     }
 
+    /// Sets row `y` at once: cell x is solid where `solid(x)` says, 64 cells
+    /// packed into a word before it is stored (what the readers use, one row
+    /// at a time).
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::OutOfBounds`] for a row past the height.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let mut grid = tilepoly::Grid::new(3, 2)?;
+    /// grid.set_row(1, |x| x != 1)?;
+    /// assert_eq!((grid.row(0), grid.row(1)), (&[0][..], &[0b101][..]));
+    /// assert!(grid.set_row(2, |_| true).is_err());
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn set_row(&mut self, y: u32, mut solid: impl FnMut(u32) -> bool) -> Result<(), GridError> {
+        if y >= self.height {
+            return Err(GridError::OutOfBounds {
+                x: 0,
+                y,
+                width: self.width,
+                height: self.height,
+            });
+        }
+        let width = self.width;
+        for (i, word) in self.row_mut(y).iter_mut().enumerate() {
+            let x0 = i as u32 * 64;
+            let n = (width - x0).min(64);
+            let mut w = 0u64;
+            for b in 0..n {
+                w |= (solid(x0 + b) as u64) << b;
+            }
+            *word = w;
+        }
+        Ok(())
+    }
+
     /// The packed words of row `y` (bits past the width are zero).
     ///
     /// # Examples

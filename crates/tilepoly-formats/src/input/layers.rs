@@ -17,14 +17,23 @@ pub(crate) fn quoted<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
 /// every layer of that name; `*` matches all). With none wanted, the layers
 /// whose name or class looks like a collision layer. `label` gives a layer's
 /// name and class; `what` says what a layer is, for the errors, which list
-/// the names there are.
+/// the names there are, and `unread` (say `object layers 'Collisions'`,
+/// empty if none) the layers of kinds tilepoly does not read.
 pub(crate) fn select_layers<'a, T>(
     layers: &[&'a T],
     label: impl Fn(&T) -> (&str, &str),
     wanted: &[String],
     what: &'static str,
+    unread: &str,
 ) -> Result<Vec<&'a T>, ReadError> {
-    let available = || quoted(layers.iter().map(|l| label(l).0));
+    let available = || {
+        let names = quoted(layers.iter().map(|l| label(l).0));
+        if unread.is_empty() {
+            names
+        } else {
+            format!("{names}; not read: {unread}")
+        }
+    };
     if wanted.is_empty() {
         let found: Vec<&'a T> = layers
             .iter()

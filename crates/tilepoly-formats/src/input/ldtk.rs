@@ -1,8 +1,8 @@
 //! LDtk projects: IntGrid layers, one map per level, external `.ldtkl` level files.
 
 use super::{
-    check_rules, claim, class_of, quoted, select_layers, Cell, InputFormat, Loaded, ReadError,
-    ReadOptions, Resources,
+    check_rules, claim, class_of, quoted, select_layers, Cell, ClassSpec, InputFormat, Loaded,
+    ReadError, ReadOptions, Resources, SolidRule,
 };
 use serde::Deserialize;
 use std::path::Path;
@@ -32,6 +32,15 @@ struct LayerDef {
     #[serde(rename = "type")]
     kind: String,
     grid_size: u32,
+    #[serde(default)]
+    int_grid_values: Vec<IntGridValue>,
+}
+
+#[derive(Deserialize)]
+struct IntGridValue {
+    value: i64,
+    #[serde(default)]
+    identifier: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -70,8 +79,9 @@ struct LayerInstance {
     c_hei: u64,
     #[serde(rename = "__gridSize")]
     grid_size: u32,
+    /// Kept as JSON text and read value by value (8 bytes a cell as a vector).
     #[serde(rename = "intGridCsv", default)]
-    int_grid_csv: Vec<i64>,
+    int_grid_csv: Option<Box<serde_json::value::RawValue>>,
 }
 
 /// Reads an LDtk project. Each level becomes one [`Map`](crate::Map), named by
@@ -119,19 +129,77 @@ pub fn read_ldtk(
         .iter()
         .filter(|l| l.kind == "IntGrid")
         .collect();
-    let chosen = select_layers(
-        &intgrid,
-        |l| (&l.identifier, ""),
-        &options.layers,
-        "IntGrid layer",
-    )?;
-    let grid_size = chosen.first().map_or(1, |l| l.grid_size.max(1));
-    if let Some(other) = chosen.iter().find(|l| l.grid_size.max(1) != grid_size) {
+    let mut notes = Vec::new();
+    let others: Vec<&LayerDef> = (project.defs.layers.iter())
+        .filter(|l| l.kind != "IntGrid")
+        .collect();
+    if intgrid.is_empty() {
+        return Err(ReadError::Unsupported(format!(
+            "the project has no IntGrid layer, and tilepoly reads only IntGrid layers (its layers: {})",
+            quoted(others.iter().map(|l| l.identifier.as_str()))
+        )));
+    }
+    let unread = if others.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "layers {} (tilepoly reads only IntGrid layers)",
+            quoted(others.iter().map(|l| l.identifier.as_str()))
+        )
+    };
+    let pick = |wanted: &[String]| {
+        select_layers(
+            &intgrid,
+            |l| (&l.identifier, ""),
+            wanted,
+            "IntGrid layer",
+            &unread,
+        )
+    };
+    let chosen = if !options.layers.is_empty() {
+        pick(&options.layers)?
+    } else {
+        let (chosen, why) = match pick(&[]) {
+            Ok(found) => (found, "named like collision"),
+            Err(_) => (
+                intgrid.clone(),
+                "none is named like collision, so all of them",
+            ),
+        };
+        notes.push(format!(
+            "read IntGrid layer{} {} ({why}; choose with --layer)",
+            if chosen.len() == 1 { "" } else { "s" },
+            quoted(chosen.iter().map(|l| l.identifier.as_str()))
+        ));
+        chosen
+    };
+    if let Some(l) = chosen.iter().find(|l| l.grid_size == 0) {
+        return Err(ReadError::Invalid(format!(
+            "IntGrid layer '{}' has gridSize 0 (cells of 0 pixels)",
+            l.identifier
+        )));
+    }
+    let grid_size = chosen[0].grid_size;
+    if let Some(other) = chosen.iter().find(|l| l.grid_size != grid_size) {
         return Err(ReadError::Invalid(format!(
             "IntGrid layers '{}' ({} px) and '{}' ({} px) have different grid sizes; trace them separately",
             chosen[0].identifier, grid_size, other.identifier, other.grid_size
         )));
     }
+    // Value names (`--solid walls`) become the values the chosen layers give them.
+    let named = ReadOptions {
+        classes: (options.classes.iter())
+            .map(|c| match &c.rule {
+                SolidRule::Names(names) => values_of(names, &chosen).map(|v| ClassSpec {
+                    rule: SolidRule::Values(v),
+                    ..c.clone()
+                }),
+                _ => Ok(c.clone()),
+            })
+            .collect::<Result<_, _>>()?,
+        ..options.clone()
+    };
+    let options = &named;
 
     // Linear layouts leave worldX/worldY at -1: the levels follow each other.
     let linear = match project.world_layout.as_deref() {
@@ -197,17 +265,44 @@ pub fn read_ldtk(
                     inst.c_wid, inst.c_hei, inst.grid_size
                 )));
             }
-            if inst.int_grid_csv.len() as u64 != w * h {
+            let csv = inst.int_grid_csv.as_ref().map_or("[]", |r| r.get());
+            let values = csv
+                .trim()
+                .strip_prefix('[')
+                .and_then(|t| t.strip_suffix(']'))
+                .ok_or_else(|| context("intGridCsv is not an array".into()))?;
+            let mut count = 0u64;
+            for (i, field) in values.split(',').enumerate() {
+                let field = field.trim();
+                if field.is_empty() && i == 0 {
+                    continue; // an empty array
+                }
+                let v: i64 = field.parse().map_err(|_| {
+                    context(format!(
+                        "intGridCsv value {}: {} is not an integer",
+                        i + 1,
+                        super::shown(field)
+                    ))
+                })?;
+                if count == w * h {
+                    count += 1;
+                    break;
+                }
+                if let Some(k) = class_of(&options.classes, &Cell::Value(v)) {
+                    claim(&mut grids, k, (count % w) as u32, (count / w) as u32)?;
+                }
+                count += 1;
+            }
+            if count != w * h {
                 return Err(context(format!(
                     "intGridCsv holds {} values, but the layer has {} cells",
-                    inst.int_grid_csv.len(),
+                    if count > w * h {
+                        format!("more than {}", w * h)
+                    } else {
+                        count.to_string()
+                    },
                     w * h
                 )));
-            }
-            for (i, &v) in inst.int_grid_csv.iter().enumerate() {
-                if let Some(k) = class_of(&options.classes, &Cell::Value(v)) {
-                    claim(&mut grids, k, (i as u64 % w) as u32, (i as u64 / w) as u32)?;
-                }
             }
         }
         let mut map = options.map(grids);
@@ -222,5 +317,34 @@ pub fn read_ldtk(
     Ok(Loaded {
         maps,
         warnings: Vec::new(),
+        notes,
     })
+}
+
+/// The values `names` stand for in the layers' definitions (a name may
+/// stand for a value in several layers).
+fn values_of(names: &[String], layers: &[&LayerDef]) -> Result<Vec<i64>, ReadError> {
+    let mut out = Vec::new();
+    for name in names {
+        let found: Vec<i64> = (layers.iter())
+            .flat_map(|l| &l.int_grid_values)
+            .filter(|v| v.identifier.as_deref() == Some(name.as_str()))
+            .map(|v| v.value)
+            .collect();
+        if found.is_empty() {
+            let mut known: Vec<&str> = (layers.iter())
+                .flat_map(|l| &l.int_grid_values)
+                .filter_map(|v| v.identifier.as_deref())
+                .collect();
+            known.sort_unstable();
+            known.dedup();
+            return Err(ReadError::UnknownName {
+                what: "IntGrid value",
+                name: name.clone(),
+                available: quoted(known),
+            });
+        }
+        out.extend(found);
+    }
+    Ok(out)
 }

@@ -125,8 +125,12 @@ pub struct Loaded {
     /// The maps, in file order.
     pub maps: Vec<Map>,
     /// Things that are allowed but probably not what was meant, such as a
-    /// property that no tile has.
+    /// property that no tile has or a class with no cell (the CLI's
+    /// `--strict` makes them errors).
     pub warnings: Vec<String>,
+    /// What the reader chose where the options left it to guess (the layers
+    /// it took, the rule for an opaque image): worth telling the user, not wrong.
+    pub notes: Vec<String>,
 }
 
 impl Loaded {
@@ -135,7 +139,41 @@ impl Loaded {
         Loaded {
             maps: vec![map],
             warnings: Vec::new(),
+            notes: Vec::new(),
         }
+    }
+
+    /// Adds a warning for each class that came out with no solid cell, or
+    /// solid everywhere (a rule that matched nothing, or everything), unless
+    /// a warning names that class already.
+    pub(crate) fn warn_degenerate(mut self) -> Loaded {
+        for map in &self.maps {
+            let cells = map.width as u64 * map.height as u64;
+            if cells == 0 {
+                continue;
+            }
+            let level = if map.name.is_empty() {
+                String::new()
+            } else {
+                format!("level '{}': ", map.name)
+            };
+            for c in &map.classes {
+                let named = format!("class '{}'", c.name);
+                if self.warnings.iter().any(|w| w.contains(&named)) {
+                    continue;
+                }
+                let solid = c.grid.count_solid();
+                if solid == 0 {
+                    self.warnings
+                        .push(format!("{level}{named} is empty: no cell matched its rule"));
+                } else if solid == cells && cells > 1 {
+                    self.warnings.push(format!(
+                        "{level}{named} is solid everywhere: every cell matched its rule"
+                    ));
+                }
+            }
+        }
+        self
     }
 
     /// The map called `name` (an LDtk level's identifier; single maps are called "").

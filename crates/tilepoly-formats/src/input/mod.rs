@@ -27,14 +27,14 @@ pub use image::read_png;
 pub use ldtk::read_ldtk;
 pub use map::{Class, Loaded, Map};
 pub use options::ReadOptions;
-pub use resources::{FsResources, NoResources, Resources};
+pub use resources::{FsResources, NoResources, Resources, MAX_RESOURCE_BYTES};
 pub use rule::{ClassSpec, RuleError, SolidRule};
 pub use text::read_text;
 #[cfg(feature = "tiled")]
 pub use tiled::{read_tmj, read_tmx};
 
 #[cfg(any(feature = "tiled", feature = "ldtk"))]
-pub(crate) use layers::{claim, quoted, select_layers};
+pub(crate) use layers::{claim, looks_like_collision, quoted, select_layers};
 pub(crate) use rule::{check_rules, class_of, Cell};
 
 use std::fmt;
@@ -84,7 +84,7 @@ pub(crate) fn shown(text: &str) -> String {
 /// ```
 pub fn load(path: impl AsRef<Path>, options: &ReadOptions) -> Result<Loaded, ReadError> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|e| ReadError::Io {
+    let bytes = resources::read_regular(path, u64::MAX).map_err(|e| ReadError::Io {
         source: Arc::new(e),
     })?;
     InputFormat::detect(path, &bytes)?.read(path, &bytes, &mut FsResources, options)
@@ -203,7 +203,7 @@ impl InputFormat {
         options: &ReadOptions,
     ) -> Result<Loaded, ReadError> {
         let _ = (source, &resources); // unused when the map formats are not built
-        match self {
+        let loaded = match self {
             InputFormat::Text => read_text(bytes, options).map(Loaded::one),
             InputFormat::Csv => read_csv(bytes, options).map(Loaded::one),
             #[cfg(feature = "tiled")]
@@ -213,10 +213,17 @@ impl InputFormat {
             #[cfg(feature = "ldtk")]
             InputFormat::Ldtk => read_ldtk(source, bytes, resources, options),
             #[cfg(feature = "png")]
-            InputFormat::Png => read_png(bytes, options).map(Loaded::one),
+            InputFormat::Png => {
+                let mut notes = Vec::new();
+                image::read_png_noting(bytes, options, &mut notes).map(|map| Loaded {
+                    notes,
+                    ..Loaded::one(map)
+                })
+            }
             #[allow(unreachable_patterns)]
             other => Err(ReadError::NotBuilt(other)),
-        }
+        };
+        loaded.map(Loaded::warn_degenerate)
     }
 }
 

@@ -3,6 +3,9 @@
 use super::{Class, ClassSpec, Map, ReadError, SolidRule};
 use tilepoly::Grid;
 
+/// The most classes one read takes (a cell's class fits a byte).
+pub(crate) const MAX_CLASSES: usize = 250;
+
 /// Options shared by the readers.
 ///
 /// # Examples
@@ -114,6 +117,12 @@ impl ReadOptions {
     fn check_classes(&self) -> Result<(), ReadError> {
         if self.classes.is_empty() {
             return Err(ReadError::Invalid("no class to read".into()));
+        }
+        if self.classes.len() > MAX_CLASSES {
+            return Err(ReadError::Invalid(format!(
+                "{} classes, more than the {MAX_CLASSES} tilepoly reads at once",
+                self.classes.len()
+            )));
         }
         for (i, c) in self.classes.iter().enumerate() {
             if self.classes[..i].iter().any(|d| d.name == c.name) {

@@ -16,14 +16,54 @@ pub trait Resources {
     fn read(&mut self, path: &Path) -> io::Result<Vec<u8>>;
 }
 
-/// Reads resources from the file system.
+/// Reads resources from the file system: regular files only (a tileset
+/// `source="/dev/zero"` is refused, not read forever), of at most
+/// [`MAX_RESOURCE_BYTES`].
 #[derive(Clone, Copy, Debug, Default)]
 pub struct FsResources;
 
+/// The largest file a map may refer to (a tileset, template or LDtk level): 256 MiB.
+pub const MAX_RESOURCE_BYTES: u64 = 256 << 20;
+
 impl Resources for FsResources {
     fn read(&mut self, path: &Path) -> io::Result<Vec<u8>> {
-        std::fs::read(path)
+        read_regular(path, MAX_RESOURCE_BYTES)
     }
+}
+
+/// The bytes of the regular file at `path` (links followed), if it holds at most `limit`.
+pub(crate) fn read_regular(path: &Path, limit: u64) -> io::Result<Vec<u8>> {
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            if meta.is_dir() {
+                "is a directory, not a file"
+            } else {
+                "is not a regular file (a device, FIFO or socket)"
+            },
+        ));
+    }
+    if meta.len() > limit {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!(
+                "is {} bytes, more than the {limit} tilepoly reads",
+                meta.len()
+            ),
+        ));
+    }
+    let mut out = Vec::with_capacity(meta.len() as usize);
+    // The file may grow while it is read: stop just past the limit.
+    io::Read::read_to_end(&mut io::Read::take(file, limit.saturating_add(1)), &mut out)?;
+    if out.len() as u64 > limit {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!("grew past the {limit} bytes tilepoly reads"),
+        ));
+    }
+    Ok(out)
 }
 
 /// No resources: every lookup fails with "not found".

@@ -151,10 +151,14 @@ impl FromStr for SolidRule {
 fn names(list: &str) -> Option<SolidRule> {
     let ok = |n: &str| {
         n.starts_with(|c: char| c.is_alphabetic() || c == '_')
-            && n.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '-')
+            && n.chars()
+                .all(|c| c.is_alphanumeric() || c == '_' || c == '-')
     };
     let names: Vec<String> = list.split(',').map(|n| n.trim().to_string()).collect();
-    names.iter().all(|n| ok(n)).then_some(SolidRule::Names(names))
+    names
+        .iter()
+        .all(|n| ok(n))
+        .then_some(SolidRule::Names(names))
 }
 
 impl fmt::Display for SolidRule {
@@ -240,8 +244,15 @@ impl SolidRule {
             (SolidRule::TileClass(want), Cell::Tile { class, .. }) => class == want,
             (SolidRule::Alpha(t), Cell::Pixel { alpha, .. }) => alpha >= *t,
             (SolidRule::Color(c), Cell::Pixel { rgb, alpha }) => alpha > 0 && rgb == *c,
-            (SolidRule::Dark, Cell::Pixel { rgb: [r, g, b], alpha }) => {
-                alpha >= 128 && 2126 * r as u32 + 7152 * g as u32 + 722 * b as u32 < 1_275_000
+            (
+                SolidRule::Dark,
+                Cell::Pixel {
+                    rgb: [r, g, b],
+                    alpha,
+                },
+            ) => {
+                alpha >= 128
+                    && 2126 * u32::from(r) + 7152 * u32::from(g) + 722 * u32::from(b) < 1_275_000
             }
             _ => false,
         }

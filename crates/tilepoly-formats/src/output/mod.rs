@@ -32,6 +32,10 @@ pub struct Document {
     pub transform: Transform,
     /// The maps, in output order.
     pub maps: Vec<MapGeometry>,
+    /// Whether each map is moved to its [`MapGeometry::world`] position
+    /// (LDtk levels laid out as in their world); default: every map at the
+    /// transform's origin.
+    pub place_levels: bool,
 }
 
 /// One map of a [`Document`]: where it is and its classes' geometry.
@@ -77,7 +81,17 @@ impl Document {
 
     /// A document of several maps.
     pub fn of_maps(transform: Transform, maps: Vec<MapGeometry>) -> Document {
-        Document { transform, maps }
+        Document {
+            transform,
+            maps,
+            place_levels: false,
+        }
+    }
+
+    /// Places each map at its world position ([`Document::place_levels`]).
+    pub fn with_placed_levels(mut self) -> Document {
+        self.place_levels = true;
+        self
     }
 
     /// The geometry of the first class (all classes share mode and connectivity).
@@ -100,9 +114,20 @@ impl Document {
             .map_or(Connectivity::Four, Geometry::connectivity)
     }
 
-    /// The transform for one of its maps: [`Document::transform`] with that map's extent.
+    /// The transform for one of its maps: [`Document::transform`] with that
+    /// map's extent, moved to its world position if [`Document::place_levels`]
+    /// (y up: a level below another in LDtk's world is lower).
     pub fn transform_for(&self, map: &MapGeometry) -> Transform {
-        self.transform.for_map(map.origin, map.height)
+        let t = self.transform.for_map(map.origin, map.height);
+        if !self.place_levels {
+            return t;
+        }
+        let dy = if t.y_up { -map.world.1 } else { map.world.1 };
+        let (x, y) = (
+            t.origin_x + map.world.0 * t.tile_width,
+            t.origin_y + dy * t.tile_height,
+        );
+        t.with_origin(x, y)
     }
 }
 

@@ -270,7 +270,9 @@ mod tests {
         let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::best());
         std::io::Write::write_all(&mut z, &big).unwrap();
         let packed = base64::engine::general_purpose::STANDARD.encode(z.finish().unwrap());
-        assert!(e(decode(Some("base64"), Some("zlib"), &packed, 4)).contains("more than the 16 bytes"));
+        assert!(
+            e(decode(Some("base64"), Some("zlib"), &packed, 4)).contains("more than the 16 bytes")
+        );
         // Split reads (a gid across two reads) decode as one.
         let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::best());
         let gids: Vec<u8> = (1..=40_000u32).flat_map(u32::to_le_bytes).collect();
@@ -278,6 +280,9 @@ mod tests {
         let packed = base64::engine::general_purpose::STANDARD.encode(z.finish().unwrap());
         let back = decode(Some("base64"), Some("zlib"), &packed, 40_000).unwrap();
         assert!(back.iter().copied().eq(1..=40_000));
-        assert_eq!(decode(Some("json"), None, " [1, 2 ,0] ", 3).unwrap(), [1, 2, 0]);
+        assert_eq!(
+            decode(Some("json"), None, " [1, 2 ,0] ", 3).unwrap(),
+            [1, 2, 0]
+        );
     }
 }

@@ -11,8 +11,8 @@ pub use tmj::read_tmj;
 pub use tmx::read_tmx;
 
 use super::{
-    check_rules, claim, class_of, quoted, select_layers, Cell, InputFormat, Loaded, ReadError,
-    ReadOptions, SolidRule,
+    check_rules, claim, class_of, looks_like_collision, quoted, select_layers, Cell, InputFormat,
+    Loaded, ReadError, ReadOptions, SolidRule,
 };
 use std::collections::HashMap;
 
@@ -111,6 +111,8 @@ pub(crate) struct TileMap {
     pub tilesets: Vec<TilesetInfo>,
     /// Tile layers at any group depth, in document order.
     pub layers: Vec<TileLayer>,
+    /// Object layers at any group depth: name, class and how many objects.
+    pub object_layers: Vec<(String, String, usize)>,
 }
 
 /// One tileset: its first gid, its size and what its tiles say.
@@ -265,17 +267,86 @@ impl TileMap {
         }
     }
 
-    /// The layers that `options` selects.
-    fn select(&self, options: &ReadOptions) -> Result<Vec<&TileLayer>, ReadError> {
+    /// The layers that `options` selects; on a first run (no layers, the
+    /// default rule) what the map declares as collision, and the options
+    /// that says (`None`: `options` as given), with a note saying what was chosen.
+    fn select(
+        &self,
+        options: &ReadOptions,
+        notes: &mut Vec<String>,
+    ) -> Result<(Vec<&TileLayer>, Option<ReadOptions>), ReadError> {
         let all: Vec<&TileLayer> = self.layers.iter().collect();
-        select_layers(&all, |l| (&l.name, &l.class), &options.layers, "tile layer")
+        let unread = if self.object_layers.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "object layers {}",
+                quoted(self.object_layers.iter().map(|l| l.0.as_str()))
+            )
+        };
+        let pick = |wanted: &[String]| {
+            select_layers(&all, |l| (&l.name, &l.class), wanted, "tile layer", &unread)
+        };
+        if !options.layers.is_empty() {
+            return Ok((pick(&options.layers)?, None));
+        }
+        let names = |layers: &[&TileLayer]| quoted(layers.iter().map(|l| l.name.as_str()));
+        if let Ok(found) = pick(&[]) {
+            notes.push(format!(
+                "read tile layer{} {} (named like collision; choose with --layer)",
+                if found.len() == 1 { "" } else { "s" },
+                names(&found)
+            ));
+            return Ok((found, None));
+        }
+        if let Some((name, ..)) = self.object_layers.iter().find(|(n, c, count)| {
+            *count > 0 && (looks_like_collision(n) || looks_like_collision(c))
+        }) {
+            return Err(ReadError::Unsupported(format!(
+                "the collision is in object layer '{name}', which tilepoly cannot read yet (it reads tile layers); choose tile layers with --layer from: {}",
+                names(&all)
+            )));
+        }
+        let default_rule = options.classes == ReadOptions::default().classes;
+        let tiles = || self.tilesets.iter().flat_map(|t| t.tiles.values());
+        let property = tiles()
+            .flat_map(|t| &t.properties)
+            .find(|(n, v)| looks_like_collision(n) && v == "true")
+            .map(|(n, _)| n.clone());
+        let guess = match property {
+            Some(name) if default_rule => Some((
+                SolidRule::Property {
+                    name: name.clone(),
+                    value: None,
+                },
+                format!("tiles whose tileset gives them {name}=true"),
+            )),
+            _ if default_rule && tiles().any(|t| t.has_shapes) => Some((
+                SolidRule::Shapes,
+                "tiles with collision shapes in their tileset (the whole cell)".to_string(),
+            )),
+            _ => None,
+        };
+        match guess {
+            Some((rule, what)) if !all.is_empty() => {
+                notes.push(format!(
+                    "no tile layer is named like collision: solid = {what}, on every tile layer ({}); the rule is --solid {rule}",
+                    names(&all)
+                ));
+                let guessed = options.clone().with_solid(rule);
+                Ok((all, Some(guessed)))
+            }
+            _ => Ok((pick(&[])?, None)),
+        }
     }
 
     /// The grids of `options`' classes over the selected layers (the
     /// readers have checked the orientation).
     pub(crate) fn to_loaded(&self, options: &ReadOptions) -> Result<Loaded, ReadError> {
         check_rules(&options.classes, InputFormat::Tiled)?;
-        let layers = self.select(options)?;
+        let mut notes = Vec::new();
+        let (layers, guessed) = self.select(options, &mut notes)?;
+        let options = guessed.as_ref().unwrap_or(options);
         // The extent: the map for a finite map, the chunks' bounding box for an infinite one.
         let (x0, y0, x1, y1) = if self.infinite {
             let mut b = Bounds::default();
@@ -372,6 +443,7 @@ impl TileMap {
         Ok(Loaded {
             maps: vec![map],
             warnings,
+            notes,
         })
     }
 }

@@ -3,8 +3,8 @@
 
 use super::tmx::{tileset_info, tsx_tileset};
 use super::{
-    check_chunk_at, check_firstgid, check_orthogonal, Bounds, Budget, Cells, Chunk, TileInfo, TileLayer,
-    TileMap, TilesetInfo,
+    check_chunk_at, check_firstgid, check_orthogonal, Bounds, Budget, Cells, Chunk, TileInfo,
+    TileLayer, TileMap, TilesetInfo,
 };
 use crate::input::{Loaded, ReadError, ReadOptions, Resources};
 use serde::Deserialize;
@@ -53,6 +53,8 @@ struct JLayer {
     chunks: Vec<JChunk>,
     #[serde(default)]
     layers: Vec<JLayer>,
+    #[serde(default)]
+    objects: Vec<serde::de::IgnoredAny>,
 }
 
 /// A layer's or chunk's `data`, kept as JSON text until the layer is read:
@@ -161,8 +163,10 @@ pub fn read_tmj(
         });
     }
     let mut layers = Vec::new();
+    let mut object_layers = Vec::new();
     let mut budget = Budget::default();
-    flatten(map.layers, map.infinite, options, &mut budget, &mut layers)?;
+    let mut out = (&mut layers, &mut object_layers);
+    flatten(map.layers, map.infinite, options, &mut budget, &mut out)?;
     TileMap {
         width: map.width,
         height: map.height,
@@ -171,21 +175,27 @@ pub fn read_tmj(
         infinite: map.infinite,
         tilesets,
         layers,
+        object_layers,
     }
     .to_loaded(options)
 }
 
-/// Tile layers at any group depth, in document order, with their data decoded.
+/// The object layers found: name, class, object count.
+type ObjectLayers = Vec<(String, String, usize)>;
+
+/// Tile layers at any group depth, in document order, their data kept for
+/// decoding; and the object layers.
 fn flatten(
     layers: Vec<JLayer>,
     infinite: bool,
     options: &ReadOptions,
     budget: &mut Budget,
-    out: &mut Vec<TileLayer>,
+    out: &mut (&mut Vec<TileLayer>, &mut ObjectLayers),
 ) -> Result<(), ReadError> {
     for l in layers {
         match l.kind.as_str() {
             "group" => flatten(l.layers, infinite, options, budget, out)?,
+            "objectgroup" => out.1.push((l.name, l.class, l.objects.len())),
             "tilelayer" => {
                 // Sizes are checked (and counted in `budget`) before this.
                 let cells = |data: JData| -> Result<Cells, ReadError> {
@@ -240,7 +250,7 @@ fn flatten(
                         cells: cells(data)?,
                     });
                 }
-                out.push(TileLayer {
+                out.0.push(TileLayer {
                     name: l.name,
                     class: l.class,
                     chunks,
@@ -301,8 +311,8 @@ fn external_tileset(
     if is_xml {
         let adapted = super::tmx::adapt(bytes)
             .map_err(|m| ReadError::resource(path, what, ReadError::Invalid(m)))?;
-        let ts = tsx_tileset(path, adapted.bytes)
-            .map_err(|e| ReadError::resource(path, what, e))?;
+        let ts =
+            tsx_tileset(path, adapted.bytes).map_err(|e| ReadError::resource(path, what, e))?;
         return Ok(tileset_info(&ts, firstgid, false));
     }
     json_tileset(&bytes)

@@ -103,7 +103,8 @@ pub fn read_tmx(
 
     // The crate's tile layers, in document order, matched with the scan's.
     let mut crate_layers = Vec::new();
-    collect(map.layers(), &mut crate_layers);
+    let mut object_layers = Vec::new();
+    collect(map.layers(), &mut crate_layers, &mut object_layers);
     if crate_layers.len() != scan.layers.len() {
         return Err(ReadError::Syntax(format!(
             "{} tile layers found, {} read",
@@ -133,17 +134,24 @@ pub fn read_tmx(
         infinite: map.infinite(),
         tilesets,
         layers,
+        object_layers,
     }
     .to_loaded(options)
 }
 
-/// Tile layers at any depth, in document order: name and class.
-fn collect<'m>(layers: impl Iterator<Item = tiled::Layer<'m>>, out: &mut Vec<(String, String)>) {
+/// Tile layers at any depth, in document order: name and class; and the
+/// object layers, with their object counts.
+fn collect<'m>(
+    layers: impl Iterator<Item = tiled::Layer<'m>>,
+    out: &mut Vec<(String, String)>,
+    objects: &mut Vec<(String, String, usize)>,
+) {
     for layer in layers {
         let (name, class) = (layer.name.clone(), layer.user_type.clone());
         match layer.layer_type() {
             tiled::LayerType::Tiles(_) => out.push((name, class)),
-            tiled::LayerType::Group(g) => collect(g.layers(), out),
+            tiled::LayerType::Objects(o) => objects.push((name, class, o.object_data().len())),
+            tiled::LayerType::Group(g) => collect(g.layers(), out, objects),
             _ => {}
         }
     }
