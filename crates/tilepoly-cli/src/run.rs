@@ -7,7 +7,7 @@ use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 use tilepoly::{BuildOptions, Tracer};
-use tilepoly_formats::output::{write_tiled, TiledForm};
+use tilepoly_formats::output::{write_tiled_moved, Moved, TiledForm};
 use tilepoly_formats::{
     ClassSpec, Document, FsResources, InputFormat, Loaded, MapGeometry, OutputFormat, ReadError,
     ReadOptions, Transform,
@@ -267,9 +267,16 @@ fn check_finite(doc: &Document) -> Result<()> {
 
 /// Writes the document to `-o` (atomically) or standard output.
 fn write(args: &Args, out: Out, original: &[u8], doc: &Document) -> Result<()> {
+    // A written-back map in another folder keeps reaching its tilesets.
+    let moved = match &args.output {
+        Some(o) if o.as_os_str() != "-" && args.input.as_os_str() != "-" => {
+            Moved::new(&args.input, o)
+        }
+        _ => Moved::default(),
+    };
     let write = |mut w: &mut dyn Write| -> io::Result<()> {
         match out {
-            Out::Tiled(form) => write_tiled(&mut w, original, form, doc),
+            Out::Tiled(form) => write_tiled_moved(&mut w, original, form, doc, &moved),
             Out::Plain(f) => f.write(&mut w, doc),
         }
     };

@@ -126,12 +126,18 @@ fn bad_tiled_input() {
         &["--layer", "Nope"],
         "no tile layer named 'Nope' (there are: 'Tile Layer 1'; not read: object layers 'Object group')",
     );
+    // Two tile layers, neither named nor holding tiles marked as collision.
+    let layer_xml = &zlib[zlib.find("<layer").unwrap()..zlib.find("</layer>").unwrap() + 8];
+    let two = zlib.replace(
+        "</map>",
+        &(layer_xml.replace("Tile Layer 1", "Tile Layer 2") + "</map>"),
+    );
     refuses(
         "default.tmx",
-        zlib.as_bytes(),
+        two.as_bytes(),
         &[],
         &[],
-        "choose with --layer from: 'Tile Layer 1'",
+        "choose with --layer from: 'Tile Layer 1', 'Tile Layer 2'; not read: object layers 'Object group'",
     );
     let town = read("phaser3-tilemap-blog-posts/post-1/assets/tilemaps/tuxemon-town.tmx");
     refuses(

@@ -27,6 +27,7 @@ pub use image::read_png;
 pub use ldtk::read_ldtk;
 pub use map::{Class, Loaded, Map};
 pub use options::ReadOptions;
+pub(crate) use resources::normalize;
 pub use resources::{FsResources, NoResources, Resources, MAX_RESOURCE_BYTES};
 pub use rule::{ClassSpec, RuleError, SolidRule};
 pub use text::read_text;

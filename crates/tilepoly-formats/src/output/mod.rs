@@ -15,7 +15,7 @@ pub use geojson::write_geojson;
 pub use json::{write_json, SCHEMA_VERSION};
 pub use svg::write_svg;
 #[cfg(feature = "tiled")]
-pub use tiled::{write_tiled, TiledForm};
+pub use tiled::{write_tiled, write_tiled_moved, Moved, TiledForm};
 
 use crate::{Map, Transform};
 use std::io::{self, Write};

@@ -3,7 +3,9 @@
 
 use super::{xml_escape, Document, Mode};
 use crate::Transform;
+use quick_xml::events::BytesStart;
 use std::io::{self, Write};
+use std::path::{Path, PathBuf};
 use tilepoly::Point;
 
 /// Which of Tiled's forms the input map was.
@@ -99,9 +101,11 @@ fn invalid(message: &str) -> io::Error {
 /// `hole` (Tiled polygons have no holes); in bridged mode each ring is one
 /// object of type `bridged`; in the piece modes each piece is one object of
 /// type `triangle` or `convex` (polygons) or `rect` or `slab` (Tiled rectangle
-/// objects, x/y/width/height). The map's `nextlayerid` and `nextobjectid` are
-/// advanced; nothing else of the original changes (in `.tmx` not a byte
-/// outside the `<map>` tag).
+/// objects, x/y/width/height). Each added layer has the property
+/// `tilepoly_mode`; layers with it already (from an earlier write-back) are
+/// replaced, not kept beside the new ones. The map's `nextlayerid` and
+/// `nextobjectid` are advanced; nothing else of the original changes (in
+/// `.tmx` not a byte outside the tags named here).
 ///
 /// # Errors
 ///
@@ -113,11 +117,103 @@ pub fn write_tiled(
     form: TiledForm,
     doc: &Document,
 ) -> io::Result<()> {
+    write_tiled_moved(out, original, form, doc, &Moved::default())
+}
+
+/// Where a written-back map goes relative to the map it was read from: the
+/// relative paths in it (tilesets, images, templates, file properties) are
+/// rewritten to reach the same files from the new folder.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Moved {
+    /// The input map's folder, and the output's; both absolute (canonical).
+    dirs: Option<(PathBuf, PathBuf)>,
+}
+
+impl Moved {
+    /// From the folder of `input` to the folder of `output` (both files;
+    /// the output's folder must exist). Unchanged paths if either folder
+    /// cannot be resolved or they are the same.
+    pub fn new(input: &Path, output: &Path) -> Moved {
+        let dir = |p: &Path| {
+            let d = p
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            std::fs::canonicalize(d).ok()
+        };
+        match (dir(input), dir(output)) {
+            (Some(a), Some(b)) if a != b => Moved { dirs: Some((a, b)) },
+            _ => Moved::default(),
+        }
+    }
+
+    /// `path` as written in the input map, as the output map must write it.
+    fn path(&self, path: &str) -> Option<String> {
+        let (from, to) = self.dirs.as_ref()?;
+        let p = Path::new(path);
+        if path.is_empty() || p.is_absolute() || path.contains(':') {
+            return None; // absolute, a URL or a drive: the same from anywhere
+        }
+        let target = crate::input::normalize(&from.join(p));
+        let common = target
+            .components()
+            .zip(to.components())
+            .take_while(|(a, b)| a == b)
+            .count();
+        let mut out = PathBuf::new();
+        for _ in to.components().skip(common) {
+            out.push("..");
+        }
+        for c in target.components().skip(common) {
+            out.push(c);
+        }
+        Some(out.to_string_lossy().replace('\\', "/"))
+    }
+}
+
+/// [`write_tiled`] for a map written to another folder ([`Moved`]).
+///
+/// # Errors
+///
+/// As [`write_tiled`].
+pub fn write_tiled_moved(
+    out: &mut impl Write,
+    original: &[u8],
+    form: TiledForm,
+    doc: &Document,
+    moved: &Moved,
+) -> io::Result<()> {
     let layers = layers(doc)?;
     match form {
-        TiledForm::Tmx => write_tmx(out, original, &layers, doc),
-        TiledForm::Tmj => write_tmj(out, original, &layers, doc),
+        TiledForm::Tmx => write_tmx(out, original, &layers, doc, moved),
+        TiledForm::Tmj => write_tmj(out, original, &layers, doc, moved),
     }
+}
+
+/// The attributes of `e`, values unescaped.
+fn attributes(e: &BytesStart) -> Vec<(String, String)> {
+    e.attributes()
+        .flatten()
+        .map(|a| {
+            // The value as it reads, quotes and entities resolved; written
+            // back escaped, since the file may have quoted it with '.
+            let value = a.unescape_value().map_or_else(
+                |_| String::from_utf8_lossy(&a.value).into_owned(),
+                |v| v.into_owned(),
+            );
+            (String::from_utf8_lossy(a.key.as_ref()).into_owned(), value)
+        })
+        .collect()
+}
+
+/// A start tag written anew.
+fn tag(name: &[u8], attrs: &[(String, String)], empty: bool) -> String {
+    let mut tag = format!("<{}", String::from_utf8_lossy(name));
+    for (k, v) in attrs {
+        tag.push_str(&format!(" {k}=\"{}\"", xml_escape(v)));
+    }
+    tag.push_str(if empty { "/>" } else { ">" });
+    tag
 }
 
 fn write_tmx(
@@ -125,34 +221,97 @@ fn write_tmx(
     original: &[u8],
     layers: &[(String, Vec<Object>)],
     doc: &Document,
+    moved: &Moved,
 ) -> io::Result<()> {
+    use quick_xml::events::Event;
     let text = std::str::from_utf8(original).map_err(|_| invalid("the map is not UTF-8"))?;
-    // The <map> start tag's span.
     let mut reader = quick_xml::Reader::from_str(text);
-    let (tag_start, tag_end, attrs) = loop {
+    // Edits of the original, in order: (from, to, replacement).
+    let mut edits: Vec<(usize, usize, String)> = Vec::new();
+    let mut map_tag: Option<(usize, usize, Vec<(String, String)>)> = None;
+    let mut depth = 0usize;
+    // An object layer at the map's level being read: its start, and whether it is ours.
+    let mut group: Option<(usize, bool)> = None;
+    let mut close = None;
+    loop {
         let before = reader.buffer_position();
-        match reader.read_event() {
-            Ok(quick_xml::events::Event::Start(e)) if e.name().as_ref() == b"map" => {
-                let attrs: Vec<(String, String)> = e
-                    .attributes()
-                    .flatten()
-                    .map(|a| {
-                        // The value as it reads, quotes and entities resolved; written
-                        // back escaped, since the file may have quoted it with '.
-                        let value = a.unescape_value().map_or_else(
-                            |_| String::from_utf8_lossy(&a.value).into_owned(),
-                            |v| v.into_owned(),
-                        );
-                        (String::from_utf8_lossy(a.key.as_ref()).into_owned(), value)
-                    })
-                    .collect();
-                break (before, reader.buffer_position(), attrs);
+        let (e, empty) = match reader.read_event() {
+            Ok(Event::Start(e)) => (e, false),
+            Ok(Event::Empty(e)) => (e, true),
+            Ok(Event::End(e)) => {
+                depth -= 1;
+                if depth == 1 && e.name().as_ref() == b"objectgroup" {
+                    if let Some((from, true)) = group.take() {
+                        // The layer and the line it stood on.
+                        let line = text[..from].rfind('\n').map_or(from, |i| i + 1);
+                        let from = if text[line..from].trim().is_empty() {
+                            line
+                        } else {
+                            from
+                        };
+                        let mut to = reader.buffer_position();
+                        if text[to..].starts_with('\n') {
+                            to += 1;
+                        }
+                        edits.retain(|&(f, _, _)| f < from);
+                        edits.push((from, to, String::new()));
+                    }
+                }
+                if depth == 0 && e.name().as_ref() == b"map" {
+                    close = Some(before);
+                }
+                continue;
             }
-            Ok(quick_xml::events::Event::Eof) | Err(_) => return Err(invalid("no <map> element")),
-            Ok(_) => {}
+            Ok(Event::Eof) => break,
+            Err(_) => return Err(invalid("the map is not well-formed XML")),
+            Ok(_) => continue,
+        };
+        let end = reader.buffer_position();
+        let name = e.name().as_ref().to_vec();
+        if depth == 0 && name == b"map" && !empty {
+            map_tag = Some((before, end, attributes(&e)));
         }
-    };
-    let close = text.rfind("</map>").ok_or_else(|| invalid("no </map>"))?;
+        if depth == 1 && name == b"objectgroup" && !empty {
+            group = Some((before, false));
+        }
+        if let Some(g) = group.as_mut() {
+            let attrs = attributes(&e);
+            if name == b"property"
+                && attrs
+                    .iter()
+                    .any(|(k, v)| k == "name" && v == "tilepoly_mode")
+            {
+                g.1 = true;
+            }
+        }
+        // Relative paths, rewritten for the output's folder.
+        let key = match name.as_slice() {
+            b"tileset" | b"image" => Some("source"),
+            b"object" => Some("template"),
+            b"property" => Some("value"),
+            _ => None,
+        };
+        if let Some(key) = key {
+            let mut attrs = attributes(&e);
+            let is_file =
+                name != b"property" || attrs.iter().any(|(k, v)| k == "type" && v == "file");
+            let mut changed = false;
+            for (_, v) in attrs.iter_mut().filter(|(k, _)| k == key && is_file) {
+                if let Some(p) = moved.path(v) {
+                    *v = p;
+                    changed = true;
+                }
+            }
+            if changed {
+                edits.push((before, end, tag(&name, &attrs, empty)));
+            }
+        }
+        if !empty {
+            depth += 1;
+        }
+    }
+    let (tag_start, tag_end, attrs) = map_tag.ok_or_else(|| invalid("no <map> element"))?;
+    let close = close.ok_or_else(|| invalid("no </map>"))?;
     let get = |k: &str| {
         attrs
             .iter()
@@ -207,34 +366,59 @@ fn write_tmx(
         added.extend_from_slice(b" </objectgroup>\n");
     }
     // The map tag with the two counters advanced (added if absent).
-    let mut tag = String::from("<map");
-    let mut seen = (false, false);
-    for (k, v) in &attrs {
-        let v = match k.as_str() {
-            "nextlayerid" => {
-                seen.0 = true;
-                layer_id.to_string()
+    let mut attrs = attrs.clone();
+    for (k, v) in [("nextlayerid", layer_id), ("nextobjectid", object_id)] {
+        match attrs.iter_mut().find(|(a, _)| a == k) {
+            Some((_, old)) => *old = v.to_string(),
+            None => attrs.push((k.to_string(), v.to_string())),
+        }
+    }
+    edits.push((tag_start, tag_end, tag(b"map", &attrs, false)));
+    edits.push((close, close, String::from_utf8_lossy(&added).into_owned()));
+    edits.sort_by_key(|&(from, _, _)| from);
+    let mut at = 0;
+    for (from, to, text) in edits {
+        if from < at {
+            continue; // inside a removed layer
+        }
+        out.write_all(&original[at..from])?;
+        out.write_all(text.as_bytes())?;
+        at = to;
+    }
+    out.write_all(&original[at..])
+}
+
+/// Rewrites the relative paths of a `.tmj` (tileset `source`, `image`s,
+/// object `template`s, `file` properties) for its new folder.
+fn move_paths(v: &mut serde_json::Value, moved: &Moved) {
+    use serde_json::Value;
+    match v {
+        Value::Object(o) => {
+            let file = o.get("type").and_then(Value::as_str) == Some("file");
+            for (k, x) in o.iter_mut() {
+                let path =
+                    matches!(k.as_str(), "source" | "image" | "template") || (file && k == "value");
+                match x {
+                    Value::String(p) if path => {
+                        if let Some(new) = moved.path(p) {
+                            *p = new;
+                        }
+                    }
+                    _ => move_paths(x, moved),
+                }
             }
-            "nextobjectid" => {
-                seen.1 = true;
-                object_id.to_string()
-            }
-            _ => v.clone(),
-        };
-        tag.push_str(&format!(" {k}=\"{}\"", xml_escape(&v)));
+        }
+        Value::Array(a) => a.iter_mut().for_each(|x| move_paths(x, moved)),
+        _ => {}
     }
-    if !seen.0 {
-        tag.push_str(&format!(" nextlayerid=\"{layer_id}\""));
-    }
-    if !seen.1 {
-        tag.push_str(&format!(" nextobjectid=\"{object_id}\""));
-    }
-    tag.push('>');
-    out.write_all(&original[..tag_start])?;
-    out.write_all(tag.as_bytes())?;
-    out.write_all(&original[tag_end..close])?;
-    out.write_all(&added)?;
-    out.write_all(&original[close..])
+}
+
+/// Whether a `.tmj` layer is one an earlier write-back added.
+fn is_ours(layer: &serde_json::Value) -> bool {
+    layer["type"] == "objectgroup"
+        && layer["properties"]
+            .as_array()
+            .is_some_and(|p| p.iter().any(|p| p["name"] == "tilepoly_mode"))
 }
 
 fn write_tmj(
@@ -242,10 +426,12 @@ fn write_tmj(
     original: &[u8],
     layers: &[(String, Vec<Object>)],
     doc: &Document,
+    moved: &Moved,
 ) -> io::Result<()> {
     use serde_json::{json, Value};
-    let mut map: Value =
-        serde_json::from_slice(original).map_err(|_| invalid("the map is not JSON"))?;
+    let mut map: Value = serde_json::from_slice(crate::input::strip_bom(original))
+        .map_err(|_| invalid("the map is not JSON"))?;
+    move_paths(&mut map, moved);
     let obj = map
         .as_object_mut()
         .ok_or_else(|| invalid("the map is not a JSON object"))?;
@@ -283,7 +469,10 @@ fn write_tmj(
         layer_id += 1;
     }
     match obj.get_mut("layers") {
-        Some(Value::Array(l)) => l.extend(new_layers),
+        Some(Value::Array(l)) => {
+            l.retain(|layer| !is_ours(layer));
+            l.extend(new_layers)
+        }
         _ => {
             obj.insert("layers".into(), Value::Array(new_layers));
         }

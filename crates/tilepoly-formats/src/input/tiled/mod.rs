@@ -336,6 +336,14 @@ impl TileMap {
                 let guessed = options.clone().with_solid(rule);
                 Ok((all, Some(guessed)))
             }
+            // One tile layer and nothing that says otherwise: it is the map.
+            _ if all.len() == 1 => {
+                notes.push(format!(
+                    "no layer or tile is marked as collision; read the map's only tile layer {} (choose with --layer, --solid)",
+                    names(&all)
+                ));
+                Ok((all, None))
+            }
             _ => Ok((pick(&[])?, None)),
         }
     }

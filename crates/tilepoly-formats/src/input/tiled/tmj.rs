@@ -91,16 +91,35 @@ struct JTilesetBody {
     tilecount: u32,
     #[serde(default)]
     image: Option<String>,
+    /// Used when `tilecount` is absent (Tiled before 1.0): the image's tiles.
     #[serde(default)]
+    imagewidth: u32,
+    #[serde(default)]
+    imageheight: u32,
+    #[serde(default)]
+    tilewidth: u32,
+    #[serde(default)]
+    tileheight: u32,
+    #[serde(default)]
+    margin: u32,
+    #[serde(default)]
+    spacing: u32,
+    /// An array of tiles; before Tiled 1.2 an object keyed by tile id.
+    #[serde(default, deserialize_with = "tiles")]
     tiles: Vec<JTile>,
+    /// Before Tiled 1.2: the tiles' properties, keyed by tile id.
+    #[serde(default)]
+    tileproperties: std::collections::BTreeMap<String, serde_json::Map<String, serde_json::Value>>,
 }
 
 #[derive(Deserialize)]
 struct JTile {
+    #[serde(default)]
     id: u32,
     #[serde(default, rename = "type", alias = "class")]
     class: String,
-    #[serde(default)]
+    /// An array of `{name, type, value}`; before Tiled 1.2 an object of values.
+    #[serde(default, deserialize_with = "properties")]
     properties: Vec<JProperty>,
     #[serde(default)]
     objectgroup: Option<JObjectGroup>,
@@ -264,7 +283,43 @@ fn flatten(
 
 impl JTilesetBody {
     /// What the tileset says, starting at `firstgid`.
-    fn info(self, firstgid: u32) -> TilesetInfo {
+    fn info(mut self, firstgid: u32) -> TilesetInfo {
+        if self.tilecount == 0 && self.image.is_some() {
+            // As Tiled computes it: whole tiles between the margins.
+            let (margin, spacing) = (self.margin as u64, self.spacing as u64);
+            let fit = |size: u32, tile: u32| {
+                ((size as u64).saturating_sub(2 * margin) + spacing)
+                    .checked_div(tile as u64 + spacing)
+                    .unwrap_or(0)
+            };
+            let count =
+                fit(self.imagewidth, self.tilewidth) * fit(self.imageheight, self.tileheight);
+            self.tilecount = count.min(u32::MAX as u64) as u32;
+        }
+        // Old maps keep tile properties apart, keyed by id.
+        for (id, props) in std::mem::take(&mut self.tileproperties) {
+            let Ok(id) = id.trim().parse::<u32>() else {
+                continue;
+            };
+            let i = match self.tiles.iter().position(|t| t.id == id) {
+                Some(i) => i,
+                None => {
+                    self.tiles.push(JTile {
+                        id,
+                        class: String::new(),
+                        properties: Vec::new(),
+                        objectgroup: None,
+                    });
+                    self.tiles.len() - 1
+                }
+            };
+            let tile = &mut self.tiles[i];
+            for (name, value) in props {
+                if !tile.properties.iter().any(|p| p.name == name) {
+                    tile.properties.push(JProperty { name, value });
+                }
+            }
+        }
         TilesetInfo {
             firstgid,
             name: self.name,
@@ -318,6 +373,54 @@ fn external_tileset(
     json_tileset(&bytes)
         .map(|info| TilesetInfo { firstgid, ..info })
         .map_err(|e| ReadError::resource(path, what, e))
+}
+
+/// A tileset's `tiles`: an array (Tiled 1.2 on) or an object keyed by tile
+/// id (before), whose entries then have no `id` of their own.
+fn tiles<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<JTile>, D::Error> {
+    use serde::de::Error;
+    use serde_json::Value;
+    match Value::deserialize(d)? {
+        Value::Array(a) => a
+            .into_iter()
+            .map(|t| JTile::deserialize(t).map_err(D::Error::custom))
+            .collect(),
+        Value::Object(o) => o
+            .into_iter()
+            .map(|(k, t)| {
+                let id: u32 = k
+                    .trim()
+                    .parse()
+                    .map_err(|_| D::Error::custom(format!("tile id '{k}' is not a number")))?;
+                let mut tile = JTile::deserialize(t).map_err(D::Error::custom)?;
+                tile.id = id;
+                Ok(tile)
+            })
+            .collect(),
+        Value::Null => Ok(Vec::new()),
+        _ => Err(D::Error::custom(
+            "a tileset's tiles must be an array or an object",
+        )),
+    }
+}
+
+/// Properties: an array of `{name, value}` (Tiled 1.2 on) or an object of
+/// values by name (before).
+fn properties<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<JProperty>, D::Error> {
+    use serde::de::Error;
+    use serde_json::Value;
+    match Value::deserialize(d)? {
+        Value::Array(a) => a
+            .into_iter()
+            .map(|p| JProperty::deserialize(p).map_err(D::Error::custom))
+            .collect(),
+        Value::Object(o) => Ok(o
+            .into_iter()
+            .map(|(name, value)| JProperty { name, value })
+            .collect()),
+        Value::Null => Ok(Vec::new()),
+        _ => Err(D::Error::custom("properties must be an array or an object")),
+    }
 }
 
 /// A JSON tileset (`.tsj`) referred to from a `.tmx`; its first gid is 0
