@@ -69,9 +69,28 @@ pub fn read_tmx(
         reads: Vec::new(),
     };
     let mut loader = tiled::Loader::with_reader(reader);
+    let dir = source.parent().unwrap_or(Path::new(""));
+    let tilesets: Vec<PathBuf> = scan
+        .external
+        .iter()
+        .flatten()
+        .map(|s| dir.join(s))
+        .collect();
     let map = loader
         .load_tmx_map(source)
-        .map_err(|e| tiled_error(e, source))?;
+        .map_err(|e| match tiled_error(e, source) {
+            // A tileset whose name does not say so (`source="/dev/zero"`).
+            ReadError::Resource { path, source, .. }
+                if tilesets.iter().any(|t| t.display().to_string() == path) =>
+            {
+                ReadError::Resource {
+                    path,
+                    what: "external tileset",
+                    source,
+                }
+            }
+            other => other,
+        })?;
     let (_, reader) = loader.into_inner();
     if map.tilesets().len() != scan.firstgids.len() {
         return Err(ReadError::Syntax(format!(
@@ -92,7 +111,7 @@ pub fn read_tmx(
                     ..info.clone()
                 };
             }
-            let unknown_size = if scan.external[i] {
+            let unknown_size = if scan.external[i].is_some() {
                 reader.unknown_external.contains(&ts.source)
             } else {
                 reader.unknown_embedded.contains(&i)

@@ -13,8 +13,8 @@ use quick_xml::events::{BytesStart, Event};
 pub(super) struct Scan {
     pub orientation: String,
     pub firstgids: Vec<u32>,
-    /// Per tileset: whether it is external (`source=`).
-    pub external: Vec<bool>,
+    /// Per tileset: its `source=` if it is external.
+    pub external: Vec<Option<String>>,
     pub layers: Vec<ScannedLayer>,
 }
 
@@ -149,7 +149,7 @@ pub(super) fn scan(text: &str, options: &ReadOptions) -> Result<Scan, ReadError>
                 let first: u32 = num(&e, "firstgid", 0).map_err(err)?;
                 check_firstgid(first).map_err(err)?;
                 out.firstgids.push(first);
-                out.external.push(attr(&e, "source").is_some());
+                out.external.push(attr(&e, "source"));
             }
             ("layer", Some("map" | "group")) => {
                 // A layer without data holds no chunk, so nothing of it is looked up.
