@@ -404,6 +404,19 @@ fn messages_are_clear() {
         &bomb,
         "inflates to more than the 64 bytes its 16 tiles need",
     );
+    // A map without an orientation.
+    let bare = put(
+        &dir,
+        "bare.tmx",
+        format!(
+            r#"<map version="1.10" width="1" height="1" tilewidth="8" tileheight="8">{TILESET}</map>"#
+        ),
+    );
+    fails(
+        &run(&[path(&bare)]),
+        &bare,
+        "the map declares no orientation",
+    );
     // LDtk cells of 0 pixels.
     let ldtk = put(
         &dir,

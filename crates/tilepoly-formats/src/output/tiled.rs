@@ -190,8 +190,11 @@ pub fn write_tiled_moved(
     }
 }
 
+/// An element's attributes: name and value, in order.
+type Attributes = Vec<(String, String)>;
+
 /// The attributes of `e`, values unescaped.
-fn attributes(e: &BytesStart) -> Vec<(String, String)> {
+fn attributes(e: &BytesStart) -> Attributes {
     e.attributes()
         .flatten()
         .map(|a| {
@@ -228,7 +231,8 @@ fn write_tmx(
     let mut reader = quick_xml::Reader::from_str(text);
     // Edits of the original, in order: (from, to, replacement).
     let mut edits: Vec<(usize, usize, String)> = Vec::new();
-    let mut map_tag: Option<(usize, usize, Vec<(String, String)>)> = None;
+    // The <map> start tag: its span and attributes.
+    let mut map_tag: Option<(usize, usize, Attributes)> = None;
     let mut depth = 0usize;
     // An object layer at the map's level being read: its start, and whether it is ours.
     let mut group: Option<(usize, bool)> = None;

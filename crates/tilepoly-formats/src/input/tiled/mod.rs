@@ -21,14 +21,11 @@ pub(crate) fn check_orthogonal(orientation: &str) -> Result<(), ReadError> {
     if orientation == "orthogonal" {
         return Ok(());
     }
-    Err(ReadError::Unsupported(format!(
-        "the map is {}; tilepoly traces orthogonal maps only",
-        if orientation.is_empty() {
-            "of no orientation"
-        } else {
-            orientation
-        }
-    )))
+    Err(ReadError::Unsupported(if orientation.is_empty() {
+        "the map declares no orientation (Tiled writes orientation \"orthogonal\", \"isometric\", …); tilepoly traces orthogonal maps only".into()
+    } else {
+        format!("the map is {orientation}; tilepoly traces orthogonal maps only")
+    }))
 }
 
 /// Refuses a tileset's first gid of 0 or with flip flags set.
