@@ -272,6 +272,11 @@ pub struct PolygonRef<'a> {
 }
 
 impl<'a> PolygonRef<'a> {
+    /// A view of `rings` (outer first) of `flat`.
+    pub(crate) fn new(flat: &'a FlatRings, rings: &'a [u32]) -> PolygonRef<'a> {
+        PolygonRef { flat, rings }
+    }
+
     /// The outer ring.
     pub fn outer(&self) -> &'a [Point] {
         self.flat.ring(self.rings[0] as usize)

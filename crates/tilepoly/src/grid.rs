@@ -357,6 +357,60 @@ impl Grid {
         &mut self.bits[start..start + self.words_per_row]
     }
 
+    /// The `width × height` window of this grid whose cell (0, 0) is cell
+    /// (x, y) here; cells past this grid's edge are empty. Copies 64 cells a word.
+    ///
+    /// # Errors
+    ///
+    /// As [`Grid::new`] for the window's size.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let grid = tilepoly::Grid::from_fn(100, 3, |x, y| x == 70 && y == 1)?;
+    /// let window = grid.crop(65, 1, 10, 4)?;
+    /// assert!(window.get(5, 0));
+    /// assert_eq!(window.count_solid(), 1);
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn crop(&self, x: u32, y: u32, width: u32, height: u32) -> Result<Grid, GridError> {
+        let mut out = Grid::new(width, height)?;
+        let rows = height.min(self.height.saturating_sub(y));
+        let cols = width.min(self.width.saturating_sub(x));
+        if cols == 0 {
+            return Ok(out);
+        }
+        let (shift, first) = (x % 64, (x / 64) as usize);
+        for r in 0..rows {
+            let src = self.row(y + r);
+            let dst = out.row_mut(r);
+            for (i, word) in dst.iter_mut().enumerate() {
+                let lo = src.get(first + i).copied().unwrap_or(0) >> shift;
+                let hi = if shift == 0 {
+                    0
+                } else {
+                    src.get(first + i + 1).copied().unwrap_or(0) << (64 - shift)
+                };
+                *word = lo | hi;
+            }
+            // Keep bits past the window's width zero.
+            let tail = cols % 64;
+            let full = (cols / 64) as usize;
+            if tail != 0 {
+                dst[full] &= (1u64 << tail) - 1;
+            }
+            for w in dst.iter_mut().skip(full + (tail != 0) as usize) {
+                *w = 0;
+            }
+        }
+        Ok(out)
+    }
+
+    /// Number of packed words (`words_per_row × height`).
+    pub(crate) fn words_len(&self) -> usize {
+        self.bits.len()
+    }
+
     /// Number of solid cells.
     pub fn count_solid(&self) -> u64 {
         self.bits.iter().map(|w| w.count_ones() as u64).sum()

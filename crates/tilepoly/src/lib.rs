@@ -5,6 +5,7 @@ mod bridge;
 mod build;
 mod geom;
 mod grid;
+mod live;
 mod outline;
 mod pieces;
 mod transform;
@@ -18,6 +19,11 @@ pub use build::{build, BuildOptions, Geometry, Mode, Shape, UnknownMode};
 pub use geom::{signed_area2, Bridged, Outlines, Point, Polygon, PolygonRef};
 #[doc(inline)]
 pub use grid::{Grid, GridError};
+#[doc(inline)]
+pub use live::{
+    edge_cell, Chain, Changes, ChunkColliders, Colliders, Edit, LiveMap, LiveOptions, Memory,
+    PolygonId, Rect, WorldChanges, WorldChunk, DEFAULT_CHUNK_SIZE,
+};
 #[doc(inline)]
 pub use outline::{bridged, outlines, Connectivity, OutlineOptions, Tracer};
 #[doc(inline)]

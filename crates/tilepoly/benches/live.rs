@@ -1,0 +1,205 @@
+//! Live maps (`docs/live.md`) on testkit's caves and platformer at 1024² and 4096²:
+//!
+//! - `toggle/*`: one cell flipped and `update()`, in a small polygon, in the
+//!   polygon spanning the map, and with chunked chains (default chunk size)
+//!   in that same large polygon; criterion's medians, and a p99 printed from
+//!   every timed toggle;
+//! - `batch/*`: 1,000 random single-cell edits then one `update()`, and a
+//!   full re-trace of the same grid beside it;
+//! - the memory of a live map per cell against a plain `Grid`, printed.
+//!
+//! Run: `cargo bench -p tilepoly --bench live`.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+use testkit::{MapKind, Rng};
+use tilepoly::{Colliders, Grid, LiveMap, LiveOptions, OutlineOptions, Tracer, DEFAULT_CHUNK_SIZE};
+
+/// A cell of the smallest polygon of at least 16 cells, and one of the largest.
+fn cells(live: &LiveMap) -> ((u32, u32), (u32, u32)) {
+    let mut small = None;
+    let mut large = None;
+    for (_, p) in live.polygons() {
+        let a = p.area();
+        let v = p.outer()[0];
+        let cell = (v.x as u32, v.y as u32);
+        if a >= 16 && small.is_none_or(|(sa, _)| a < sa) {
+            small = Some((a, cell));
+        }
+        if large.is_none_or(|(la, _)| a > la) {
+            large = Some((a, cell));
+        }
+    }
+    (
+        small.expect("a small polygon").1,
+        large.expect("a polygon").1,
+    )
+}
+
+/// Times toggling `cell` and updating: each iteration flips it once.
+fn toggle(
+    c: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    size: u32,
+    live: &mut LiveMap,
+    cell: (u32, u32),
+    report: &mut Vec<String>,
+) {
+    let mut times: Vec<Duration> = Vec::new();
+    let mut solid = live.grid().get(cell.0, cell.1);
+    c.bench_function(BenchmarkId::new(name, size), |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                solid = !solid;
+                let t = Instant::now();
+                live.set(cell.0, cell.1, solid).unwrap();
+                black_box(live.update());
+                let d = t.elapsed();
+                total += d;
+                times.push(d);
+            }
+            total
+        })
+    });
+    if times.is_empty() {
+        return; // filtered out
+    }
+    times.sort();
+    let pick = |q: f64| times[((times.len() - 1) as f64 * q) as usize];
+    report.push(format!(
+        "{name}/{size}: median {:.1} µs, p99 {:.1} µs over {} toggles",
+        pick(0.5).as_secs_f64() * 1e6,
+        pick(0.99).as_secs_f64() * 1e6,
+        times.len()
+    ));
+}
+
+fn bench(c: &mut Criterion) {
+    let mut report = Vec::new();
+    let mut group = c.benchmark_group("toggle");
+    group
+        .sample_size(20)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2));
+    let chunked = LiveOptions::default().with_colliders(Colliders::ChunkChains);
+    for kind in [MapKind::Caves, MapKind::Platformer] {
+        for size in [1024u32, 4096] {
+            let grid = kind.generate(size, size, 7);
+            let mut live = LiveMap::new(grid.clone(), &LiveOptions::default());
+            let (small, large) = cells(&live);
+            let k = kind.name();
+            toggle(
+                &mut group,
+                &format!("{k}/small"),
+                size,
+                &mut live,
+                small,
+                &mut report,
+            );
+            group.sample_size(10);
+            toggle(
+                &mut group,
+                &format!("{k}/spanning"),
+                size,
+                &mut live,
+                large,
+                &mut report,
+            );
+            group.sample_size(20);
+            let mut chunks = LiveMap::new(grid, &chunked);
+            toggle(
+                &mut group,
+                &format!("{k}/chunked"),
+                size,
+                &mut chunks,
+                large,
+                &mut report,
+            );
+            let m = live.memory();
+            let cells = size as f64 * size as f64;
+            report.push(format!(
+                "memory {k}/{size}: grid {:.3} B/cell; live map {:.3} B/cell (grid + index; {:.2}× the grid) + output {:.2} B/cell; chunked: + output {:.2} B/cell",
+                m.grid as f64 / cells,
+                (m.grid + m.index) as f64 / cells,
+                (m.grid + m.index) as f64 / m.grid as f64,
+                m.output as f64 / cells,
+                chunks.memory().output as f64 / cells,
+            ));
+        }
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("batch");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(3));
+    for kind in [MapKind::Caves, MapKind::Platformer] {
+        for size in [1024u32, 4096] {
+            let grid = kind.generate(size, size, 7);
+            let k = kind.name();
+            for (name, opts) in [("polygons", LiveOptions::default()), ("chunked", chunked)] {
+                let mut live = LiveMap::new(grid.clone(), &opts);
+                let mut rng = Rng::new(11);
+                // What one batch re-emits, outside the timing.
+                {
+                    let mut probe = LiveMap::new(grid.clone(), &opts);
+                    let mut r = Rng::new(12);
+                    for _ in 0..1000 {
+                        let (x, y) = (r.below(size), r.below(size));
+                        probe.set(x, y, r.chance(0.5)).unwrap();
+                    }
+                    let c = probe.update();
+                    let vertices: usize = c
+                        .added
+                        .iter()
+                        .map(|(_, p)| p.outer.len() + p.holes.iter().map(Vec::len).sum::<usize>())
+                        .sum();
+                    let chunk_points: usize = c
+                        .chunks
+                        .iter()
+                        .map(|ch| ch.chains.iter().map(|c| c.points.len()).sum::<usize>())
+                        .sum();
+                    report.push(format!(
+                        "batch {k}/{name}/{size}: one batch re-emits {} polygons ({} vertices of {} in the map), {} chunks ({} chain points)",
+                        c.added.len(),
+                        vertices,
+                        probe.polygons().map(|(_, p)| p.rings().map(<[_]>::len).sum::<usize>()).sum::<usize>(),
+                        c.chunks.len(),
+                        chunk_points
+                    ));
+                }
+                group.bench_function(BenchmarkId::new(format!("{k}/{name}"), size), |b| {
+                    b.iter(|| {
+                        for _ in 0..1000 {
+                            let (x, y) = (rng.below(size), rng.below(size));
+                            live.set(x, y, rng.chance(0.5)).unwrap();
+                        }
+                        black_box(live.update())
+                    })
+                });
+            }
+            let mut tracer = Tracer::new();
+            let g: &Grid = &grid;
+            group.bench_function(BenchmarkId::new(format!("{k}/full-retrace"), size), |b| {
+                b.iter(|| {
+                    black_box(
+                        tracer
+                            .outlines(g, &OutlineOptions::default())
+                            .num_vertices(),
+                    )
+                })
+            });
+        }
+    }
+    group.finish();
+    println!("\nchunk size {DEFAULT_CHUNK_SIZE}");
+    for line in report {
+        println!("{line}");
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,1348 @@
+//! Live maps: edit cells, [`LiveMap::update`], get only what changed (the
+//! contract: `docs/live.md`).
+//!
+//! Two ways to keep colliders, chosen by [`LiveOptions::colliders`]:
+//!
+//! - **whole polygons** ([`Colliders::Polygons`], the default): the live
+//!   polygons are always those a fresh [`crate::outlines`] of the grid gives;
+//!   an update re-traces only the polygons an edit touched (a window around
+//!   them), and a polygon no edit touched keeps its [`PolygonId`];
+//! - **per chunk** ([`Colliders::ChunkChains`], [`Colliders::ChunkPieces`]):
+//!   the map is cut into `chunk_size²` chunks and each chunk has its own
+//!   colliders, so an edit rebuilds only the chunks it touches however large
+//!   the polygon. Chains keep only the outline's own edges (the cut along a
+//!   chunk's border is left out), so nothing snags where chunks meet.
+
+use crate::geom::FlatRings;
+use crate::{
+    BuildOptions, Connectivity, Grid, GridError, Mode, OutlineOptions, Point, Polygon, PolygonRef,
+    Tracer, Transform, WorldRing,
+};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::fmt;
+
+/// A live polygon's name: stable while no edit touches the polygon, never
+/// reused within one [`LiveMap`]'s life.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct PolygonId(u64);
+
+impl PolygonId {
+    /// The id as a number (ids count up from 0 in the order polygons appear).
+    pub fn get(self) -> u64 {
+        self.0
+    }
+}
+
+impl fmt::Display for PolygonId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
+
+/// Side of the buckets that find a cell's polygon, in cells.
+const BUCKET: u32 = 32;
+
+/// The chunk size a [`LiveOptions::default`] has, in cells: measured with
+/// `benches/live.rs` (single-tile toggles in chunked mode take about 5 µs at
+/// 16, 10 µs at 32 and 30 µs at 64 on caves 4096²; 32 keeps the number of
+/// colliders per map small while staying well under the 50 µs budget).
+pub const DEFAULT_CHUNK_SIZE: u32 = 32;
+
+/// Which colliders a [`LiveMap`] keeps (`docs/live.md`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Colliders {
+    /// Whole polygons with holes, equal to a fresh [`crate::outlines`] trace
+    /// (see [`LiveMap::polygons`], [`Changes::added`]).
+    #[default]
+    Polygons,
+    /// Per chunk, the outline's own edges inside the chunk as oriented
+    /// chains (solid on the left; open where the outline leaves the chunk,
+    /// closed when a ring lies inside it). The cut along the chunk's border
+    /// is not an edge, so bodies cross chunk borders without snagging.
+    ChunkChains,
+    /// Per chunk, what [`build`](crate::build) makes of the chunk's cells in
+    /// this mode: pieces ([`ChunkColliders::pieces`]) for the piece modes;
+    /// for [`Mode::Outlines`] and [`Mode::Bridged`], the chunk's clipped
+    /// rings as closed chains. Closed shapes end at every chunk border, so
+    /// bodies can bump there (see `docs/live.md` for what was measured);
+    /// [`Mode::Slabs`] is the floor-safe choice inside a chunk.
+    ChunkPieces(Mode),
+}
+
+impl Colliders {
+    /// Whether colliders are kept per chunk.
+    pub fn is_chunked(self) -> bool {
+        !matches!(self, Colliders::Polygons)
+    }
+}
+
+/// Options of a [`LiveMap`].
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{Colliders, Connectivity, LiveOptions};
+/// let opts = LiveOptions::default()
+///     .with_connectivity(Connectivity::Eight)
+///     .with_chunk_size(16)
+///     .with_colliders(Colliders::ChunkChains);
+/// assert_eq!(opts.chunk_size, 16);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub struct LiveOptions {
+    /// Which cells form one polygon. Default: [`Connectivity::Four`].
+    pub connectivity: Connectivity,
+    /// Side of a chunk in cells, at least 1. Default: [`DEFAULT_CHUNK_SIZE`].
+    pub chunk_size: u32,
+    /// Which colliders are kept. Default: [`Colliders::Polygons`].
+    pub colliders: Colliders,
+}
+
+impl Default for LiveOptions {
+    fn default() -> Self {
+        LiveOptions {
+            connectivity: Connectivity::Four,
+            chunk_size: DEFAULT_CHUNK_SIZE,
+            colliders: Colliders::Polygons,
+        }
+    }
+}
+
+impl LiveOptions {
+    /// Sets [`LiveOptions::connectivity`].
+    pub fn with_connectivity(mut self, connectivity: Connectivity) -> Self {
+        self.connectivity = connectivity;
+        self
+    }
+
+    /// Sets [`LiveOptions::chunk_size`] (0 is taken as 1).
+    pub fn with_chunk_size(mut self, chunk_size: u32) -> Self {
+        self.chunk_size = chunk_size.max(1);
+        self
+    }
+
+    /// Sets [`LiveOptions::colliders`].
+    pub fn with_colliders(mut self, colliders: Colliders) -> Self {
+        self.colliders = colliders;
+        self
+    }
+}
+
+/// A rectangle of cells: `width × height` cells from cell (x, y).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Rect {
+    /// Left column.
+    pub x: u32,
+    /// Top row.
+    pub y: u32,
+    /// Width in cells.
+    pub width: u32,
+    /// Height in cells.
+    pub height: u32,
+}
+
+impl Rect {
+    /// The rectangle of `width × height` cells from cell (x, y).
+    pub fn new(x: u32, y: u32, width: u32, height: u32) -> Rect {
+        Rect {
+            x,
+            y,
+            width,
+            height,
+        }
+    }
+
+    /// Whether it lies inside a `width × height` grid.
+    fn fits(&self, width: u32, height: u32) -> bool {
+        self.x as u64 + self.width as u64 <= width as u64
+            && self.y as u64 + self.height as u64 <= height as u64
+    }
+}
+
+/// One edit of a [`LiveMap`], for [`LiveMap::apply`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Edit {
+    /// Cell (x, y) becomes solid or empty.
+    Set {
+        /// Column.
+        x: u32,
+        /// Row.
+        y: u32,
+        /// Solid or empty.
+        solid: bool,
+    },
+    /// Every cell of `rect` becomes solid or empty.
+    Fill {
+        /// The cells.
+        rect: Rect,
+        /// Solid or empty.
+        solid: bool,
+    },
+}
+
+/// An oriented chain of lattice points: solid on the left of every edge, as
+/// in rings. Open chains start and end on a chunk's border.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Chain {
+    /// The points, at least 2; a closed chain does not repeat its first point.
+    pub points: Vec<Point>,
+    /// Whether the last point joins the first.
+    pub closed: bool,
+}
+
+impl Chain {
+    /// The points in world units, in an order that keeps the solid on the
+    /// left in the world (reversed when the transform reverses rings; a
+    /// closed chain keeps its first point, as [`Transform::ring_order`]).
+    pub fn to_world(&self, transform: &Transform) -> Vec<[f64; 2]> {
+        if self.closed {
+            return transform.ring(&self.points);
+        }
+        let mut out: Vec<[f64; 2]> = self.points.iter().map(|&p| transform.apply(p)).collect();
+        if transform.reverses() {
+            out.reverse();
+        }
+        out
+    }
+}
+
+/// The colliders of one chunk: chains ([`Colliders::ChunkChains`]) or
+/// pieces ([`Colliders::ChunkPieces`]) in map lattice coordinates. A chunk
+/// with neither has no collider.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct ChunkColliders {
+    /// The chunk's column and row (cells `chunk.0 × size …`, `chunk.1 × size …`).
+    pub chunk: (u32, u32),
+    /// The cells it covers.
+    pub cells: Rect,
+    /// Its chains, in the order they were traced.
+    pub chains: Vec<Chain>,
+    /// Its pieces, each a ring as [`crate::Geometry::rings`] gives them.
+    pub pieces: Vec<Vec<Point>>,
+}
+
+impl ChunkColliders {
+    /// Whether the chunk has no collider.
+    pub fn is_empty(&self) -> bool {
+        self.chains.is_empty() && self.pieces.is_empty()
+    }
+}
+
+/// What one [`LiveMap::update`] changed.
+///
+/// With [`Colliders::Polygons`], `removed` and `added`: remove the colliders
+/// of the removed ids, then add the new polygons. With chunked colliders,
+/// `chunks`: each listed chunk's colliders replace all that chunk had (an
+/// empty one means remove them).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Changes {
+    /// Polygons that no longer exist, by id, ascending.
+    pub removed: Vec<PolygonId>,
+    /// New polygons, in canonical order (by first vertex, as [`crate::Outlines`]).
+    pub added: Vec<(PolygonId, Polygon)>,
+    /// Rebuilt chunks, by row then column.
+    pub chunks: Vec<ChunkColliders>,
+    /// The map's size in cells (the extent [`Changes::to_world`] uses when
+    /// the transform has none).
+    pub size: (u32, u32),
+}
+
+/// [`Changes`] in world units.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct WorldChanges {
+    /// As [`Changes::removed`].
+    pub removed: Vec<PolygonId>,
+    /// As [`Changes::added`]: each polygon's rings, outer first.
+    pub added: Vec<(PolygonId, Vec<WorldRing>)>,
+    /// As [`Changes::chunks`]: per chunk, its chains (points, closed) and pieces.
+    pub chunks: Vec<WorldChunk>,
+}
+
+/// One chunk's colliders in world units.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct WorldChunk {
+    /// As [`ChunkColliders::chunk`].
+    pub chunk: (u32, u32),
+    /// Each chain's points and whether it is closed.
+    pub chains: Vec<(Vec<[f64; 2]>, bool)>,
+    /// Each piece's ring.
+    pub pieces: Vec<WorldRing>,
+}
+
+impl Changes {
+    /// Whether nothing changed.
+    pub fn is_empty(&self) -> bool {
+        self.removed.is_empty() && self.added.is_empty() && self.chunks.is_empty()
+    }
+
+    /// The changes in world units by `transform` (its extent, or the map's
+    /// own when it has none), wound as [`Transform::ring`] winds rings.
+    pub fn to_world(&self, transform: &Transform) -> WorldChanges {
+        let t = transform.or_extent((0, 0), self.size.1);
+        WorldChanges {
+            removed: self.removed.clone(),
+            added: self
+                .added
+                .iter()
+                .map(|(id, p)| (*id, polygon_to_world(p, &t)))
+                .collect(),
+            chunks: self.chunks.iter().map(|c| chunk_to_world(c, &t)).collect(),
+        }
+    }
+}
+
+/// A polygon's rings in world units, outer first.
+pub(crate) fn polygon_to_world(p: &Polygon, t: &Transform) -> Vec<WorldRing> {
+    std::iter::once(&p.outer)
+        .chain(&p.holes)
+        .map(|r| t.ring(r))
+        .collect()
+}
+
+/// A chunk's colliders in world units.
+fn chunk_to_world(c: &ChunkColliders, t: &Transform) -> WorldChunk {
+    WorldChunk {
+        chunk: c.chunk,
+        chains: c
+            .chains
+            .iter()
+            .map(|ch| (ch.to_world(t), ch.closed))
+            .collect(),
+        pieces: c.pieces.iter().map(|r| t.ring(r)).collect(),
+    }
+}
+
+/// The solid cell on the left of edge `edge` of `ring` (from `ring[edge]` to
+/// the next point, the last joining the first) at `distance` along it, in
+/// lattice units from its start: what a game needs to find which tile a body
+/// touched from a contact on that edge. `None` if there is no such edge, the
+/// edge is not axis-aligned, or the distance is outside `[0, length]` (the
+/// end is counted in the last cell). Works for [`Chain`]s too (edges
+/// `0..points.len() - 1` of an open chain).
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{edge_cell, outlines, Grid, OutlineOptions};
+/// let grid = Grid::from_fn(4, 2, |x, y| y == 1 || x == 3)?;
+/// let out = outlines(&grid, &OutlineOptions::default());
+/// let ring = out.polygon(0).unwrap().outer();
+/// // Edge 0 runs along the top of (3, 0); the floor's top is edge 4.
+/// assert_eq!(edge_cell(ring, 0, 0.5), Some((3, 0)));
+/// assert_eq!(ring[4], tilepoly::Point::new(0, 1));
+/// assert_eq!(edge_cell(ring, 4, 2.25), Some((2, 1)));
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+pub fn edge_cell(ring: &[Point], edge: usize, distance: f64) -> Option<(u32, u32)> {
+    let a = *ring.get(edge)?;
+    let b = ring[(edge + 1) % ring.len()];
+    let (dx, dy) = ((b.x - a.x).signum(), (b.y - a.y).signum());
+    if (dx != 0) == (dy != 0) {
+        return None;
+    }
+    let len = (b.x - a.x).abs().max((b.y - a.y).abs()) as f64;
+    if !(0.0..=len).contains(&distance) {
+        return None;
+    }
+    let k = (distance.floor() as i64).min(len as i64 - 1);
+    let p = (a.x as i64 + dx as i64 * k, a.y as i64 + dy as i64 * k);
+    let q = (p.0 + dx as i64, p.1 + dy as i64);
+    // The solid is on the left: the unit square spanned by p, q and p + (−dy, dx).
+    let n = (p.0 - dy as i64, p.1 + dx as i64);
+    let x = p.0.min(q.0).min(n.0);
+    let y = p.1.min(q.1).min(n.1);
+    Some((u32::try_from(x).ok()?, u32::try_from(y).ok()?))
+}
+
+/// What a [`LiveMap`] holds, in bytes ([`LiveMap::memory`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct Memory {
+    /// The grid: one bit per cell.
+    pub grid: usize,
+    /// What finds a cell's polygon and the polygons in order: per row, one
+    /// entry per solid run (8 bytes), plus an entry per polygon.
+    pub index: usize,
+    /// The colliders themselves: polygons or chunks.
+    pub output: usize,
+}
+
+/// Edited cells whose new polygons are traced in one window.
+struct Group {
+    /// x0, y0, x1, y1 (ends exclusive).
+    window: [u32; 4],
+    /// The slots of the polygons its cells touch.
+    touched: BTreeSet<u32>,
+    /// Its cells, (y, x).
+    cells: BTreeSet<(u32, u32)>,
+}
+
+/// One live polygon.
+#[derive(Clone, Debug)]
+struct Live {
+    id: PolygonId,
+    flat: FlatRings,
+    /// `0..number of rings`, for [`PolygonRef`].
+    rings: Vec<u32>,
+    /// Cells it spans: x0, y0, x1, y1 (ends exclusive).
+    bbox: [u32; 4],
+}
+
+impl Live {
+    fn view(&self) -> PolygonRef<'_> {
+        PolygonRef::new(&self.flat, &self.rings)
+    }
+
+    fn first(&self) -> (i32, i32) {
+        self.flat.points[0].yx()
+    }
+}
+
+/// A tile grid you edit while the game runs, keeping its collision geometry
+/// up to date by re-tracing only what changed (`docs/live.md`).
+///
+/// One collision class per live map: for several classes, keep one live
+/// map per class.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{outlines, Grid, LiveMap, LiveOptions, OutlineOptions, Rect};
+/// let grid = Grid::from_fn(8, 4, |x, y| y == 3 || x == 0)?;
+/// let mut live = LiveMap::new(grid, &LiveOptions::default());
+/// let floor = live.polygon_at(4, 3).unwrap();
+/// live.fill(Rect::new(5, 0, 2, 2), true)?; // a new block in the air
+/// let changes = live.update();
+/// assert!(changes.removed.is_empty() && changes.added.len() == 1);
+/// assert_eq!(live.polygon_at(4, 3), Some(floor)); // untouched: same id
+/// live.set(4, 3, false)?; // dig a hole in the floor
+/// let changes = live.update();
+/// assert_eq!(changes.removed, [floor]);
+/// // Always what a fresh trace gives.
+/// let fresh = outlines(live.grid(), &OutlineOptions::default()).to_polygons();
+/// let now: Vec<_> = live.polygons().map(|(_, p)| p.to_polygon()).collect();
+/// assert_eq!(now, fresh);
+/// # Ok::<(), tilepoly::GridError>(())
+/// ```
+#[derive(Debug)]
+pub struct LiveMap {
+    grid: Grid,
+    options: LiveOptions,
+    /// Cells changed since the last update: (y, x) → value at the last update.
+    pending: BTreeMap<(u32, u32), bool>,
+    next_id: u64,
+    // Whole polygons.
+    slots: Vec<Option<Live>>,
+    free: Vec<u32>,
+    /// First vertex (y, x) → slot: the canonical order.
+    order: BTreeMap<(i32, i32), u32>,
+    /// Id → slot.
+    by_id: HashMap<PolygonId, u32>,
+    /// Per bucket of `BUCKET²` cells (row-major), the slots of the polygons
+    /// whose bounding box meets it.
+    buckets: Vec<Vec<u32>>,
+    buckets_x: u32,
+    // Chunks.
+    chunks: Vec<ChunkColliders>,
+    chunks_x: u32,
+    tracer: Tracer,
+    /// Scratch for chunks: a traced window, a ring moved to map coordinates,
+    /// a ring's pieces.
+    scratch: (crate::Outlines, Vec<Point>, Vec<(Point, Point, bool)>),
+}
+
+impl LiveMap {
+    /// A live map of `grid`, its colliders built at once.
+    pub fn new(grid: Grid, options: &LiveOptions) -> LiveMap {
+        let options = options.with_chunk_size(options.chunk_size);
+        let cs = options.chunk_size;
+        let chunks_x = grid.width().div_ceil(cs);
+        let mut live = LiveMap {
+            buckets: vec![
+                Vec::new();
+                (grid.width().div_ceil(BUCKET) * grid.height().div_ceil(BUCKET)) as usize
+            ],
+            buckets_x: grid.width().div_ceil(BUCKET),
+            grid,
+            options,
+            pending: BTreeMap::new(),
+            next_id: 0,
+            slots: Vec::new(),
+            free: Vec::new(),
+            order: BTreeMap::new(),
+            by_id: HashMap::new(),
+            chunks: Vec::new(),
+            chunks_x,
+            tracer: Tracer::new(),
+            scratch: Default::default(),
+        };
+        if options.colliders.is_chunked() {
+            let chunks_y = live.grid.height().div_ceil(cs);
+            for cy in 0..chunks_y {
+                for cx in 0..chunks_x {
+                    let chunk = live.chunk(cx, cy);
+                    live.chunks.push(chunk);
+                }
+            }
+        } else {
+            // A tracer of its own: the map-sized scratch buffers it leaves would
+            // slow every small window traced later.
+            let traced = Tracer::new().outlines(&live.grid, &live.outline_options());
+            for p in traced.polygons() {
+                live.insert(p, (0, 0));
+            }
+        }
+        live
+    }
+
+    fn outline_options(&self) -> OutlineOptions {
+        OutlineOptions::default().with_connectivity(self.options.connectivity)
+    }
+
+    /// The options it was made with.
+    pub fn options(&self) -> &LiveOptions {
+        &self.options
+    }
+
+    /// The grid as edited so far (edits since the last [`LiveMap::update`] included).
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// Whether there are edits that the next [`LiveMap::update`] will trace.
+    pub fn has_pending(&self) -> bool {
+        !self.pending.is_empty()
+    }
+
+    /// Sets cell (x, y); takes effect in the colliders at the next [`LiveMap::update`].
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::OutOfBounds`] outside the grid (nothing changes).
+    pub fn set(&mut self, x: u32, y: u32, solid: bool) -> Result<(), GridError> {
+        let was = self.grid.get(x, y);
+        self.grid.set(x, y, solid)?;
+        if was != solid {
+            match self.pending.get(&(y, x)) {
+                // Back to what the colliders show: nothing to do any more.
+                Some(&old) if old == solid => {
+                    self.pending.remove(&(y, x));
+                }
+                Some(_) => {}
+                None => {
+                    self.pending.insert((y, x), was);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Sets every cell of `rect`.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::OutOfBounds`] if `rect` does not fit in the grid (nothing changes).
+    pub fn fill(&mut self, rect: Rect, solid: bool) -> Result<(), GridError> {
+        self.check(&rect)?;
+        for y in rect.y..rect.y + rect.height {
+            for x in rect.x..rect.x + rect.width {
+                self.set(x, y, solid)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn check(&self, rect: &Rect) -> Result<(), GridError> {
+        if rect.fits(self.grid.width(), self.grid.height()) {
+            return Ok(());
+        }
+        Err(GridError::OutOfBounds {
+            x: rect.x.saturating_add(rect.width.saturating_sub(1)),
+            y: rect.y.saturating_add(rect.height.saturating_sub(1)),
+            width: self.grid.width(),
+            height: self.grid.height(),
+        })
+    }
+
+    /// Applies `edits` in order.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::OutOfBounds`] if any edit falls outside the grid; then
+    /// none is applied.
+    pub fn apply(&mut self, edits: impl IntoIterator<Item = Edit>) -> Result<(), GridError> {
+        let edits: Vec<Edit> = edits.into_iter().collect();
+        for e in &edits {
+            match *e {
+                Edit::Set { x, y, .. } => self.check(&Rect::new(x, y, 1, 1))?,
+                Edit::Fill { rect, .. } => self.check(&rect)?,
+            }
+        }
+        for e in edits {
+            match e {
+                Edit::Set { x, y, solid } => self.set(x, y, solid)?,
+                Edit::Fill { rect, solid } => self.fill(rect, solid)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// Brings the colliders up to date with the edits since the last update
+    /// and says what changed.
+    pub fn update(&mut self) -> Changes {
+        let mut changes = Changes {
+            size: (self.grid.width(), self.grid.height()),
+            ..Changes::default()
+        };
+        if self.pending.is_empty() {
+            return changes;
+        }
+        if self.options.colliders.is_chunked() {
+            self.update_chunks(&mut changes);
+        } else {
+            self.update_polygons(&mut changes);
+        }
+        self.pending.clear();
+        changes
+    }
+
+    /// The live polygons in canonical order (by first vertex, as a fresh
+    /// [`crate::outlines`] lists them) as of the last update; none with
+    /// chunked colliders.
+    pub fn polygons(&self) -> impl Iterator<Item = (PolygonId, PolygonRef<'_>)> + '_ {
+        self.order.values().map(move |&s| {
+            let live = self.slots[s as usize]
+                .as_ref()
+                .expect("ordered slots are live");
+            (live.id, live.view())
+        })
+    }
+
+    /// Number of live polygons.
+    pub fn num_polygons(&self) -> usize {
+        self.order.len()
+    }
+
+    /// The live polygon `id`, if it still exists.
+    pub fn polygon(&self, id: PolygonId) -> Option<PolygonRef<'_>> {
+        let s = *self.by_id.get(&id)?;
+        self.slots[s as usize].as_ref().map(Live::view)
+    }
+
+    /// The polygon solid cell (x, y) belongs to, as of the last update;
+    /// `None` for an empty cell, outside the grid, or with chunked colliders.
+    pub fn polygon_at(&self, x: u32, y: u32) -> Option<PolygonId> {
+        if self.options.colliders.is_chunked() || !self.old_get(x as i64, y as i64) {
+            return None;
+        }
+        let s = self.old_slot(x, y);
+        Some(self.slots[s as usize].as_ref()?.id)
+    }
+
+    /// Every chunk's colliders (chunked colliders only), by row then column;
+    /// chunks without colliders left out.
+    pub fn chunks(&self) -> impl Iterator<Item = &ChunkColliders> + '_ {
+        self.chunks.iter().filter(|c| !c.is_empty())
+    }
+
+    /// The chunk holding cell (x, y) (chunked colliders only).
+    pub fn chunk_at(&self, x: u32, y: u32) -> Option<&ChunkColliders> {
+        let cs = self.options.chunk_size;
+        if x >= self.grid.width() || y >= self.grid.height() {
+            return None;
+        }
+        self.chunks
+            .get(((y / cs) * self.chunks_x + x / cs) as usize)
+    }
+
+    /// What it holds on the heap, in bytes, from its buffers' capacities.
+    pub fn memory(&self) -> Memory {
+        use std::mem::size_of;
+        let grid = self.grid.words_len() * 8;
+        let buckets = self.buckets.capacity() * size_of::<Vec<u32>>()
+            + self.buckets.iter().map(|b| b.capacity() * 4).sum::<usize>();
+        // BTreeMap and HashMap entries with their keys, values and overhead.
+        let maps = self.order.len() * 32 + self.by_id.capacity() * 24 + self.pending.len() * 32;
+        let mut output =
+            self.slots.capacity() * size_of::<Option<Live>>() + self.free.capacity() * 4;
+        for live in self.slots.iter().flatten() {
+            output += live.flat.points.capacity() * 8
+                + live.flat.ring_starts.capacity() * 4
+                + live.rings.capacity() * 4;
+        }
+        output += self.chunks.capacity() * size_of::<ChunkColliders>();
+        for c in &self.chunks {
+            output += c.chains.capacity() * size_of::<Chain>()
+                + c.chains
+                    .iter()
+                    .map(|ch| ch.points.capacity() * 8)
+                    .sum::<usize>()
+                + c.pieces.capacity() * 24
+                + c.pieces.iter().map(|p| p.capacity() * 8).sum::<usize>();
+        }
+        Memory {
+            grid,
+            index: buckets + maps,
+            output,
+        }
+    }
+
+    // --- whole polygons -------------------------------------------------
+
+    /// Cell (x, y) as of the last update; outside is empty.
+    fn old_get(&self, x: i64, y: i64) -> bool {
+        if x < 0 || y < 0 || x >= self.grid.width() as i64 || y >= self.grid.height() as i64 {
+            return false;
+        }
+        let (x, y) = (x as u32, y as u32);
+        match self.pending.get(&(y, x)) {
+            Some(&old) => old,
+            None => self.grid.get(x, y),
+        }
+    }
+
+    /// The slot of the polygon holding cell (x, y), solid as of the last
+    /// update: of the polygons whose bounding box holds the cell, the one
+    /// whose rings enclose its centre; the largest needs no test, since
+    /// exactly one holds a solid cell.
+    fn old_slot(&self, x: u32, y: u32) -> u32 {
+        let bucket = &self.buckets[((y / BUCKET) * self.buckets_x + x / BUCKET) as usize];
+        let mut best: Option<(usize, u32)> = None; // (vertices, slot) of the largest
+        let mut others: [u32; 8] = [0; 8];
+        let mut n_others = 0;
+        let mut overflow: Vec<u32> = Vec::new();
+        for &s in bucket {
+            let live = self.slots[s as usize]
+                .as_ref()
+                .expect("bucketed slots are live");
+            let b = live.bbox;
+            if !(b[0] <= x && x < b[2] && b[1] <= y && y < b[3]) {
+                continue;
+            }
+            let size = live.flat.points.len();
+            let loser = match best {
+                Some((bs, bslot)) if size > bs || (size == bs && s < bslot) => {
+                    best = Some((size, s));
+                    Some(bslot)
+                }
+                None => {
+                    best = Some((size, s));
+                    None
+                }
+                Some(_) => Some(s),
+            };
+            if let Some(l) = loser {
+                if n_others < others.len() {
+                    others[n_others] = l;
+                    n_others += 1;
+                } else {
+                    overflow.push(l);
+                }
+            }
+        }
+        for &s in others[..n_others].iter().chain(&overflow) {
+            let live = self.slots[s as usize].as_ref().expect("live");
+            if encloses(&live.flat, x, y) {
+                return s;
+            }
+        }
+        best.expect("a solid cell lies in some polygon's box").1
+    }
+
+    /// Adds a traced polygon, its points moved by `offset`.
+    fn insert(&mut self, p: PolygonRef<'_>, offset: (i32, i32)) -> PolygonId {
+        let mut flat = FlatRings::empty();
+        let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
+        for ring in p.rings() {
+            flat.push_ring(
+                ring.iter()
+                    .map(|q| Point::new(q.x + offset.0, q.y + offset.1)),
+            );
+        }
+        for q in &flat.points {
+            x0 = x0.min(q.x);
+            y0 = y0.min(q.y);
+            x1 = x1.max(q.x);
+            y1 = y1.max(q.y);
+        }
+        let id = PolygonId(self.next_id);
+        self.next_id += 1;
+        let live = Live {
+            id,
+            rings: (0..flat.len() as u32).collect(),
+            flat,
+            bbox: [x0 as u32, y0 as u32, x1 as u32, y1 as u32],
+        };
+        let slot = match self.free.pop() {
+            Some(s) => s,
+            None => {
+                self.slots.push(None);
+                self.slots.len() as u32 - 1
+            }
+        };
+        for b in self.buckets_of(live.bbox) {
+            self.buckets[b].push(slot);
+        }
+        self.order.insert(live.first(), slot);
+        self.by_id.insert(id, slot);
+        self.slots[slot as usize] = Some(live);
+        id
+    }
+
+    /// The buckets a bounding box meets.
+    fn buckets_of(&self, bbox: [u32; 4]) -> impl Iterator<Item = usize> + use<> {
+        let bx = self.buckets_x;
+        let [x0, y0, x1, y1] = bbox;
+        (y0 / BUCKET..=(y1 - 1) / BUCKET).flat_map(move |by| {
+            (x0 / BUCKET..=(x1 - 1) / BUCKET).map(move |b| (by * bx + b) as usize)
+        })
+    }
+
+    /// Adds an owned polygon (already in map coordinates).
+    fn insert_owned(&mut self, polygon: &Polygon) -> PolygonId {
+        let mut flat = FlatRings::empty();
+        flat.push_ring(polygon.outer.iter().copied());
+        for h in &polygon.holes {
+            flat.push_ring(h.iter().copied());
+        }
+        let rings: Vec<u32> = (0..flat.len() as u32).collect();
+        self.insert(PolygonRef::new(&flat, &rings), (0, 0))
+    }
+
+    /// Removes the polygon in `slot`.
+    fn remove(&mut self, slot: u32) -> PolygonId {
+        let live = self.slots[slot as usize]
+            .take()
+            .expect("removed slots are live");
+        for b in self.buckets_of(live.bbox) {
+            let list = &mut self.buckets[b];
+            if let Some(k) = list.iter().position(|&s| s == slot) {
+                list.swap_remove(k);
+            }
+        }
+        self.order.remove(&live.first());
+        self.by_id.remove(&live.id);
+        self.free.push(slot);
+        live.id
+    }
+
+    fn update_polygons(&mut self, changes: &mut Changes) {
+        let neighbours: &[(i64, i64)] = match self.options.connectivity {
+            Connectivity::Four => &[(0, 0), (-1, 0), (1, 0), (0, -1), (0, 1)],
+            Connectivity::Eight => &[
+                (0, 0),
+                (-1, 0),
+                (1, 0),
+                (0, -1),
+                (0, 1),
+                (-1, -1),
+                (1, -1),
+                (-1, 1),
+                (1, 1),
+            ],
+        };
+        // Per edited cell, the polygons it touches: those holding it or a cell
+        // next to it (by the connectivity), as of the last update.
+        let cells: Vec<(u32, u32)> = self.pending.keys().copied().collect();
+        let mut touches: Vec<Vec<u32>> = Vec::with_capacity(cells.len());
+        for &(y, x) in &cells {
+            let mut t = Vec::new();
+            if self.old_get(x as i64, y as i64) {
+                // Its solid neighbours (by the connectivity) were in its own polygon.
+                touches.push(vec![self.old_slot(x, y)]);
+                continue;
+            }
+            for &(dx, dy) in &neighbours[1..] {
+                let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                if self.old_get(nx, ny) {
+                    let s = self.old_slot(nx as u32, ny as u32);
+                    if !t.contains(&s) {
+                        t.push(s);
+                    }
+                }
+            }
+            touches.push(t);
+        }
+        let groups = self.groups(&cells, &touches);
+        // Every polygon of the new grid made of a group's touched polygons'
+        // cells or edited cells lies inside the group's window, and is one of
+        // the window's own polygons: trace the window, keep those.
+        let opts = self.outline_options();
+        let mut fresh: Vec<((i32, i32), Polygon)> = Vec::new();
+        let mut touched_all: BTreeSet<u32> = BTreeSet::new();
+        for group in &groups {
+            let [x0, y0, x1, y1] = group.window;
+            let window = self
+                .grid
+                .crop(x0, y0, x1 - x0, y1 - y0)
+                .expect("a window of the grid is a valid grid");
+            let traced = self.tracer.outlines(&window, &opts);
+            for p in traced.polygons() {
+                // Its first vertex is the top-left corner of one of its cells.
+                let v = p.outer()[0];
+                let (cx, cy) = (v.x as u32 + x0, v.y as u32 + y0);
+                let ours = group.cells.contains(&(cy, cx))
+                    || (!self.pending.contains_key(&(cy, cx))
+                        && group.touched.contains(&self.old_slot(cx, cy)));
+                if ours {
+                    let (dx, dy) = (x0 as i32, y0 as i32);
+                    let moved = |r: &[Point]| -> Vec<Point> {
+                        r.iter().map(|q| Point::new(q.x + dx, q.y + dy)).collect()
+                    };
+                    let polygon = Polygon {
+                        outer: moved(p.outer()),
+                        holes: p.holes().map(moved).collect(),
+                    };
+                    fresh.push((polygon.outer[0].yx(), polygon));
+                }
+            }
+            if (x1 - x0) as u64 * (y1 - y0) as u64 > 1 << 18 {
+                // A large trace leaves large scratch buffers that every later
+                // small trace would clear again: start afresh.
+                self.tracer = Tracer::new();
+            }
+            touched_all.extend(group.touched.iter().copied());
+        }
+        let mut removed: Vec<PolygonId> = touched_all.iter().map(|&s| self.remove(s)).collect();
+        removed.sort_unstable();
+        changes.removed = removed;
+        fresh.sort_by_key(|(first, _)| *first);
+        for (_, polygon) in fresh {
+            let id = self.insert_owned(&polygon);
+            changes.added.push((id, polygon));
+        }
+    }
+
+    /// Groups edited cells whose new polygons may meet: cells touching the
+    /// same polygon, and cells whose windows (their own cell and the
+    /// bounding boxes of what they touch, grown by a cell) overlap. A new
+    /// polygon never reaches past its group's window.
+    fn groups(&self, cells: &[(u32, u32)], touches: &[Vec<u32>]) -> Vec<Group> {
+        let n = cells.len();
+        let mut parent: Vec<usize> = (0..n).collect();
+        fn find(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        fn union(parent: &mut [usize], a: usize, b: usize) -> bool {
+            let (ra, rb) = (find(parent, a), find(parent, b));
+            if ra != rb {
+                parent[ra.max(rb)] = ra.min(rb);
+            }
+            ra != rb
+        }
+        // Cells touching the same polygon.
+        let mut first_of: HashMap<u32, usize> = HashMap::new();
+        for (i, t) in touches.iter().enumerate() {
+            for &s in t {
+                let f = *first_of.entry(s).or_insert(i);
+                union(&mut parent, f, i);
+            }
+        }
+        // Then windows that overlap, until none do.
+        loop {
+            let mut rects: BTreeMap<usize, [u32; 4]> = BTreeMap::new();
+            for i in 0..n {
+                let r = find(&mut parent, i);
+                let (y, x) = cells[i];
+                let mut b = [x, y, x + 1, y + 1];
+                for &s in &touches[i] {
+                    let bb = self.slots[s as usize].as_ref().expect("live").bbox;
+                    b = [
+                        b[0].min(bb[0]),
+                        b[1].min(bb[1]),
+                        b[2].max(bb[2]),
+                        b[3].max(bb[3]),
+                    ];
+                }
+                let e = rects.entry(r).or_insert(b);
+                *e = [
+                    e[0].min(b[0]),
+                    e[1].min(b[1]),
+                    e[2].max(b[2]),
+                    e[3].max(b[3]),
+                ];
+            }
+            // Buckets of 64 × 64 cells: windows meeting in a bucket are compared.
+            let mut buckets: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+            let mut merged = false;
+            for (&r, b) in &rects {
+                let grown = [
+                    b[0].saturating_sub(1),
+                    b[1].saturating_sub(1),
+                    b[2] + 1,
+                    b[3] + 1,
+                ];
+                for by in grown[1] / 64..=(grown[3] - 1) / 64 {
+                    for bx in grown[0] / 64..=(grown[2] - 1) / 64 {
+                        let list = buckets.entry((bx, by)).or_default();
+                        for &other in list.iter() {
+                            let o = rects[&other];
+                            let meet = grown[0] < o[2]
+                                && o[0] < grown[2]
+                                && grown[1] < o[3]
+                                && o[1] < grown[3];
+                            if meet && union(&mut parent, r, other) {
+                                merged = true;
+                            }
+                        }
+                        list.push(r);
+                    }
+                }
+            }
+            if !merged {
+                let mut groups: BTreeMap<usize, Group> = BTreeMap::new();
+                for i in 0..n {
+                    let r = find(&mut parent, i);
+                    let g = groups.entry(r).or_insert_with(|| Group {
+                        window: rects[&r],
+                        touched: BTreeSet::new(),
+                        cells: BTreeSet::new(),
+                    });
+                    g.cells.insert(cells[i]);
+                    g.touched.extend(touches[i].iter().copied());
+                }
+                return groups.into_values().collect();
+            }
+        }
+    }
+
+    // --- chunks ---------------------------------------------------------
+
+    fn update_chunks(&mut self, changes: &mut Changes) {
+        let cs = self.options.chunk_size;
+        let (cw, ch) = (self.chunks_x, self.grid.height().div_ceil(cs));
+        // A cell's own chunk, and the chunk across a border it lies on: whether
+        // the border's edge there is an outline edge depends on both cells.
+        let mut dirty: BTreeSet<(u32, u32)> = BTreeSet::new();
+        for &(y, x) in self.pending.keys() {
+            let (cx, cy) = (x / cs, y / cs);
+            dirty.insert((cy, cx));
+            if x % cs == 0 && cx > 0 {
+                dirty.insert((cy, cx - 1));
+            }
+            if x % cs == cs - 1 && cx + 1 < cw {
+                dirty.insert((cy, cx + 1));
+            }
+            if y % cs == 0 && cy > 0 {
+                dirty.insert((cy - 1, cx));
+            }
+            if y % cs == cs - 1 && cy + 1 < ch {
+                dirty.insert((cy + 1, cx));
+            }
+        }
+        for (cy, cx) in dirty {
+            let new = self.chunk(cx, cy);
+            let i = (cy * cw + cx) as usize;
+            if self.chunks[i] != new {
+                self.chunks[i] = new.clone();
+                changes.chunks.push(new);
+            }
+        }
+    }
+
+    /// Chunk (cx, cy)'s colliders from the current grid.
+    fn chunk(&mut self, cx: u32, cy: u32) -> ChunkColliders {
+        let cs = self.options.chunk_size;
+        let (x0, y0) = (cx * cs, cy * cs);
+        let (w, h) = (
+            cs.min(self.grid.width() - x0),
+            cs.min(self.grid.height() - y0),
+        );
+        let mut out = ChunkColliders {
+            chunk: (cx, cy),
+            cells: Rect::new(x0, y0, w, h),
+            ..ChunkColliders::default()
+        };
+        let window = self
+            .grid
+            .crop(x0, y0, w, h)
+            .expect("a window of the grid is a valid grid");
+        if window.count_solid() == 0 {
+            return out;
+        }
+        let off = Point::new(x0 as i32, y0 as i32);
+        match self.options.colliders {
+            Colliders::Polygons => {}
+            Colliders::ChunkChains => {
+                let opts = self.outline_options();
+                let (traced, moved, pieces) = &mut self.scratch;
+                self.tracer.outlines_into(&window, &opts, traced);
+                let bounds = [x0 as i32, y0 as i32, (x0 + w) as i32, (y0 + h) as i32];
+                for ring in traced.rings() {
+                    moved.clear();
+                    moved.extend(ring.iter().map(|&p| Point::new(p.x + off.x, p.y + off.y)));
+                    split_ring(&self.grid, moved, bounds, pieces, &mut out.chains);
+                }
+            }
+            Colliders::ChunkPieces(mode) => {
+                let opts = BuildOptions::default()
+                    .with_mode(mode)
+                    .with_connectivity(self.options.connectivity);
+                let geometry = self.tracer.build(&window, &opts);
+                let rings = geometry.rings().map(|r| {
+                    r.iter()
+                        .map(|&p| Point::new(p.x + off.x, p.y + off.y))
+                        .collect()
+                });
+                if mode.is_pieces() {
+                    out.pieces = rings.collect();
+                } else {
+                    // Outlines or bridged rings clipped to the chunk: closed chains.
+                    out.chains = rings
+                        .map(|points| Chain {
+                            points,
+                            closed: true,
+                        })
+                        .collect();
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Whether the rings of a polygon enclose the centre of cell (x, y): an
+/// odd number of its vertical edges cross the ray from the centre to the left.
+fn encloses(flat: &FlatRings, x: u32, y: u32) -> bool {
+    let (x, y) = (x as i32, y as i32);
+    let mut inside = false;
+    for ring in flat.rings() {
+        let n = ring.len();
+        for i in 0..n {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            if a.x == b.x && a.x <= x && a.y.min(b.y) <= y && y < a.y.max(b.y) {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// Splits a chunk's ring into chains: its edges less the units along the
+/// chunk's border `[x0, y0, x1, y1]` whose cell across the border is solid
+/// (those are cuts, not outline).
+fn split_ring(
+    grid: &Grid,
+    ring: &[Point],
+    bounds: [i32; 4],
+    pieces: &mut Vec<(Point, Point, bool)>,
+    out: &mut Vec<Chain>,
+) {
+    let [x0, y0, x1, y1] = bounds;
+    // Pieces of edges: (from, to, kept).
+    pieces.clear();
+    let n = ring.len();
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        // The cell across the border from the unit square at p..p+d, if the
+        // edge lies along the border.
+        // (dx, dy): the step from a unit's cell inside to the cell across.
+        let side: Option<(i64, i64)> = if a.x == b.x && a.x == x0 {
+            Some((-1, 0))
+        } else if a.x == b.x && a.x == x1 {
+            Some((0, 0))
+        } else if a.y == b.y && a.y == y0 {
+            Some((0, -1))
+        } else if a.y == b.y && a.y == y1 {
+            Some((0, 0))
+        } else {
+            None
+        };
+        let across = side.map(|(dx, dy)| {
+            move |p: Point, q: Point| (p.x.min(q.x) as i64 + dx, p.y.min(q.y) as i64 + dy)
+        });
+        let Some(across) = across else {
+            pieces.push((a, b, true));
+            continue;
+        };
+        let d = Point::new((b.x - a.x).signum(), (b.y - a.y).signum());
+        let len = (b.x - a.x).abs().max((b.y - a.y).abs());
+        let mut from = a;
+        let mut kept = None;
+        for k in 0..len {
+            let p = Point::new(a.x + d.x * k, a.y + d.y * k);
+            let q = Point::new(p.x + d.x, p.y + d.y);
+            let (cx, cy) = across(p, q);
+            let keep = !grid.get_i(cx, cy);
+            match kept {
+                Some(k) if k != keep => {
+                    pieces.push((from, p, k));
+                    from = p;
+                }
+                _ => {}
+            }
+            kept = Some(keep);
+        }
+        pieces.push((from, b, kept.unwrap_or(true)));
+    }
+    let Some(cut) = pieces.iter().position(|p| !p.2) else {
+        out.push(Chain {
+            points: ring.to_vec(),
+            closed: true,
+        });
+        return;
+    };
+    let mut chain: Vec<Point> = Vec::new();
+    for k in 1..=pieces.len() {
+        let (from, to, keep) = pieces[(cut + k) % pieces.len()];
+        if keep {
+            if chain.is_empty() {
+                chain.push(from);
+            }
+            chain.push(to);
+        } else if !chain.is_empty() {
+            out.push(Chain {
+                points: std::mem::take(&mut chain),
+                closed: false,
+            });
+        }
+    }
+    if !chain.is_empty() {
+        out.push(Chain {
+            points: chain,
+            closed: false,
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::outlines;
+
+    fn fresh(grid: &Grid, c: Connectivity) -> Vec<Polygon> {
+        outlines(grid, &OutlineOptions::default().with_connectivity(c)).to_polygons()
+    }
+
+    fn now(live: &LiveMap) -> Vec<Polygon> {
+        live.polygons().map(|(_, p)| p.to_polygon()).collect()
+    }
+
+    #[test]
+    fn merging_and_splitting_keep_untouched_ids() {
+        // Two blocks, and a third far away.
+        let grid = Grid::from_fn(12, 3, |x, _| x < 2 || (3..5).contains(&x) || x >= 10).unwrap();
+        let mut live = LiveMap::new(grid, &LiveOptions::default());
+        let far = live.polygon_at(11, 1).unwrap();
+        live.set(2, 1, true).unwrap(); // joins the first two
+        let c = live.update();
+        assert_eq!((c.removed.len(), c.added.len()), (2, 1));
+        assert_eq!(live.polygon_at(11, 1), Some(far));
+        assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
+        live.set(2, 1, false).unwrap(); // splits them again
+        let c = live.update();
+        assert_eq!((c.removed.len(), c.added.len()), (1, 2));
+        // New ids, never reused.
+        assert!(c.added.iter().all(|(id, _)| id.get() >= 4));
+        assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
+    }
+
+    #[test]
+    fn an_edit_undone_before_the_update_changes_nothing() {
+        let grid = Grid::from_fn(4, 4, |x, _| x == 1).unwrap();
+        let mut live = LiveMap::new(grid, &LiveOptions::default());
+        live.set(2, 2, true).unwrap();
+        live.set(2, 2, false).unwrap();
+        assert!(!live.has_pending());
+        assert!(live.update().is_empty());
+    }
+
+    #[test]
+    fn edge_cells_lie_left_of_every_edge() {
+        let grid = Grid::from_fn(5, 4, |x, y| (x + y) % 3 != 0).unwrap();
+        for c in [Connectivity::Four, Connectivity::Eight] {
+            let out = outlines(&grid, &OutlineOptions::default().with_connectivity(c));
+            for ring in out.rings() {
+                for e in 0..ring.len() {
+                    let (a, b) = (ring[e], ring[(e + 1) % ring.len()]);
+                    let len = (b.x - a.x).abs() + (b.y - a.y).abs();
+                    for k in 0..len {
+                        let (x, y) = edge_cell(ring, e, k as f64 + 0.5).unwrap();
+                        assert!(grid.get(x, y), "{ring:?} edge {e} at {k}");
+                    }
+                    assert_eq!(
+                        edge_cell(ring, e, len as f64),
+                        edge_cell(ring, e, len as f64 - 0.5)
+                    );
+                    assert_eq!(edge_cell(ring, e, -0.1), None);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn chains_leave_out_the_cuts_between_chunks() {
+        // A floor one tile thick across 3 chunks of 4.
+        let grid = Grid::from_fn(12, 4, |_, y| y == 3).unwrap();
+        let opts = LiveOptions::default()
+            .with_chunk_size(4)
+            .with_colliders(Colliders::ChunkChains);
+        let live = LiveMap::new(grid, &opts);
+        let chunks: Vec<_> = live.chunks().collect();
+        assert_eq!(chunks.len(), 3);
+        let p = |x, y| Point::new(x, y);
+        // Solid on the left: the bottom runs right to left, up the map's
+        // edge, the top left to right; the cut at x = 4 is left out.
+        assert_eq!(
+            chunks[0].chains,
+            [Chain {
+                points: vec![p(4, 4), p(0, 4), p(0, 3), p(4, 3)],
+                closed: false
+            }]
+        );
+        assert_eq!(
+            chunks[1].chains,
+            [
+                Chain {
+                    points: vec![p(8, 4), p(4, 4)],
+                    closed: false
+                },
+                Chain {
+                    points: vec![p(4, 3), p(8, 3)],
+                    closed: false
+                }
+            ]
+        );
+        assert_eq!(
+            chunks[2].chains,
+            [Chain {
+                points: vec![p(8, 3), p(12, 3), p(12, 4), p(8, 4)],
+                closed: false
+            }]
+        );
+    }
+
+    #[test]
+    fn a_chunk_edit_rebuilds_its_chunk_and_the_neighbour_across_a_border() {
+        let grid = Grid::from_fn(8, 8, |_, y| y >= 6).unwrap();
+        let opts = LiveOptions::default()
+            .with_chunk_size(4)
+            .with_colliders(Colliders::ChunkChains);
+        let mut live = LiveMap::new(grid, &opts);
+        live.set(1, 5, true).unwrap(); // inside chunk (0, 1), not on a vertical border
+        let c = live.update();
+        assert_eq!(
+            c.chunks.iter().map(|c| c.chunk).collect::<Vec<_>>(),
+            [(0, 1)]
+        );
+        live.set(3, 4, true).unwrap(); // on the border with (1, 1) and with (0, 0)
+        let c = live.update();
+        // (0, 0) has no solid next to it across y = 4, so only (0, 1) changes.
+        assert_eq!(
+            c.chunks.iter().map(|c| c.chunk).collect::<Vec<_>>(),
+            [(0, 1)]
+        );
+        live.set(4, 4, true).unwrap(); // across from (3, 4): both chunks change
+        let c = live.update();
+        assert_eq!(
+            c.chunks.iter().map(|c| c.chunk).collect::<Vec<_>>(),
+            [(0, 1), (1, 1)]
+        );
+    }
+}
