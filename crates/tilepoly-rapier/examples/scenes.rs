@@ -54,7 +54,41 @@ fn main() {
         let name = match ground {
             Ground::Shape(s) => format!("{s:?}"),
             Ground::TileCuboids => "one cuboid per tile".into(),
+            Ground::Live(c, n) => format!("live {c:?}, chunks of {n}"),
         };
         println!("| {name} | {} |", cells.join(" | "));
+    }
+    live_chunks();
+}
+
+/// The live-map table (`docs/live.md`): a 100-tile floor cut every 16 tiles.
+fn live_chunks() {
+    use tilepoly::{Colliders, Mode};
+    let grounds = [
+        Ground::Live(Colliders::Polygons, 16),
+        Ground::Live(Colliders::ChunkChains, 16),
+        Ground::Live(Colliders::ChunkPieces(Mode::Outlines), 16),
+        Ground::Live(Colliders::ChunkPieces(Mode::Slabs), 16),
+        Ground::Live(Colliders::ChunkPieces(Mode::Rects), 16),
+    ];
+    let flat = floor(100, 1);
+    println!();
+    println!("| live colliders, 100-tile floor cut every 16 | ball | capsule | box |");
+    println!("|---|---|---|---|");
+    for ground in grounds {
+        let mut cells = Vec::new();
+        for body in Body::ALL {
+            let m = Motion::on_floor(body, 1.0, 5.0, 1.0, 8.0, 10.0);
+            let run = slide(&flat, ground, body, 1.0, m);
+            cells.push(format!(
+                "{} spikes, {:.1} m lost",
+                run.spikes,
+                lost(&run, 8.0, 10.0)
+            ));
+        }
+        let Ground::Live(c, _) = ground else {
+            unreachable!()
+        };
+        println!("| {c:?} | {} |", cells.join(" | "));
     }
 }

@@ -42,6 +42,10 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod live;
+
+pub use live::{chunk_colliders, polygon_collider, LiveColliders};
+
 use rapier2d::geometry::{ColliderBuilder, SharedShape, TriMeshBuilderError};
 use rapier2d::math::{Pose, Vector};
 use rapier2d::parry::shape::PolylineFlags;

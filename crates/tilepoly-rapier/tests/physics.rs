@@ -7,7 +7,7 @@ mod scenes;
 
 use rapier2d::prelude::*;
 use scenes::*;
-use tilepoly::Grid;
+use tilepoly::{Colliders, Grid};
 
 #[test]
 fn flat_floors_do_not_snag_with_the_default_shapes() {
@@ -181,5 +181,49 @@ fn bodies_dropped_into_a_cave_stay_out_of_the_solid() {
                 );
             }
         }
+    }
+}
+
+#[test]
+fn bodies_cross_chunk_borders_of_live_chains_without_snagging() {
+    // A 100 m floor cut every 16 m: chains per chunk hold only the outline's
+    // own edges, so the cuts are not there to bump on.
+    let grid = floor(100, 1);
+    for chunk in [16, 7] {
+        for body in [Body::Ball, Body::Capsule, Body::Box] {
+            let m = Motion::on_floor(body, 1.0, 5.0, 1.0, 8.0, 10.0);
+            let run = slide(
+                &grid,
+                Ground::Live(Colliders::ChunkChains, chunk),
+                body,
+                1.0,
+                m,
+            );
+            assert_eq!(run.spikes, 0, "chunk {chunk} {body:?}: {run:?}");
+            assert!(
+                lost(&run, 8.0, 10.0) < 0.5,
+                "chunk {chunk} {body:?}: {run:?}"
+            );
+        }
+    }
+    // Whole live polygons: one ring, nothing to bump on either.
+    for body in [Body::Ball, Body::Capsule] {
+        let m = Motion::on_floor(body, 1.0, 5.0, 1.0, 8.0, 10.0);
+        let run = slide(&grid, Ground::Live(Colliders::Polygons, 16), body, 1.0, m);
+        assert_eq!(run.spikes, 0, "{body:?}: {run:?}");
+    }
+}
+
+#[test]
+fn closed_rings_per_chunk_snag_where_chains_do_not() {
+    // The control: the same floor clipped into one closed ring per chunk
+    // bumps at the cuts, as per-chunk cuboids do.
+    let grid = floor(100, 1);
+    for body in [Body::Ball, Body::Capsule] {
+        let m = Motion::on_floor(body, 1.0, 5.0, 1.0, 8.0, 10.0);
+        let ground = Ground::Live(Colliders::ChunkPieces(tilepoly::Mode::Outlines), 16);
+        let run = slide(&grid, ground, body, 1.0, m);
+        assert!(run.spikes > 10, "{body:?}: {run:?}");
+        assert!(lost(&run, 8.0, 10.0) > 1.0, "{body:?}: {run:?}");
     }
 }

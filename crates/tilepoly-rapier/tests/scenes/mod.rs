@@ -4,8 +4,8 @@
 #![allow(dead_code)] // each user takes its own subset
 
 use rapier2d::prelude::*;
-use tilepoly::Grid;
-use tilepoly_rapier::{grid_colliders, ColliderShape, RapierOptions};
+use tilepoly::{Colliders, Grid, LiveMap, LiveOptions, Transform};
+use tilepoly_rapier::{grid_colliders, ColliderShape, LiveColliders, RapierOptions};
 
 pub const DT: f32 = 1.0 / 60.0;
 /// A step whose upward velocity exceeds this is a spike: a bump no flat floor should give.
@@ -49,6 +49,9 @@ pub enum Ground {
     Shape(ColliderShape),
     /// One cuboid per solid tile.
     TileCuboids,
+    /// A live map's colliders, per polygon or per chunk of this size
+    /// (`tilepoly_rapier::LiveColliders`, oriented polylines for chains).
+    Live(Colliders, u32),
 }
 
 /// The shapes this crate recommends for bodies that slide: the default and
@@ -86,6 +89,16 @@ pub fn world(grid: &Grid, ground: Ground) -> PhysicsWorld {
                 }
             }
             v
+        }
+        Ground::Live(colliders, size) => {
+            let opts = LiveOptions::default()
+                .with_colliders(colliders)
+                .with_chunk_size(size);
+            let live = LiveMap::new(grid.clone(), &opts);
+            let t = Transform::for_grid(grid).with_y_up();
+            let rapier = RapierOptions::default().with_friction(0.0);
+            LiveColliders::new(&live, &t, &rapier, &mut w).expect("rapier accepts live colliders");
+            Vec::new()
         }
     };
     for c in colliders {
