@@ -98,6 +98,16 @@ pub struct Args {
     /// coordinates, instead of every level at the origin.
     #[arg(long)]
     pub place_levels: bool,
+
+    /// Replay an edit script (`set X Y 0|1`, `fill X Y W H 0|1`, `class NAME`, `update`;
+    /// see docs/cli.md) on a live map and write each update's changes as a line of JSON.
+    #[arg(long, value_name = "SCRIPT")]
+    pub edits: Option<PathBuf>,
+
+    /// With --edits: colliders per chunk of N × N cells (chains of the outline's own edges,
+    /// or the pieces of --mode per chunk), so an edit rebuilds only the chunks it touches.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub chunk_size: Option<u32>,
 }
 
 impl Args {
@@ -123,6 +133,40 @@ impl Args {
                         .map_or("?".into(), |v| v.get_name().to_string())
                 ),
             ));
+        }
+        let conflict =
+            |msg: String| Err(Args::command().error(clap::error::ErrorKind::ArgumentConflict, msg));
+        if self.chunk_size.is_some() && self.edits.is_none() {
+            return conflict("--chunk-size applies to --edits only".into());
+        }
+        if self.edits.is_some() {
+            if self.format.is_some_and(|f| f != Format::Json)
+                || self.output.as_deref().is_some_and(|o| {
+                    o.extension().and_then(|e| e.to_str()).is_some_and(|e| {
+                        !e.eq_ignore_ascii_case("json") && !e.eq_ignore_ascii_case("jsonl")
+                    })
+                })
+            {
+                return conflict(
+                    "--edits writes JSON lines: the output must be .json or .jsonl".into(),
+                );
+            }
+            if self.place_levels {
+                return conflict(
+                    "--edits works on one map; --place-levels cannot be combined with it".into(),
+                );
+            }
+            if self.chunk_size.is_none() && self.mode != ModeArg::Outlines {
+                return conflict(
+                    "--edits keeps whole polygons (--mode outlines) unless --chunk-size is given"
+                        .into(),
+                );
+            }
+            if self.mode == ModeArg::Bridged {
+                return conflict(
+                    "--edits with --chunk-size makes chains or pieces, not bridged rings".into(),
+                );
+            }
         }
         let tiled_out = self.format == Some(Format::Tiled)
             || (self.format.is_none() && self.output.as_deref().is_some_and(is_tiled_path));

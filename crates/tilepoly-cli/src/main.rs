@@ -4,6 +4,7 @@
 //! standard error naming the file and the cause), 2 usage error.
 
 mod args;
+mod edits;
 mod run;
 
 use clap::Parser;

@@ -44,6 +44,9 @@ pub fn run(args: &Args) -> Result<()> {
             if loaded.warnings.len() == 1 { "" } else { "s" }
         );
     }
+    if let Some(script) = &args.edits {
+        return crate::edits::replay(args, &input.name, script, &loaded);
+    }
     // Only Tiled output needs the input again.
     let original = if matches!(out, Out::Tiled(_)) {
         bytes
@@ -220,18 +223,24 @@ fn build(args: &Args, loaded: &Loaded) -> Document {
             MapGeometry::new(map, classes)
         })
         .collect();
-    let mut transform = Transform::default()
-        .with_tile_size(args.tile_size.width, args.tile_size.height)
-        .with_origin(args.origin.0, args.origin.1)
-        .with_reverse(args.reverse);
-    if args.y_up {
-        transform = transform.with_y_up();
-    }
-    let mut doc = Document::of_maps(transform, maps);
+    let mut doc = Document::of_maps(world_transform(args), maps);
     if args.place_levels {
         doc = doc.with_placed_levels();
     }
     doc
+}
+
+/// `--tile-size`, `--origin`, `--y-up`, `--reverse` as a transform (without a map's extent).
+pub(crate) fn world_transform(args: &Args) -> Transform {
+    let transform = Transform::default()
+        .with_tile_size(args.tile_size.width, args.tile_size.height)
+        .with_origin(args.origin.0, args.origin.1)
+        .with_reverse(args.reverse);
+    if args.y_up {
+        transform.with_y_up()
+    } else {
+        transform
+    }
 }
 
 /// A usage error found after reading the map (exit status 2, as clap's).
@@ -348,7 +357,7 @@ fn same_file(a: &Path, b: &Path) -> bool {
 /// (`/dev/null`, a FIFO, a terminal) is written in place, since renaming over
 /// it would replace the device with a file; a symbolic link is followed, so
 /// the link stays and its target gets the new content.
-fn write_atomically(
+pub(crate) fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<()> {

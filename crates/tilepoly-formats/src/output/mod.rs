@@ -7,12 +7,14 @@
 
 mod geojson;
 mod json;
+mod live;
 mod svg;
 #[cfg(feature = "tiled")]
 mod tiled;
 
 pub use geojson::write_geojson;
 pub use json::{write_json, SCHEMA_VERSION};
+pub use live::write_changes;
 pub use svg::write_svg;
 #[cfg(feature = "tiled")]
 pub use tiled::{write_tiled, write_tiled_moved, Moved, TiledForm};
