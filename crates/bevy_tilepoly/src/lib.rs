@@ -38,8 +38,10 @@ use tilepoly::{build, BuildOptions, Connectivity, Geometry, Grid, Mode, Transfor
 
 #[cfg(feature = "formats")]
 mod asset;
+mod live;
 #[cfg(feature = "formats")]
 pub use asset::{TileMapAsset, TileMapHandle, TileMapLoader};
+pub use live::{LiveKey, LiveTileCollider, LiveTileColliders};
 
 /// Which colliders [`TilepolyPlugin`] makes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect)]
@@ -184,7 +186,7 @@ pub struct TilepolyPlugin;
 
 impl Plugin for TilepolyPlugin {
     fn build(&self, app: &mut App) {
-        app.add_systems(PreUpdate, rebuild);
+        app.add_systems(PreUpdate, (rebuild, live::update_live));
         #[cfg(feature = "formats")]
         asset::register(app);
     }

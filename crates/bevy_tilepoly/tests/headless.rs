@@ -6,9 +6,12 @@
 use avian2d::prelude::*;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use bevy_tilepoly::{TileCollider, TileColliders, TileMapHandle, TileShape, TilepolyPlugin};
+use bevy_tilepoly::{
+    LiveKey, LiveTileCollider, LiveTileColliders, TileCollider, TileColliders, TileMapHandle,
+    TileShape, TilepolyPlugin,
+};
 use std::time::Duration;
-use tilepoly::Grid;
+use tilepoly::{Colliders, Grid, LiveOptions};
 
 /// A headless app at 60 Hz, its assets read from `testdata/maps`.
 fn app() -> App {
@@ -185,4 +188,111 @@ fn a_tiled_map_loads_through_the_asset_server() {
         .counts()
         .0;
     assert_eq!(colliders(&mut app).len(), polygons);
+}
+
+fn live_tags(app: &mut App) -> Vec<(Entity, LiveTileCollider)> {
+    let mut q = app.world_mut().query::<(Entity, &LiveTileCollider)>();
+    let mut v: Vec<_> = q.iter(app.world()).map(|(e, t)| (e, t.clone())).collect();
+    v.sort_by_key(|(_, t)| t.key);
+    v
+}
+
+#[test]
+fn live_chunks_replace_only_what_an_edit_touched() {
+    let mut app = app();
+    let opts = LiveOptions::default()
+        .with_colliders(Colliders::ChunkChains)
+        .with_chunk_size(16);
+    let map = app
+        .world_mut()
+        .spawn((
+            LiveTileColliders::new(floor(200), &opts),
+            Transform::default(),
+        ))
+        .id();
+    app.update();
+    let before = live_tags(&mut app);
+    assert_eq!(before.len(), 13, "one collider per chunk with solid cells");
+    // A ball rolls over the chunks (it bumps at their borders in avian:
+    // see LiveTileColliders' docs) and stays on the floor.
+    let (_, end) = roll(&mut app, 300);
+    assert!(end.x > 20.0 && end.y > 1.0, "{end:?}");
+    // Dig a hole at x = 100..104 (chunk 6): only that chunk's collider changes.
+    {
+        let mut tiles = app.world_mut().get_mut::<LiveTileColliders>(map).unwrap();
+        for x in 100..104 {
+            tiles.set("solid", x, 10, false).unwrap();
+        }
+    }
+    app.update();
+    let after = live_tags(&mut app);
+    assert_eq!(after.len(), 13);
+    let changed: Vec<LiveKey> = before
+        .iter()
+        .zip(&after)
+        .filter(|(b, a)| b.0 != a.0)
+        .map(|(_, a)| a.1.key)
+        .collect();
+    assert_eq!(changed, [LiveKey::Chunk(6, 0)]);
+}
+
+#[test]
+fn live_polygons_keep_the_entities_of_untouched_polygons() {
+    let mut app = app();
+    let map = app
+        .world_mut()
+        .spawn((
+            LiveTileColliders::new(floor(60), &LiveOptions::default()),
+            Transform::default(),
+        ))
+        .id();
+    app.update();
+    let floor_entity = live_tags(&mut app)[0].0;
+    // Whole polygons: nothing to bump on.
+    let (spikes, end) = roll(&mut app, 300);
+    assert_eq!(spikes, 0, "ended at {end:?}");
+    for e in live_ball(&mut app) {
+        app.world_mut().despawn(e);
+    }
+    // A block in the air: one collider more, the floor's entity kept.
+    app.world_mut()
+        .get_mut::<LiveTileColliders>(map)
+        .unwrap()
+        .set("solid", 30, 3, true)
+        .unwrap();
+    app.update();
+    let tags = live_tags(&mut app);
+    assert_eq!(tags.len(), 2);
+    assert!(tags.iter().any(|(e, _)| *e == floor_entity));
+    // Dig a hole 8 wide through the floor: the floor polygon is replaced by two.
+    app.world_mut()
+        .get_mut::<LiveTileColliders>(map)
+        .unwrap()
+        .set("solid", 20, 10, false)
+        .unwrap();
+    {
+        let mut tiles = app.world_mut().get_mut::<LiveTileColliders>(map).unwrap();
+        for x in 21..28 {
+            tiles.set("solid", x, 10, false).unwrap();
+        }
+    }
+    app.update();
+    let tags = live_tags(&mut app);
+    assert_eq!(tags.len(), 3);
+    assert!(tags.iter().all(|(e, _)| *e != floor_entity));
+    // A ball rolling from x = 5 falls through the hole.
+    let (_, end) = roll(&mut app, 300);
+    assert!(
+        end.y < 0.0,
+        "the ball should fall through the hole: {end:?}"
+    );
+}
+
+/// The dynamic bodies (balls) in the world.
+fn live_ball(app: &mut App) -> Vec<Entity> {
+    let mut q = app.world_mut().query::<(Entity, &RigidBody)>();
+    q.iter(app.world())
+        .filter(|(_, b)| **b == RigidBody::Dynamic)
+        .map(|(e, _)| e)
+        .collect()
 }

@@ -120,7 +120,7 @@ fn bench(c: &mut Criterion) {
             let m = live.memory();
             let cells = size as f64 * size as f64;
             report.push(format!(
-                "memory {k}/{size}: grid {:.3} B/cell; live map {:.3} B/cell (grid + index; {:.2}× the grid) + output {:.2} B/cell; chunked: + output {:.2} B/cell",
+                "memory {k}/{size}: grid {:.3} B/cell; live map {:.3} B/cell (grid + index; {:.2}× the grid) + output {:.2} B/cell (polygons and their bookkeeping); chunked: + output {:.2} B/cell",
                 m.grid as f64 / cells,
                 (m.grid + m.index) as f64 / cells,
                 (m.grid + m.index) as f64 / m.grid as f64,

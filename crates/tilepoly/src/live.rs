@@ -362,10 +362,11 @@ pub fn edge_cell(ring: &[Point], edge: usize, distance: f64) -> Option<(u32, u32
 pub struct Memory {
     /// The grid: one bit per cell.
     pub grid: usize,
-    /// What finds a cell's polygon and the polygons in order: per row, one
-    /// entry per solid run (8 bytes), plus an entry per polygon.
+    /// What finds a cell's polygon: a list per 32 × 32 cells, 4 bytes per
+    /// polygon in each list whose cells its bounding box meets.
     pub index: usize,
-    /// The colliders themselves: polygons or chunks.
+    /// The colliders themselves (polygons or chunks) with what orders and
+    /// names them (about 56 bytes per polygon) and edits not yet updated.
     pub output: usize,
 }
 
@@ -684,8 +685,8 @@ impl LiveMap {
         }
         Memory {
             grid,
-            index: buckets + maps,
-            output,
+            index: buckets,
+            output: output + maps,
         }
     }
 
