@@ -99,6 +99,11 @@ pub struct Args {
     #[arg(long)]
     pub place_levels: bool,
 
+    /// JSON: write where each polygon or piece came from — its cell count and bounding box,
+    /// per edge the run of cells it borders, the polygon a triangle or convex piece lies in.
+    #[arg(long)]
+    pub provenance: bool,
+
     /// Replay an edit script (`set X Y 0|1`, `fill X Y W H 0|1`, `class NAME`, `update`;
     /// see docs/cli.md) on a live map and write each update's changes as a line of JSON.
     #[arg(long, value_name = "SCRIPT")]
@@ -136,6 +141,25 @@ impl Args {
         }
         let conflict =
             |msg: String| Err(Args::command().error(clap::error::ErrorKind::ArgumentConflict, msg));
+        if self.provenance {
+            let json = match self.format {
+                Some(f) => f == Format::Json,
+                None => self.output.as_deref().is_none_or(|o| {
+                    o.as_os_str() == "-"
+                        || o.extension()
+                            .and_then(|e| e.to_str())
+                            .is_none_or(|e| e.eq_ignore_ascii_case("json"))
+                }),
+            };
+            if !json || self.edits.is_some() {
+                return conflict("--provenance is written in the JSON output only (not with --edits, GeoJSON, SVG or Tiled)".into());
+            }
+            if self.mode == ModeArg::Bridged {
+                return conflict(
+                    "--provenance is written for outlines and pieces, not bridged rings".into(),
+                );
+            }
+        }
         if self.chunk_size.is_some() && self.edits.is_none() {
             return conflict("--chunk-size applies to --edits only".into());
         }

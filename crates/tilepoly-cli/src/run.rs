@@ -227,6 +227,9 @@ fn build(args: &Args, loaded: &Loaded) -> Document {
     if args.place_levels {
         doc = doc.with_placed_levels();
     }
+    if args.provenance {
+        doc = doc.with_provenance();
+    }
     doc
 }
 

@@ -2,7 +2,7 @@
 
 use super::{json_str, Coords, Document};
 use std::io::{self, Write};
-use tilepoly::{Connectivity, Mode};
+use tilepoly::{edge_cell, Connectivity, Geometry, LiveMap, LiveOptions, Mode, Point};
 
 /// The schema version written in `"version"`.
 pub const SCHEMA_VERSION: u32 = 2;
@@ -67,10 +67,23 @@ pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                 Mode::Bridged => b",\"rings\":[",
                 _ => b",\"pieces\":[",
             })?;
+            let source = if doc.provenance && mode.is_pieces() {
+                Some(Source::of(geometry))
+            } else {
+                None
+            };
             for (i, shape) in geometry.shapes().enumerate() {
                 out.write_all(if i > 0 { b",\n" } else { b"\n" })?;
                 if mode != Mode::Outlines {
-                    c.ring(out, shape.outer(), false)?;
+                    match &source {
+                        Some(src) => {
+                            out.write_all(b"{\"ring\":")?;
+                            c.ring(out, shape.outer(), false)?;
+                            src.piece(out, shape.outer(), mode)?;
+                            out.write_all(b"}")?;
+                        }
+                        None => c.ring(out, shape.outer(), false)?,
+                    }
                     continue;
                 }
                 out.write_all(b"{\"outer\":")?;
@@ -82,11 +95,156 @@ pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                     }
                     c.ring(out, hole, false)?;
                 }
-                out.write_all(b"]}")?;
+                out.write_all(b"]")?;
+                if doc.provenance {
+                    polygon_provenance(out, &c, shape.rings())?;
+                }
+                out.write_all(b"}")?;
             }
             out.write_all(b"]}")?;
         }
         out.write_all(b"]}")?;
     }
     out.write_all(b"]}\n")
+}
+
+/// A polygon's provenance: `"cells"` (its area in cells), `"bbox"` (the
+/// cells it spans, `[x0, y0, x1, y1]`, ends exclusive) and `"edges"`: per
+/// ring (outer first), per edge in output order, the run of cells on its
+/// solid side, `[first x, first y, last x, last y]` (first the cell at the
+/// edge's start). Cells are the map's own cell coordinates.
+fn polygon_provenance<'a>(
+    out: &mut impl Write,
+    c: &Coords,
+    rings: impl Iterator<Item = &'a [Point]>,
+) -> io::Result<()> {
+    let rings: Vec<&[Point]> = rings.collect();
+    let area: i128 = rings
+        .iter()
+        .map(|r| tilepoly::signed_area2(r))
+        .sum::<i128>()
+        / 2;
+    let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
+    for p in rings[0] {
+        (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
+    }
+    write!(
+        out,
+        ",\"cells\":{area},\"bbox\":[{x0},{y0},{x1},{y1}],\"edges\":["
+    )?;
+    let t = c.transform();
+    for (k, ring) in rings.iter().enumerate() {
+        if k > 0 {
+            out.write_all(b",")?;
+        }
+        out.write_all(b"[")?;
+        let pts: Vec<Point> = t.ring_order(ring).collect();
+        let n = pts.len();
+        for i in 0..n {
+            if i > 0 {
+                out.write_all(b",")?;
+            }
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            let len = (b.x - a.x).abs().max((b.y - a.y).abs()) as f64;
+            // The lattice edge runs a → b, or b → a where the output reverses rings.
+            let (first, last) = if t.reverses() {
+                let e = [b, a];
+                (edge_cell(&e, 0, len - 0.5), edge_cell(&e, 0, 0.5))
+            } else {
+                let e = [a, b];
+                (edge_cell(&e, 0, 0.5), edge_cell(&e, 0, len - 0.5))
+            };
+            let ((fx, fy), (lx, ly)) = (first.unwrap_or_default(), last.unwrap_or_default());
+            write!(out, "[{fx},{fy},{lx},{ly}]")?;
+        }
+        out.write_all(b"]")?;
+    }
+    out.write_all(b"]")
+}
+
+/// What a class's pieces came from: its polygons, found by cell.
+struct Source {
+    live: Option<LiveMap>,
+}
+
+impl Source {
+    fn of(geometry: &Geometry) -> Source {
+        // The polygons of the grid the pieces were cut from, in canonical
+        // order: a live map's first ids are those indices.
+        let live = match geometry {
+            Geometry::Pieces(p) => {
+                let (w, h) = (p.width(), p.height());
+                tilepoly::Grid::new(w, h).ok().map(|mut grid| {
+                    for ring in geometry.rings() {
+                        cells_of(ring, |x, y| {
+                            let _ = grid.set(x, y, true);
+                        });
+                    }
+                    LiveMap::new(
+                        grid,
+                        &LiveOptions::default().with_connectivity(p.connectivity()),
+                    )
+                })
+            }
+            _ => None,
+        };
+        Source { live }
+    }
+
+    /// A piece's provenance: `"cells"` (its area) and `"bbox"`; rects and
+    /// slabs cover exactly their bounding box's cells; triangles and convex
+    /// pieces say which polygon (index in the outlines) they lie in.
+    fn piece(&self, out: &mut impl Write, ring: &[Point], mode: Mode) -> io::Result<()> {
+        let area2 = tilepoly::signed_area2(ring);
+        let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
+        for p in ring {
+            (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
+        }
+        if area2 % 2 == 0 {
+            write!(out, ",\"cells\":{}", area2 / 2)?;
+        } else {
+            write!(out, ",\"cells\":{}.5", area2 / 2)?;
+        }
+        write!(out, ",\"bbox\":[{x0},{y0},{x1},{y1}]")?;
+        if matches!(mode, Mode::Triangles | Mode::Convex) {
+            // A cell holding a point inside the piece: its vertices' mean.
+            let n = ring.len() as i64;
+            let sx: i64 = ring.iter().map(|p| p.x as i64).sum();
+            let sy: i64 = ring.iter().map(|p| p.y as i64).sum();
+            let (cx, cy) = ((sx / n) as u32, (sy / n) as u32);
+            let id = self.live.as_ref().and_then(|l| l.polygon_at(cx, cy));
+            match id {
+                Some(id) => write!(out, ",\"polygon\":{id}")?,
+                None => out.write_all(b",\"polygon\":null")?,
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Calls `f` for every cell whose centre lies in `ring`, a convex piece with
+/// the solid on its left (its boundary included: a centre on a diagonal
+/// between two triangles is inside the solid, since no outline edge passes
+/// through a cell's centre).
+fn cells_of(ring: &[Point], mut f: impl FnMut(u32, u32)) {
+    let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
+    for p in ring {
+        (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
+    }
+    let n = ring.len();
+    for y in y0..y1 {
+        for x in x0..x1 {
+            // Centre (x + ½, y + ½), doubled to stay in integers.
+            let (px, py) = (2 * x as i64 + 1, 2 * y as i64 + 1);
+            let inside = (0..n).all(|i| {
+                let (a, b) = (ring[i], ring[(i + 1) % n]);
+                let (ax, ay) = (2 * a.x as i64, 2 * a.y as i64);
+                let (bx, by) = (2 * b.x as i64, 2 * b.y as i64);
+                (bx - ax) * (py - ay) - (by - ay) * (px - ax) >= 0
+            });
+            if inside {
+                f(x as u32, y as u32);
+            }
+        }
+    }
 }

@@ -38,6 +38,10 @@ pub struct Document {
     /// (LDtk levels laid out as in their world); default: every map at the
     /// transform's origin.
     pub place_levels: bool,
+    /// JSON: write where each polygon and piece came from (its cells and
+    /// bounding box, per edge the run of cells it borders; `docs/schema.md`,
+    /// "Provenance"). Default: off.
+    pub provenance: bool,
 }
 
 /// One map of a [`Document`]: where it is and its classes' geometry.
@@ -87,12 +91,19 @@ impl Document {
             transform,
             maps,
             place_levels: false,
+            provenance: false,
         }
     }
 
     /// Places each map at its world position ([`Document::place_levels`]).
     pub fn with_placed_levels(mut self) -> Document {
         self.place_levels = true;
+        self
+    }
+
+    /// Writes provenance in the JSON output ([`Document::provenance`]).
+    pub fn with_provenance(mut self) -> Document {
+        self.provenance = true;
         self
     }
 
@@ -183,6 +194,11 @@ impl Coords {
             integral: t.is_integral(),
             t,
         }
+    }
+
+    /// The transform.
+    pub fn transform(&self) -> &Transform {
+        &self.t
     }
 
     /// Writes `[x,y]`.
