@@ -83,6 +83,7 @@ fn bench(c: &mut Criterion) {
         .sample_size(20)
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(2));
+    // Chunked chains at the default chunk size (the batch group also tries others).
     let chunked = LiveOptions::default().with_colliders(Colliders::ChunkChains);
     for kind in [MapKind::Caves, MapKind::Platformer] {
         for size in [1024u32, 4096] {
@@ -140,7 +141,11 @@ fn bench(c: &mut Criterion) {
         for size in [1024u32, 4096] {
             let grid = kind.generate(size, size, 7);
             let k = kind.name();
-            for (name, opts) in [("polygons", LiveOptions::default()), ("chunked", chunked)] {
+            let mut runs = vec![("polygons".to_string(), LiveOptions::default())];
+            for n in [8, 16, 32, 64] {
+                runs.push((format!("chunked-{n}"), chunked.with_chunk_size(n)));
+            }
+            for (name, opts) in runs {
                 let mut live = LiveMap::new(grid.clone(), &opts);
                 let mut rng = Rng::new(11);
                 // What one batch re-emits, outside the timing.

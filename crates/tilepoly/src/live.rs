@@ -42,11 +42,13 @@ impl fmt::Display for PolygonId {
 /// Side of the buckets that find a cell's polygon, in cells.
 const BUCKET: u32 = 32;
 
-/// The chunk size a [`LiveOptions::default`] has, in cells: measured with
-/// `benches/live.rs` (single-tile toggles in chunked mode take about 5 µs at
-/// 16, 10 µs at 32 and 30 µs at 64 on caves 4096²; 32 keeps the number of
-/// colliders per map small while staying well under the 50 µs budget).
-pub const DEFAULT_CHUNK_SIZE: u32 = 32;
+/// The chunk size a [`LiveOptions::default`] has, in cells, chosen with
+/// `benches/live.rs` (`docs/live.md`, "Measured"): 1,000 random edits and one
+/// update on caves 4096² take 2.7 ms in chunks of 8, 4.1 ms in 16, 8.7 ms in
+/// 32 and 18.9 ms in 64 (a full re-trace: 61 ms); 16 keeps a 4096² map at
+/// 65,536 chunk colliders (chunks of 8 would be four times as many) while a
+/// single toggle stays at a few µs.
+pub const DEFAULT_CHUNK_SIZE: u32 = 16;
 
 /// Which colliders a [`LiveMap`] keeps (`docs/live.md`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
