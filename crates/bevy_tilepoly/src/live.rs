@@ -4,7 +4,7 @@
 use bevy::prelude::*;
 use std::collections::BTreeMap;
 use tilepoly::{
-    Changes, ChunkColliders, GridError, LiveMap, LiveOptions, Point, Polygon, PolygonId,
+    ChunkColliders, GridError, LiveMap, LiveOptions, Point, Polygon, PolygonId,
     Transform as Lattice,
 };
 
@@ -161,16 +161,7 @@ pub(crate) fn update_live(
             let changes = if started {
                 map.classes[i].1.update()
             } else {
-                let live = &map.classes[i].1;
-                Changes {
-                    added: live
-                        .polygons()
-                        .map(|(id, p)| (id, p.to_polygon()))
-                        .collect(),
-                    chunks: live.chunks().cloned().collect(),
-                    size: (live.grid().width(), live.grid().height()),
-                    ..Changes::default()
-                }
+                map.classes[i].1.snapshot()
             };
             let t = map.lattice(&map.classes[i].1);
             let class = map.classes[i].0.clone();

@@ -65,16 +65,7 @@ pub fn replay(args: &Args, name: &str, script: &Path, loaded: &Loaded) -> Result
         let mut w = w;
         // Update 0: what each class starts with.
         for (class, live) in &lives {
-            let initial = tilepoly::Changes {
-                added: live
-                    .polygons()
-                    .map(|(id, p)| (id, p.to_polygon()))
-                    .collect(),
-                chunks: live.chunks().cloned().collect(),
-                size: (live.grid().width(), live.grid().height()),
-                ..Default::default()
-            };
-            write_changes(&mut w, 0, class, &initial, &transform)?;
+            write_changes(&mut w, 0, class, &live.snapshot(), &transform)?;
         }
         Ok(())
     };

@@ -176,16 +176,7 @@ impl LiveColliders {
             polygons: BTreeMap::new(),
             chunks: BTreeMap::new(),
         };
-        let changes = Changes {
-            added: live
-                .polygons()
-                .map(|(id, p)| (id, p.to_polygon()))
-                .collect(),
-            chunks: live.chunks().cloned().collect(),
-            size: (live.grid().width(), live.grid().height()),
-            ..Changes::default()
-        };
-        out.apply(&changes, world)?;
+        out.apply(&live.snapshot(), world)?;
         Ok(out)
     }
 

@@ -611,6 +611,21 @@ impl LiveMap {
         changes
     }
 
+    /// Everything it has as of the last update, as the changes from an empty
+    /// map: every polygon added (canonical order), every chunk with
+    /// colliders listed. What an engine applies first.
+    pub fn snapshot(&self) -> Changes {
+        Changes {
+            added: self
+                .polygons()
+                .map(|(id, p)| (id, p.to_polygon()))
+                .collect(),
+            chunks: self.chunks().cloned().collect(),
+            size: (self.grid.width(), self.grid.height()),
+            ..Changes::default()
+        }
+    }
+
     /// The live polygons in canonical order (by first vertex, as a fresh
     /// [`crate::outlines`] lists them) as of the last update; none with
     /// chunked colliders.
