@@ -1,6 +1,7 @@
 //! `outlines` and `bridged` on testkit's generated maps at 1024² and 4096².
 //!
 //! Run: `cargo bench -p tilepoly --bench trace` (add a filter such as `outlines/caves`).
+//! `grid/*` times building a 4096² grid from bytes and bools beside a `memcpy`.
 //! The grid is built once per map; only tracing is timed, with a reused
 //! [`Tracer`] and output buffer, as an engine re-tracing a level uses them.
 //! `fresh/*` allocates a new output each time, for the two largest outputs:
@@ -55,5 +56,34 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// Grid building from a byte grid at 4096², beside a copy of the bytes
+/// (what "memory speed" means here): `grid/from_bytes`, `grid/from_bools`,
+/// `grid/memcpy`.
+fn grids(c: &mut Criterion) {
+    let mut group = c.benchmark_group("grid");
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(3));
+    let n = 4096u32;
+    let grid = MapKind::Caves.generate(n, n, 7);
+    let bytes: Vec<u8> = (0..n * n).map(|i| grid.get(i % n, i / n) as u8).collect();
+    let bools: Vec<bool> = bytes.iter().map(|&b| b != 0).collect();
+    group.throughput(Throughput::Bytes(bytes.len() as u64));
+    let mut copy = vec![0u8; bytes.len()];
+    group.bench_function("memcpy", |b| {
+        b.iter(|| {
+            copy.copy_from_slice(black_box(&bytes));
+            black_box(copy[0])
+        })
+    });
+    group.bench_function("from_bytes", |b| {
+        b.iter(|| black_box(tilepoly::Grid::from_bytes(n, n, black_box(&bytes)).unwrap()))
+    });
+    group.bench_function("from_bools", |b| {
+        b.iter(|| black_box(tilepoly::Grid::from_bools(n, n, black_box(&bools)).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench, grids);
 criterion_main!(benches);
