@@ -81,7 +81,13 @@ impl Trace {
                 self.next.resize(grow, NONE);
             }
             if FOUR {
-                self.pinch.resize(self.pos.len().div_ceil(64) + 1, 0);
+                // Only as far as this sweep can reach: `pos` keeps the length of
+                // the largest grid ever swept, and zeroing that much again
+                // would make every later small sweep as slow as it.
+                let want = room.div_ceil(64) + 1;
+                if self.pinch.len() < want {
+                    self.pinch.resize(want, 0);
+                }
             }
             let above: &[u64] = if y > 0 { grid.row(y - 1) } else { &zero_row };
             let below: &[u64] = if y < h { grid.row(y) } else { &zero_row };
