@@ -490,9 +490,8 @@ impl LiveMap {
                 }
             }
         } else {
-            // A tracer of its own: the map-sized scratch buffers it leaves would
-            // slow every small window traced later.
-            let traced = Tracer::new().outlines(&live.grid, &live.outline_options());
+            let opts = live.outline_options();
+            let traced = live.tracer.outlines(&live.grid, &opts);
             for p in traced.polygons() {
                 live.insert(p, (0, 0));
             }
@@ -915,11 +914,6 @@ impl LiveMap {
                     };
                     fresh.push((polygon.outer[0].yx(), polygon));
                 }
-            }
-            if (x1 - x0) as u64 * (y1 - y0) as u64 > 1 << 18 {
-                // A large trace leaves large scratch buffers that every later
-                // small trace would clear again: start afresh.
-                self.tracer = Tracer::new();
             }
             touched_all.extend(group.touched.iter().copied());
         }
