@@ -7,7 +7,7 @@ use crate::run::{world_transform, write_atomically};
 use anyhow::{bail, Context, Result};
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
-use tilepoly::{Colliders, Edit, LiveMap, LiveOptions, Rect};
+use tilepoly::{Colliders, Edit, GridError, LiveMap, LiveOptions, Rect};
 use tilepoly_formats::output::write_changes;
 use tilepoly_formats::Loaded;
 
@@ -56,67 +56,101 @@ pub fn replay(args: &Args, name: &str, script: &Path, loaded: &Loaded) -> Result
         options = options.with_chunk_size(n);
     }
     let transform = world_transform(args).for_map(map.origin, map.height);
+    // Everything that can go wrong with the script is found before anything
+    // is written: class names, cells outside the map, world coordinates.
+    let names: Vec<&str> = map.classes.iter().map(|c| c.name.as_str()).collect();
+    for (line, step) in &steps {
+        match step {
+            Step::Class(c) if !names.contains(&c.as_str()) => bail!(
+                "{sname}:{line}: no class '{c}' (the classes are: {})",
+                names.join(", ")
+            ),
+            Step::Edit(e) => check(e, map.width, map.height)
+                .map_err(|err| anyhow::anyhow!("{sname}:{line}: {err}"))?,
+            _ => {}
+        }
+    }
+    let corners = [(0, 0), (map.width, map.height)]
+        .map(|(x, y)| transform.apply(tilepoly::Point::new(x as i32, y as i32)));
+    if corners.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(crate::run::Usage(
+            "--tile-size and --origin put the map's world coordinates out of range (not finite)"
+                .into(),
+        )
+        .into());
+    }
     let mut lives: Vec<(String, LiveMap)> = map
         .classes
         .iter()
         .map(|c| (c.name.clone(), LiveMap::new(c.grid.clone(), &options)))
         .collect();
-    let write = |w: &mut dyn Write| -> io::Result<()> {
+    // Replays the script, writing as it goes (to a temporary file renamed
+    // into place at the end, or to standard output).
+    let mut replay = |w: &mut dyn Write| -> io::Result<()> {
         let mut w = w;
         // Update 0: what each class starts with.
         for (class, live) in &lives {
             write_changes(&mut w, 0, class, &live.snapshot(), &transform)?;
         }
-        Ok(())
-    };
-    // Apply the script first (errors name its line), collecting the lines to write.
-    let mut lines: Vec<u8> = Vec::new();
-    write(&mut lines).context("cannot write the initial colliders")?;
-    let mut current = 0usize;
-    let mut update = 0u64;
-    let mut flush = |lives: &mut Vec<(String, LiveMap)>, lines: &mut Vec<u8>| -> Result<()> {
-        update += 1;
-        for (class, live) in lives.iter_mut() {
-            let changes = live.update();
-            if !changes.is_empty() {
-                write_changes(lines, update, class, &changes, &transform)
-                    .context("a world coordinate is not finite (check --tile-size and --origin)")?;
+        let mut current = 0usize;
+        let mut update = 0u64;
+        let mut flush = |lives: &mut Vec<(String, LiveMap)>, w: &mut dyn Write| -> io::Result<()> {
+            let mut w = w;
+            update += 1;
+            for (class, live) in lives.iter_mut() {
+                let changes = live.update();
+                if !changes.is_empty() {
+                    write_changes(&mut w, update, class, &changes, &transform)?;
+                }
             }
+            Ok(())
+        };
+        for (_, step) in &steps {
+            match step {
+                Step::Class(c) => {
+                    current = lives.iter().position(|(n, _)| n == c).unwrap_or(current);
+                }
+                Step::Edit(e) => {
+                    // Checked above: inside the map.
+                    let _ = lives[current].1.apply([*e]);
+                }
+                Step::Update => flush(&mut lives, w)?,
+            }
+        }
+        if lives.iter().any(|(_, l)| l.has_pending()) {
+            flush(&mut lives, w)?;
         }
         Ok(())
     };
-    for (line, step) in &steps {
-        match step {
-            Step::Class(c) => {
-                current = lives.iter().position(|(n, _)| n == c).with_context(|| {
-                    let known: Vec<&str> = lives.iter().map(|(n, _)| n.as_str()).collect();
-                    format!(
-                        "{sname}:{line}: no class '{c}' (the classes are: {})",
-                        known.join(", ")
-                    )
-                })?;
-            }
-            Step::Edit(e) => {
-                let live = &mut lives[current].1;
-                live.apply([*e])
-                    .map_err(|err| anyhow::anyhow!("{sname}:{line}: {err}"))?;
-            }
-            Step::Update => flush(&mut lives, &mut lines)?,
-        }
-    }
-    if lives.iter().any(|(_, l)| l.has_pending()) {
-        flush(&mut lives, &mut lines)?;
-    }
     match &args.output {
-        Some(path) if path.as_os_str() != "-" => write_atomically(path, |w| w.write_all(&lines)),
+        Some(path) if path.as_os_str() != "-" => write_atomically(path, |w| replay(w)),
         _ => {
             let stdout = io::stdout();
             let mut w = BufWriter::with_capacity(1 << 16, stdout.lock());
-            w.write_all(&lines)
+            replay(&mut w)
                 .and_then(|()| w.flush())
                 .context("<stdout>: cannot write")
         }
     }
+}
+
+/// Whether an edit lies inside a `width × height` map.
+fn check(e: &Edit, width: u32, height: u32) -> Result<(), GridError> {
+    let r = match *e {
+        Edit::Set { x, y, .. } => Rect::new(x, y, 1, 1),
+        Edit::Fill { rect, .. } => rect,
+    };
+    let fits = r.x as u64 + r.width as u64 <= width as u64
+        && r.y as u64 + r.height as u64 <= height as u64;
+    if fits {
+        return Ok(());
+    }
+    Err(GridError::OutOfBounds {
+        x: r.x.saturating_add(r.width.saturating_sub(1)),
+        y: r.y.saturating_add(r.height.saturating_sub(1)),
+        width,
+        height,
+    })
 }
 
 /// Parses a script: one step per line, `#` starts a comment.

@@ -113,6 +113,35 @@ fn memory_is_bounded_by_the_declared_size() {
     let o = run_limited(96 << 10, &[path(&png), "-o", path(&dir.join("png.json"))]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("no transparency"), "{}", stderr(&o));
+    // An edit script filling every cell of it: 16 M edited cells are not
+    // remembered one by one (40 bytes each would be 640 MiB).
+    let script = put(
+        &dir,
+        "fill.txt",
+        format!("fill 0 0 {n} {n} 1\nupdate\nset 5 5 0\n"),
+    );
+    let out = dir.join("fill.jsonl");
+    let o = run_limited(
+        96 << 10,
+        &[
+            path(&png),
+            "--solid",
+            "dark",
+            "--edits",
+            path(&script),
+            "-o",
+            path(&out),
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 3, "update 0 (nothing), the fill, the hole");
+    assert_eq!(lines[1]["added"].as_array().unwrap().len(), 1);
+    assert_eq!(lines[2]["added"][0]["holes"].as_array().unwrap().len(), 1);
 }
 
 #[test]

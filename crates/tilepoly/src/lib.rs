@@ -22,7 +22,7 @@ pub use grid::{Grid, GridError};
 #[doc(inline)]
 pub use live::{
     edge_cell, Chain, Changes, ChunkColliders, Colliders, Edit, LiveMap, LiveOptions, Memory,
-    PolygonId, Rect, WorldChanges, WorldChunk, DEFAULT_CHUNK_SIZE,
+    PolygonId, Rect, WorldChanges, WorldChunk, DEFAULT_CHUNK_SIZE, MAX_PENDING,
 };
 #[doc(inline)]
 pub use outline::{bridged, outlines, Connectivity, OutlineOptions, Tracer};

@@ -39,6 +39,11 @@ impl fmt::Display for PolygonId {
     }
 }
 
+/// The most edited cells a live map remembers one by one between updates
+/// (about 40 bytes each); past that, the next update traces the whole grid
+/// and compares (`docs/live.md`).
+pub const MAX_PENDING: usize = 1 << 20;
+
 /// Side of the buckets that find a cell's polygon, in cells.
 const BUCKET: u32 = 32;
 
@@ -436,6 +441,8 @@ pub struct LiveMap {
     /// Cells changed since the last update: (y, x) → value at the last update.
     pending: BTreeMap<(u32, u32), bool>,
     next_id: u64,
+    /// More than [`MAX_PENDING`] cells edited since the last update.
+    overflow: bool,
     // Whole polygons.
     slots: Vec<Option<Live>>,
     free: Vec<u32>,
@@ -472,6 +479,7 @@ impl LiveMap {
             options,
             pending: BTreeMap::new(),
             next_id: 0,
+            overflow: false,
             slots: Vec::new(),
             free: Vec::new(),
             order: BTreeMap::new(),
@@ -515,7 +523,7 @@ impl LiveMap {
 
     /// Whether there are edits that the next [`LiveMap::update`] will trace.
     pub fn has_pending(&self) -> bool {
-        !self.pending.is_empty()
+        self.overflow || !self.pending.is_empty()
     }
 
     /// Sets cell (x, y); takes effect in the colliders at the next [`LiveMap::update`].
@@ -526,7 +534,14 @@ impl LiveMap {
     pub fn set(&mut self, x: u32, y: u32, solid: bool) -> Result<(), GridError> {
         let was = self.grid.get(x, y);
         self.grid.set(x, y, solid)?;
-        if was != solid {
+        if was != solid && !self.overflow {
+            if self.pending.len() >= MAX_PENDING {
+                // Too many edited cells to remember one by one: the next
+                // update compares everything instead (memory stays bounded).
+                self.overflow = true;
+                self.pending.clear();
+                return Ok(());
+            }
             match self.pending.get(&(y, x)) {
                 // Back to what the colliders show: nothing to do any more.
                 Some(&old) if old == solid => {
@@ -598,6 +613,11 @@ impl LiveMap {
             size: (self.grid.width(), self.grid.height()),
             ..Changes::default()
         };
+        if self.overflow {
+            self.rebuild(&mut changes);
+            self.overflow = false;
+            return changes;
+        }
         if self.pending.is_empty() {
             return changes;
         }
@@ -651,7 +671,8 @@ impl LiveMap {
     /// The polygon solid cell (x, y) belongs to, as of the last update;
     /// `None` for an empty cell, outside the grid, or with chunked colliders.
     pub fn polygon_at(&self, x: u32, y: u32) -> Option<PolygonId> {
-        if self.options.colliders.is_chunked() || !self.old_get(x as i64, y as i64) {
+        if self.options.colliders.is_chunked() || self.overflow || !self.old_get(x as i64, y as i64)
+        {
             return None;
         }
         let s = self.old_slot(x, y);
@@ -1026,6 +1047,62 @@ impl LiveMap {
 
     // --- chunks ---------------------------------------------------------
 
+    /// An update after more than [`MAX_PENDING`] edited cells: everything
+    /// traced again and compared, so what did not change keeps its id (or
+    /// is not listed, for chunks).
+    fn rebuild(&mut self, changes: &mut Changes) {
+        if self.options.colliders.is_chunked() {
+            let (cw, ch) = (
+                self.chunks_x,
+                self.grid.height().div_ceil(self.options.chunk_size),
+            );
+            for cy in 0..ch {
+                for cx in 0..cw {
+                    let new = self.chunk(cx, cy);
+                    let i = (cy * cw + cx) as usize;
+                    if self.chunks[i] != new {
+                        self.chunks[i] = new.clone();
+                        changes.chunks.push(new);
+                    }
+                }
+            }
+            return;
+        }
+        let opts = self.outline_options();
+        let traced = self.tracer.outlines(&self.grid, &opts);
+        let mut kept: BTreeSet<u32> = BTreeSet::new();
+        let mut fresh: Vec<usize> = Vec::new();
+        for (i, p) in traced.polygons().enumerate() {
+            let same = self.order.get(&p.outer()[0].yx()).copied().filter(|&s| {
+                let live = self.slots[s as usize]
+                    .as_ref()
+                    .expect("ordered slots are live");
+                live.flat.len() == p.rings().len()
+                    && live.flat.rings().zip(p.rings()).all(|(a, b)| a == b)
+            });
+            match same {
+                Some(s) => {
+                    kept.insert(s);
+                }
+                None => fresh.push(i),
+            }
+        }
+        let gone: Vec<u32> = self
+            .order
+            .values()
+            .copied()
+            .filter(|s| !kept.contains(s))
+            .collect();
+        let mut removed: Vec<PolygonId> = gone.into_iter().map(|s| self.remove(s)).collect();
+        removed.sort_unstable();
+        changes.removed = removed;
+        for i in fresh {
+            let p = traced.polygon(i).expect("traced").to_polygon();
+            let id = self.insert_owned(&p);
+            changes.added.push((id, p));
+        }
+    }
+
     fn update_chunks(&mut self, changes: &mut Changes) {
         let cs = self.options.chunk_size;
         let (cw, ch) = (self.chunks_x, self.grid.height().div_ceil(cs));
@@ -1253,6 +1330,38 @@ mod tests {
         // New ids, never reused.
         assert!(c.added.iter().all(|(id, _)| id.get() >= 4));
         assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
+    }
+
+    #[test]
+    fn a_batch_past_the_pending_limit_is_traced_whole_and_compared() {
+        // A polygon far right, and a fill of more than MAX_PENDING cells left of it.
+        let (w, h) = (1100u32, 1000u32);
+        let grid = Grid::from_fn(w, h, |x, y| x >= 1090 && y < 5 || x < 3 && y < 3).unwrap();
+        for opts in [
+            LiveOptions::default(),
+            LiveOptions::default().with_colliders(Colliders::ChunkChains),
+        ] {
+            let mut live = LiveMap::new(grid.clone(), &opts);
+            let far = live.polygon_at(1095, 2);
+            let before = live.chunk_at(1095, 2).cloned();
+            live.fill(Rect::new(0, 0, 1050, 1000), true).unwrap();
+            assert!(
+                live.has_pending() && live.pending.is_empty(),
+                "past the limit"
+            );
+            let c = live.update();
+            assert!(!live.has_pending());
+            if opts.colliders.is_chunked() {
+                assert_eq!(live.chunk_at(1095, 2).cloned(), before);
+                let fresh = LiveMap::new(live.grid().clone(), &opts);
+                assert!(live.chunks().eq(fresh.chunks()));
+                assert!(c.chunks.iter().all(|ch| ch.cells.x < 1088));
+            } else {
+                assert_eq!(live.polygon_at(1095, 2), far, "untouched: same id");
+                assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
+                assert_eq!((c.removed.len(), c.added.len()), (1, 1));
+            }
+        }
     }
 
     #[test]
