@@ -27,16 +27,7 @@ fn main() {
     println!("| colliders | ball, 1000-tile floor | capsule, same | box, same | ball, flat top over a stepped underside | box pushed over 4 steps down |");
     println!("|---|---|---|---|---|---|");
     for ground in grounds {
-        let mut cells = Vec::new();
-        for body in Body::ALL {
-            let m = Motion::on_floor(body, 1.0, 5.0, 1.0, 8.0, 10.0);
-            let run = slide(&flat, ground, body, 1.0, m);
-            cells.push(format!(
-                "{} spikes, {:.1} m lost",
-                run.spikes,
-                lost(&run, 8.0, 10.0)
-            ));
-        }
+        let mut cells = slide_all(&flat, ground);
         let m = Motion::on_floor(Body::Ball, 1.0, 5.0, 4.0, 8.0, 10.0);
         let run = slide(&stepped, ground, Body::Ball, 1.0, m);
         cells.push(format!(
@@ -76,19 +67,23 @@ fn live_chunks() {
     println!("| live colliders, 100-tile floor cut every 16 | ball | capsule | box |");
     println!("|---|---|---|---|");
     for ground in grounds {
-        let mut cells = Vec::new();
-        for body in Body::ALL {
-            let m = Motion::on_floor(body, 1.0, 5.0, 1.0, 8.0, 10.0);
-            let run = slide(&flat, ground, body, 1.0, m);
-            cells.push(format!(
-                "{} spikes, {:.1} m lost",
-                run.spikes,
-                lost(&run, 8.0, 10.0)
-            ));
-        }
+        let cells = slide_all(&flat, ground);
         let Ground::Live(c, _) = ground else {
             unreachable!()
         };
         println!("| {c:?} | {} |", cells.join(" | "));
     }
+}
+
+/// Each body sliding at 8 m/s for 10 s over a floor whose top is at y = 1:
+/// its spikes and distance lost, as table cells.
+fn slide_all(grid: &tilepoly::Grid, ground: Ground) -> Vec<String> {
+    Body::ALL
+        .iter()
+        .map(|&body| {
+            let m = Motion::on_floor(body, 1.0, 5.0, 1.0, 8.0, 10.0);
+            let run = slide(grid, ground, body, 1.0, m);
+            format!("{} spikes, {:.1} m lost", run.spikes, lost(&run, 8.0, 10.0))
+        })
+        .collect()
 }
