@@ -24,12 +24,15 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let plain = plain_format(args);
     let bytes = input.bytes(args)?;
+    let read_time = started.elapsed();
     let format = input.format(args, &bytes)?;
     let out = output_kind(plain, format, &input.name)?;
     let options = read_options(args);
+    let parsing = Instant::now();
     let loaded = format
         .read(&args.input, &bytes, &mut FsResources, &options)
         .map_err(|e| input.error(&e))?;
+    let grid_time = parsing.elapsed();
     for n in &loaded.notes {
         eprintln!("tilepoly: note: {}: {n}", input.name);
     }
@@ -60,16 +63,18 @@ pub fn run(args: &Args) -> Result<()> {
     if matches!(out, Out::Tiled(_)) && doc.maps.len() != 1 {
         bail!("{}: Tiled output holds one map", input.name);
     }
+    let writing = Instant::now();
     write(args, out, &original, &doc)?;
+    let write_time = writing.elapsed();
     if args.stats {
-        print_stats(
-            args,
-            &input.name,
-            &options,
-            &doc,
-            trace_time,
-            started.elapsed(),
-        );
+        let times = Times {
+            read: read_time,
+            grids: grid_time,
+            trace: trace_time,
+            write: write_time,
+            all: started.elapsed(),
+        };
+        print_stats(args, &input.name, &options, &doc, &times);
     }
     Ok(())
 }
@@ -305,14 +310,22 @@ fn write(args: &Args, out: Out, original: &[u8], doc: &Document) -> Result<()> {
 }
 
 /// `--stats`: one line on standard error.
-fn print_stats(
-    args: &Args,
-    name: &str,
-    options: &ReadOptions,
-    doc: &Document,
-    trace_time: Duration,
+/// Where a run's time went (`--stats`).
+struct Times {
+    /// Reading the input's bytes.
+    read: Duration,
+    /// Parsing them into grids (referenced files included).
+    grids: Duration,
+    /// Tracing every class in the mode.
+    trace: Duration,
+    /// Writing the output.
+    write: Duration,
+    /// The whole run.
     all: Duration,
-) {
+}
+
+fn print_stats(args: &Args, name: &str, options: &ReadOptions, doc: &Document, t: &Times) {
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
     let stats = doc
         .maps
         .iter()
@@ -326,7 +339,7 @@ fn print_stats(
     let plural = |n: usize, one: &'static str, many: &'static str| if n == 1 { one } else { many };
     let mode = doc.mode();
     eprintln!(
-        "tilepoly: {}: {} map{} up to {} × {}, {} class{}, mode {}, connectivity {}: {} {}, {} holes, {} vertices; traced in {:.3} ms, {:.3} ms in all",
+        "tilepoly: {}: {} map{} up to {} × {}, {} class{}, mode {}, connectivity {}: {} {}, {} holes, {} vertices; read {:.3} ms, grids {:.3} ms, traced {:.3} ms, written {:.3} ms, {:.3} ms in all",
         name,
         doc.maps.len(),
         plural(doc.maps.len(), "", "s"),
@@ -340,8 +353,11 @@ fn print_stats(
         if mode.is_pieces() { "pieces" } else { "polygons" },
         stats.1,
         stats.2,
-        trace_time.as_secs_f64() * 1e3,
-        all.as_secs_f64() * 1e3
+        ms(t.read),
+        ms(t.grids),
+        ms(t.trace),
+        ms(t.write),
+        ms(t.all)
     );
 }
 

@@ -137,7 +137,11 @@ fn stats_go_to_standard_error() {
     assert!(o.status.success());
     let e = stderr(&o);
     assert!(
-        e.contains("9 × 9") && e.contains("3 polygons, 2 holes, 20 vertices") && e.contains("ms"),
+        e.contains("9 × 9")
+            && e.contains("3 polygons, 2 holes, 20 vertices")
+            && ["read ", "grids ", "traced ", "written ", "in all"]
+                .iter()
+                .all(|part| e.contains(part)),
         "{e}"
     );
 }

@@ -39,10 +39,17 @@ impl fmt::Display for PolygonId {
     }
 }
 
-/// The most edited cells a live map remembers one by one between updates
-/// (about 40 bytes each); past that, the next update traces the whole grid
-/// and compares (`docs/live.md`).
+/// The most edited cells any live map remembers one by one between updates
+/// (about 40 bytes each); a map remembers at most one per 64 cells of its
+/// own (at least 4,096), so that stays under a byte per cell. Past its
+/// limit, the next update traces the whole grid and compares (`docs/live.md`).
 pub const MAX_PENDING: usize = 1 << 20;
+
+/// How many edited cells a `width × height` live map remembers one by one.
+fn pending_limit(width: u32, height: u32) -> usize {
+    let cells = width as usize * height as usize;
+    (cells / 64).clamp(4096, MAX_PENDING)
+}
 
 /// Side of the buckets that find a cell's polygon, in cells.
 const BUCKET: u32 = 32;
@@ -441,7 +448,7 @@ pub struct LiveMap {
     /// Cells changed since the last update: (y, x) → value at the last update.
     pending: BTreeMap<(u32, u32), bool>,
     next_id: u64,
-    /// More than [`MAX_PENDING`] cells edited since the last update.
+    /// More cells edited since the last update than it remembers one by one.
     overflow: bool,
     // Whole polygons.
     slots: Vec<Option<Live>>,
@@ -535,7 +542,7 @@ impl LiveMap {
         let was = self.grid.get(x, y);
         self.grid.set(x, y, solid)?;
         if was != solid && !self.overflow {
-            if self.pending.len() >= MAX_PENDING {
+            if self.pending.len() >= pending_limit(self.grid.width(), self.grid.height()) {
                 // Too many edited cells to remember one by one: the next
                 // update compares everything instead (memory stays bounded).
                 self.overflow = true;
@@ -1047,7 +1054,7 @@ impl LiveMap {
 
     // --- chunks ---------------------------------------------------------
 
-    /// An update after more than [`MAX_PENDING`] edited cells: everything
+    /// An update after more edited cells than it remembers: everything
     /// traced again and compared, so what did not change keeps its id (or
     /// is not listed, for chunks).
     fn rebuild(&mut self, changes: &mut Changes) {
@@ -1334,7 +1341,7 @@ mod tests {
 
     #[test]
     fn a_batch_past_the_pending_limit_is_traced_whole_and_compared() {
-        // A polygon far right, and a fill of more than MAX_PENDING cells left of it.
+        // A polygon far right, and a fill of more cells than the map remembers left of it.
         let (w, h) = (1100u32, 1000u32);
         let grid = Grid::from_fn(w, h, |x, y| x >= 1090 && y < 5 || x < 3 && y < 3).unwrap();
         for opts in [
