@@ -508,7 +508,11 @@ impl LiveMap {
             let opts = live.outline_options();
             let traced = live.tracer.outlines(&live.grid, &opts);
             for p in traced.polygons() {
-                live.insert(p, (0, 0));
+                let mut flat = FlatRings::empty();
+                for ring in p.rings() {
+                    flat.push_ring(ring.iter().copied());
+                }
+                live.insert(flat);
             }
         }
         live
@@ -754,63 +758,35 @@ impl LiveMap {
     /// exactly one holds a solid cell.
     fn old_slot(&self, x: u32, y: u32) -> u32 {
         let bucket = &self.buckets[((y / BUCKET) * self.buckets_x + x / BUCKET) as usize];
-        let mut best: Option<(usize, u32)> = None; // (vertices, slot) of the largest
-        let mut others: [u32; 8] = [0; 8];
-        let mut n_others = 0;
-        let mut overflow: Vec<u32> = Vec::new();
-        for &s in bucket {
-            let live = self.slots[s as usize]
+        let live = |s: u32| {
+            self.slots[s as usize]
                 .as_ref()
-                .expect("bucketed slots are live");
-            let b = live.bbox;
-            if !(b[0] <= x && x < b[2] && b[1] <= y && y < b[3]) {
-                continue;
-            }
-            let size = live.flat.points.len();
-            let loser = match best {
-                Some((bs, bslot)) if size > bs || (size == bs && s < bslot) => {
-                    best = Some((size, s));
-                    Some(bslot)
-                }
-                None => {
-                    best = Some((size, s));
-                    None
-                }
-                Some(_) => Some(s),
-            };
-            if let Some(l) = loser {
-                if n_others < others.len() {
-                    others[n_others] = l;
-                    n_others += 1;
-                } else {
-                    overflow.push(l);
-                }
-            }
-        }
-        for &s in others[..n_others].iter().chain(&overflow) {
-            let live = self.slots[s as usize].as_ref().expect("live");
-            if encloses(&live.flat, x, y) {
-                return s;
-            }
-        }
-        best.expect("a solid cell lies in some polygon's box").1
+                .expect("bucketed slots are live")
+        };
+        let holds = |s: &u32| {
+            let b = live(*s).bbox;
+            b[0] <= x && x < b[2] && b[1] <= y && y < b[3]
+        };
+        // The candidate with the most vertices (ties: the lowest slot).
+        let largest = bucket
+            .iter()
+            .filter(|s| holds(s))
+            .max_by_key(|&&s| (live(s).flat.points.len(), std::cmp::Reverse(s)))
+            .copied()
+            .expect("a solid cell lies in some polygon's box");
+        bucket
+            .iter()
+            .filter(|s| holds(s))
+            .copied()
+            .find(|&s| s != largest && encloses(&live(s).flat, x, y))
+            .unwrap_or(largest)
     }
 
-    /// Adds a traced polygon, its points moved by `offset`.
-    fn insert(&mut self, p: PolygonRef<'_>, offset: (i32, i32)) -> PolygonId {
-        let mut flat = FlatRings::empty();
+    /// Adds a polygon (its rings, outer first, in map coordinates).
+    fn insert(&mut self, flat: FlatRings) -> PolygonId {
         let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
-        for ring in p.rings() {
-            flat.push_ring(
-                ring.iter()
-                    .map(|q| Point::new(q.x + offset.0, q.y + offset.1)),
-            );
-        }
         for q in &flat.points {
-            x0 = x0.min(q.x);
-            y0 = y0.min(q.y);
-            x1 = x1.max(q.x);
-            y1 = y1.max(q.y);
+            (x0, y0, x1, y1) = (x0.min(q.x), y0.min(q.y), x1.max(q.x), y1.max(q.y));
         }
         let id = PolygonId(self.next_id);
         self.next_id += 1;
@@ -845,15 +821,13 @@ impl LiveMap {
         })
     }
 
-    /// Adds an owned polygon (already in map coordinates).
+    /// Adds an owned polygon (in map coordinates).
     fn insert_owned(&mut self, polygon: &Polygon) -> PolygonId {
         let mut flat = FlatRings::empty();
-        flat.push_ring(polygon.outer.iter().copied());
-        for h in &polygon.holes {
-            flat.push_ring(h.iter().copied());
+        for ring in std::iter::once(&polygon.outer).chain(&polygon.holes) {
+            flat.push_ring(ring.iter().copied());
         }
-        let rings: Vec<u32> = (0..flat.len() as u32).collect();
-        self.insert(PolygonRef::new(&flat, &rings), (0, 0))
+        self.insert(flat)
     }
 
     /// Removes the polygon in `slot`.
@@ -1065,12 +1039,7 @@ impl LiveMap {
             );
             for cy in 0..ch {
                 for cx in 0..cw {
-                    let new = self.chunk(cx, cy);
-                    let i = (cy * cw + cx) as usize;
-                    if self.chunks[i] != new {
-                        self.chunks[i] = new.clone();
-                        changes.chunks.push(new);
-                    }
+                    self.refresh_chunk(cx, cy, changes);
                 }
             }
             return;
@@ -1133,12 +1102,17 @@ impl LiveMap {
             }
         }
         for (cy, cx) in dirty {
-            let new = self.chunk(cx, cy);
-            let i = (cy * cw + cx) as usize;
-            if self.chunks[i] != new {
-                self.chunks[i] = new.clone();
-                changes.chunks.push(new);
-            }
+            self.refresh_chunk(cx, cy, changes);
+        }
+    }
+
+    /// Rebuilds chunk (cx, cy) and lists it in `changes` if it differs.
+    fn refresh_chunk(&mut self, cx: u32, cy: u32, changes: &mut Changes) {
+        let new = self.chunk(cx, cy);
+        let i = (cy * self.chunks_x + cx) as usize;
+        if self.chunks[i] != new {
+            self.chunks[i] = new.clone();
+            changes.chunks.push(new);
         }
     }
 
