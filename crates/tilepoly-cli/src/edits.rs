@@ -3,9 +3,9 @@
 //! scripts", and `docs/schema.md`, "Edit replays").
 
 use crate::args::{Args, ModeArg};
-use crate::run::{world_transform, write_atomically};
+use crate::run::{check_corners, world_transform, write_output};
 use anyhow::{bail, Context, Result};
-use std::io::{self, BufWriter, Write};
+use std::io::{self, Write};
 use std::path::Path;
 use tilepoly::{Colliders, Edit, GridError, LiveMap, LiveOptions, Rect};
 use tilepoly_formats::output::write_changes;
@@ -70,15 +70,7 @@ pub fn replay(args: &Args, name: &str, script: &Path, loaded: &Loaded) -> Result
             _ => {}
         }
     }
-    let corners = [(0, 0), (map.width, map.height)]
-        .map(|(x, y)| transform.apply(tilepoly::Point::new(x as i32, y as i32)));
-    if corners.iter().flatten().any(|v| !v.is_finite()) {
-        return Err(crate::run::Usage(
-            "--tile-size and --origin put the map's world coordinates out of range (not finite)"
-                .into(),
-        )
-        .into());
-    }
+    check_corners(&transform, &world_transform(args), map.width, map.height)?;
     let mut lives: Vec<(String, LiveMap)> = map
         .classes
         .iter()
@@ -86,7 +78,7 @@ pub fn replay(args: &Args, name: &str, script: &Path, loaded: &Loaded) -> Result
         .collect();
     // Replays the script, writing as it goes (to a temporary file renamed
     // into place at the end, or to standard output).
-    let mut replay = |w: &mut dyn Write| -> io::Result<()> {
+    let replay = |w: &mut dyn Write| -> io::Result<()> {
         let mut w = w;
         // Update 0: what each class starts with.
         for (class, live) in &lives {
@@ -122,16 +114,7 @@ pub fn replay(args: &Args, name: &str, script: &Path, loaded: &Loaded) -> Result
         }
         Ok(())
     };
-    match &args.output {
-        Some(path) if path.as_os_str() != "-" => write_atomically(path, |w| replay(w)),
-        _ => {
-            let stdout = io::stdout();
-            let mut w = BufWriter::with_capacity(1 << 16, stdout.lock());
-            replay(&mut w)
-                .and_then(|()| w.flush())
-                .context("<stdout>: cannot write")
-        }
-    }
+    write_output(args, replay)
 }
 
 /// Whether an edit lies inside a `width × height` map.

@@ -267,17 +267,34 @@ impl std::error::Error for Usage {}
 /// (or NaN) world coordinates: nothing would be written but `inf`.
 fn check_finite(doc: &Document) -> Result<()> {
     for map in &doc.maps {
-        let t = doc.transform_for(map);
-        let (w, h) = (map.width as i32, map.height as i32);
-        let corners =
-            [(0, 0), (w, 0), (0, h), (w, h)].map(|(x, y)| t.apply(tilepoly::Point::new(x, y)));
-        if corners.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(Usage(format!(
-                "--tile-size {} × {} and --origin {},{} put the map's world coordinates out of range (not finite)",
-                doc.transform.tile_width, doc.transform.tile_height, doc.transform.origin_x, doc.transform.origin_y
-            ))
-            .into());
-        }
+        check_corners(
+            &doc.transform_for(map),
+            &doc.transform,
+            map.width,
+            map.height,
+        )?;
+    }
+    Ok(())
+}
+
+/// Refuses a transform `t` that puts a corner of a `width × height` map at
+/// an infinite (or NaN) world coordinate: a usage error (exit status 2)
+/// quoting the options as `asked` holds them.
+pub(crate) fn check_corners(
+    t: &Transform,
+    asked: &Transform,
+    width: u32,
+    height: u32,
+) -> Result<()> {
+    let (w, h) = (width as i32, height as i32);
+    let corners =
+        [(0, 0), (w, 0), (0, h), (w, h)].map(|(x, y)| t.apply(tilepoly::Point::new(x, y)));
+    if corners.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(Usage(format!(
+            "--tile-size {} × {} and --origin {},{} put the map's world coordinates out of range (not finite)",
+            asked.tile_width, asked.tile_height, asked.origin_x, asked.origin_y
+        ))
+        .into());
     }
     Ok(())
 }
@@ -297,8 +314,17 @@ fn write(args: &Args, out: Out, original: &[u8], doc: &Document) -> Result<()> {
             Out::Plain(f) => f.write(&mut w, doc),
         }
     };
+    write_output(args, write)
+}
+
+/// Runs `write` on `-o` (atomically: a temporary file renamed into place)
+/// or on standard output.
+pub(crate) fn write_output(
+    args: &Args,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<()> {
     match &args.output {
-        Some(path) if path.as_os_str() != "-" => write_atomically(path, |w| write(w)),
+        Some(path) if path.as_os_str() != "-" => write_atomically(path, write),
         _ => {
             let stdout = io::stdout();
             let mut w = BufWriter::with_capacity(1 << 16, stdout.lock());
