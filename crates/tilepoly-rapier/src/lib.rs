@@ -49,7 +49,7 @@ pub use live::{chunk_colliders, polygon_collider, LiveColliders};
 use rapier2d::geometry::{ColliderBuilder, SharedShape, TriMeshBuilderError};
 use rapier2d::math::{Pose, Vector};
 use rapier2d::parry::shape::PolylineFlags;
-use tilepoly::{build, BuildOptions, Connectivity, Geometry, Grid, Mode, Point, Shape, Transform};
+use tilepoly::{build, BuildOptions, Connectivity, Geometry, Grid, Mode, Point, Transform};
 
 /// Which colliders to make.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -290,7 +290,7 @@ pub fn colliders(
             geometry
                 .shapes()
                 .enumerate()
-                .map(|(i, s)| world.polyline(i, &s, flags))
+                .map(|(i, s)| world.polyline(i, s.rings(), flags))
                 .collect::<Result<_, _>>()?
         }
         ColliderShape::Trimesh => {
@@ -372,15 +372,15 @@ impl World {
     }
 
     /// One polyline of closed loops: the outer ring and the holes.
-    fn polyline(
+    fn polyline<'a>(
         &self,
         i: usize,
-        shape: &Shape<'_>,
+        rings: impl Iterator<Item = &'a [Point]>,
         flags: PolylineFlags,
     ) -> Result<ColliderBuilder, Error> {
         let mut vertices = Vec::new();
         let mut indices = Vec::new();
-        for ring in shape.rings() {
+        for ring in rings {
             let start = vertices.len() as u32;
             let n = ring.len() as u32;
             vertices.extend(self.ring(i, ring)?);

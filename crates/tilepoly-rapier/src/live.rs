@@ -22,16 +22,10 @@ pub fn polygon_collider(
     transform: &Transform,
     options: &RapierOptions,
 ) -> Result<ColliderBuilder, Error> {
-    let world = World(*transform);
-    let mut vertices = Vec::new();
-    let mut indices = Vec::new();
-    for ring in std::iter::once(&polygon.outer).chain(&polygon.holes) {
-        let start = vertices.len() as u32;
-        let n = ring.len() as u32;
-        vertices.extend(world.ring(0, ring)?);
-        indices.extend((0..n).map(|k| [start + k, start + (k + 1) % n]));
-    }
-    let c = ColliderBuilder::polyline_with_flags(vertices, Some(indices), flags(options));
+    let rings = std::iter::once(&polygon.outer)
+        .chain(&polygon.holes)
+        .map(Vec::as_slice);
+    let c = World(*transform).polyline(0, rings, flags(options))?;
     Ok(finish(c, options))
 }
 
