@@ -254,3 +254,45 @@ fn slabs_are_floor_safe_where_the_fewest_rectangles_are_not() {
     assert!(testkit::check_floor_safe(&pieces(Mode::Rects)).is_err());
     assert_eq!(pieces(Mode::Slabs).num_pieces(), 3);
 }
+
+#[test]
+fn triangles_and_convex_pieces_name_the_polygon_they_were_cut_from() {
+    use tilepoly::{build, BuildOptions, Geometry, LiveMap, LiveOptions, Mode};
+    for kind in testkit::MapKind::ALL {
+        let grid = kind.generate(64, 48, 4);
+        for c in [Connectivity::Four, Connectivity::Eight] {
+            // A fresh live map's ids are the outlines' polygon indices.
+            let live = LiveMap::new(grid.clone(), &LiveOptions::default().with_connectivity(c));
+            for (mode, cap) in [(Mode::Triangles, 8), (Mode::Convex, 8), (Mode::Convex, 3)] {
+                let opts = BuildOptions::default()
+                    .with_mode(mode)
+                    .with_connectivity(c)
+                    .with_max_vertices(cap);
+                let Geometry::Pieces(pieces) = build(&grid, &opts) else {
+                    unreachable!()
+                };
+                for (i, piece) in pieces.pieces().enumerate() {
+                    // The cell holding the mean of its corners, a point inside it.
+                    let n = piece.len() as i64;
+                    let x = piece.iter().map(|p| p.x as i64).sum::<i64>() / n;
+                    let y = piece.iter().map(|p| p.y as i64).sum::<i64>() / n;
+                    let want = live
+                        .polygon_at(x as u32, y as u32)
+                        .map(|id| id.get() as usize);
+                    assert_eq!(
+                        pieces.polygon_of(i),
+                        want,
+                        "{kind:?} {c:?} {mode} piece {i}"
+                    );
+                }
+                assert_eq!(pieces.polygon_of(pieces.num_pieces()), None);
+            }
+            let Geometry::Pieces(rects) =
+                build(&grid, &BuildOptions::default().with_mode(Mode::Rects))
+            else {
+                unreachable!()
+            };
+            assert_eq!(rects.polygon_of(0), None);
+        }
+    }
+}

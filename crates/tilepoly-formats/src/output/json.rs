@@ -2,7 +2,7 @@
 
 use super::{json_str, Coords, Document};
 use std::io::{self, Write};
-use tilepoly::{edge_cell, Connectivity, Geometry, LiveMap, LiveOptions, Mode, Point};
+use tilepoly::{edge_cell, Connectivity, Geometry, Mode, Point};
 
 /// The schema version written in `"version"`.
 pub const SCHEMA_VERSION: u32 = 2;
@@ -67,19 +67,18 @@ pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                 Mode::Bridged => b",\"rings\":[",
                 _ => b",\"pieces\":[",
             })?;
-            let source = if doc.provenance && mode.is_pieces() {
-                Some(Source::of(geometry))
-            } else {
-                None
+            let pieces = match geometry {
+                Geometry::Pieces(p) if doc.provenance => Some(p),
+                _ => None,
             };
             for (i, shape) in geometry.shapes().enumerate() {
                 out.write_all(if i > 0 { b",\n" } else { b"\n" })?;
                 if mode != Mode::Outlines {
-                    match &source {
-                        Some(src) => {
+                    match pieces {
+                        Some(p) => {
                             out.write_all(b"{\"ring\":")?;
                             c.ring(out, shape.outer(), false)?;
-                            src.piece(out, shape.outer(), mode)?;
+                            piece_provenance(out, shape.outer(), p.polygon_of(i))?;
                             out.write_all(b"}")?;
                         }
                         None => c.ring(out, shape.outer(), false)?,
@@ -162,89 +161,27 @@ fn polygon_provenance<'a>(
     out.write_all(b"]")
 }
 
-/// What a class's pieces came from: its polygons, found by cell.
-struct Source {
-    live: Option<LiveMap>,
-}
-
-impl Source {
-    fn of(geometry: &Geometry) -> Source {
-        // The polygons of the grid the pieces were cut from, in canonical
-        // order: a live map's first ids are those indices.
-        let live = match geometry {
-            Geometry::Pieces(p) => {
-                let (w, h) = (p.width(), p.height());
-                tilepoly::Grid::new(w, h).ok().map(|mut grid| {
-                    for ring in geometry.rings() {
-                        cells_of(ring, |x, y| {
-                            let _ = grid.set(x, y, true);
-                        });
-                    }
-                    LiveMap::new(
-                        grid,
-                        &LiveOptions::default().with_connectivity(p.connectivity()),
-                    )
-                })
-            }
-            _ => None,
-        };
-        Source { live }
-    }
-
-    /// A piece's provenance: `"cells"` (its area) and `"bbox"`; rects and
-    /// slabs cover exactly their bounding box's cells; triangles and convex
-    /// pieces say which polygon (index in the outlines) they lie in.
-    fn piece(&self, out: &mut impl Write, ring: &[Point], mode: Mode) -> io::Result<()> {
-        let area2 = tilepoly::signed_area2(ring);
-        let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
-        for p in ring {
-            (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
-        }
-        if area2 % 2 == 0 {
-            write!(out, ",\"cells\":{}", area2 / 2)?;
-        } else {
-            write!(out, ",\"cells\":{}.5", area2 / 2)?;
-        }
-        write!(out, ",\"bbox\":[{x0},{y0},{x1},{y1}]")?;
-        if matches!(mode, Mode::Triangles | Mode::Convex) {
-            // A cell holding a point inside the piece: its vertices' mean.
-            let n = ring.len() as i64;
-            let sx: i64 = ring.iter().map(|p| p.x as i64).sum();
-            let sy: i64 = ring.iter().map(|p| p.y as i64).sum();
-            let (cx, cy) = ((sx / n) as u32, (sy / n) as u32);
-            let id = self.live.as_ref().and_then(|l| l.polygon_at(cx, cy));
-            match id {
-                Some(id) => write!(out, ",\"polygon\":{id}")?,
-                None => out.write_all(b",\"polygon\":null")?,
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Calls `f` for every cell whose centre lies in `ring`, a convex piece with
-/// the solid on its left (its boundary included: a centre on a diagonal
-/// between two triangles is inside the solid, since no outline edge passes
-/// through a cell's centre).
-fn cells_of(ring: &[Point], mut f: impl FnMut(u32, u32)) {
+/// A piece's provenance: `"cells"` (its area) and `"bbox"`; rects and
+/// slabs cover exactly their bounding box's cells; triangles and convex
+/// pieces say which polygon (index in the outlines) they were cut from.
+fn piece_provenance(
+    out: &mut impl Write,
+    ring: &[Point],
+    polygon: Option<usize>,
+) -> io::Result<()> {
+    let area2 = tilepoly::signed_area2(ring);
     let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
     for p in ring {
         (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
     }
-    let n = ring.len();
-    for y in y0..y1 {
-        for x in x0..x1 {
-            // Centre (x + ½, y + ½), doubled to stay in integers.
-            let (px, py) = (2 * x as i64 + 1, 2 * y as i64 + 1);
-            let inside = (0..n).all(|i| {
-                let (a, b) = (ring[i], ring[(i + 1) % n]);
-                let (ax, ay) = (2 * a.x as i64, 2 * a.y as i64);
-                let (bx, by) = (2 * b.x as i64, 2 * b.y as i64);
-                (bx - ax) * (py - ay) - (by - ay) * (px - ax) >= 0
-            });
-            if inside {
-                f(x as u32, y as u32);
-            }
-        }
+    if area2 % 2 == 0 {
+        write!(out, ",\"cells\":{}", area2 / 2)?;
+    } else {
+        write!(out, ",\"cells\":{}.5", area2 / 2)?;
     }
+    write!(out, ",\"bbox\":[{x0},{y0},{x1},{y1}]")?;
+    if let Some(p) = polygon {
+        write!(out, ",\"polygon\":{p}")?;
+    }
+    Ok(())
 }

@@ -49,6 +49,9 @@ pub struct Pieces {
     /// One of the piece modes.
     pub(crate) mode: Mode,
     pub(crate) source: Source,
+    /// Triangles and convex pieces: per piece, the polygon (index in the
+    /// outlines) it was cut from; empty for rects and slabs.
+    pub(crate) polygons: Vec<u32>,
 }
 
 crate::geom::source_accessors!(Pieces, "they were cut");
@@ -69,6 +72,14 @@ impl Pieces {
         self.flat.points.len()
     }
 
+    /// The polygon (its index in the outlines of the same grid and
+    /// connectivity) that triangle or convex piece `i` was cut from; `None`
+    /// for rects and slabs (a rect covers exactly its bounding box's cells)
+    /// and past the last piece.
+    pub fn polygon_of(&self, i: usize) -> Option<usize> {
+        self.polygons.get(i).map(|&p| p as usize)
+    }
+
     /// Piece `i`; `None` past the last piece.
     pub fn piece(&self, i: usize) -> Option<&[Point]> {
         (i < self.flat.len()).then(|| self.flat.ring(i))
@@ -84,10 +95,15 @@ impl Pieces {
         &self.flat.points
     }
 
-    /// Builds pieces from rings in `flat`: each rotated to start at its
-    /// smallest vertex by (y, x), then sorted by that vertex (ties by the
-    /// following vertices).
-    pub(crate) fn from_flat(mut flat: FlatRings, mode: Mode, source: Source) -> Pieces {
+    /// Builds pieces from rings in `flat` (and, if not empty, the polygon
+    /// each came from): each rotated to start at its smallest vertex by
+    /// (y, x), then sorted by that vertex (ties by the following vertices).
+    pub(crate) fn from_flat(
+        mut flat: FlatRings,
+        polygons: Vec<u32>,
+        mode: Mode,
+        source: Source,
+    ) -> Pieces {
         let n = flat.len();
         for i in 0..n {
             let (a, b) = (
@@ -118,13 +134,19 @@ impl Pieces {
         }
         let mut out = FlatRings::empty();
         out.points.reserve(flat.points.len());
-        for (_, i) in order {
+        for &(_, i) in &order {
             out.push_ring(ring(i as usize).iter().copied());
         }
+        let polygons = if polygons.is_empty() {
+            polygons
+        } else {
+            order.iter().map(|&(_, i)| polygons[i as usize]).collect()
+        };
         Pieces {
             flat: out,
             mode,
             source,
+            polygons,
         }
     }
 }

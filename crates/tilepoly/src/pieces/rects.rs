@@ -151,7 +151,7 @@ pub(crate) fn rects(grid: &Grid, outlines: &Outlines) -> (Pieces, RectStats) {
     let (rings, stats) = rect_rings(grid, outlines);
     // Raster order of top-left corners is already the canonical order.
     (
-        Pieces::from_flat(rings, Mode::Rects, outlines.source),
+        Pieces::from_flat(rings, Vec::new(), Mode::Rects, outlines.source),
         stats,
     )
 }

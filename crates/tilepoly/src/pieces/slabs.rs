@@ -16,7 +16,7 @@ use crate::{Grid, Mode, Outlines, Point};
 /// The slabs of `grid` (whose outlines are `outlines`, for the size and
 /// connectivity they record): O(cells / 64 + runs).
 pub(crate) fn slabs(grid: &Grid, outlines: &Outlines) -> Pieces {
-    Pieces::from_flat(slab_rings(grid), Mode::Slabs, outlines.source)
+    Pieces::from_flat(slab_rings(grid), Vec::new(), Mode::Slabs, outlines.source)
 }
 
 /// The slabs as rings, in the order they close.

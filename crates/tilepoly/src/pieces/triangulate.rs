@@ -117,13 +117,15 @@ thread_local! {
 pub(crate) fn triangles(outlines: &Outlines) -> Pieces {
     let mut t = Triangulated::default();
     let mut rings = FlatRings::empty();
-    for poly in outlines.polygons() {
+    let mut polygons = Vec::new();
+    for (p, poly) in outlines.polygons().enumerate() {
         triangulate(poly, &mut t, true);
         for tri in &t.tris {
             rings.push_ring(tri.iter().map(|&i| t.verts[i as usize]));
+            polygons.push(p as u32);
         }
     }
-    Pieces::from_flat(rings, Mode::Triangles, outlines.source)
+    Pieces::from_flat(rings, polygons, Mode::Triangles, outlines.source)
 }
 
 /// [`convex`] tries Hertel–Mehlhorn on polygons of at most this many
@@ -166,7 +168,8 @@ pub(crate) fn convex(grid: &Grid, outlines: &Outlines, cap: usize) -> Pieces {
     let np = outlines.num_polygons();
     let of = |p: usize| start[p]..start[p + 1];
     if cap < 4 {
-        return Pieces::from_flat(hm, Mode::Convex, outlines.source);
+        let polygons = (0..np).flat_map(|p| of(p).map(move |_| p as u32)).collect();
+        return Pieces::from_flat(hm, polygons, Mode::Convex, outlines.source);
     }
     let (rects, _) = super::rects::rect_rings(grid, outlines);
     let cells = super::rects::CellPolygons::new(
@@ -187,24 +190,30 @@ pub(crate) fn convex(grid: &Grid, outlines: &Outlines, cap: usize) -> Pieces {
         .map(|p| of(p).is_empty() || per[p] <= of(p).len())
         .collect();
     let mut chosen = FlatRings::empty();
+    let mut polygons = Vec::new();
     for p in (0..np).filter(|&p| !use_rects[p]) {
         for i in of(p) {
             chosen.push_ring(hm.ring(i).iter().copied());
+            polygons.push(p as u32);
         }
     }
     for (r, &p) in rects.rings().zip(&rect_poly) {
         if use_rects[p] {
             chosen.push_ring(r.iter().copied());
+            polygons.push(p as u32);
         }
     }
-    Pieces::from_flat(chosen, Mode::Convex, outlines.source)
+    Pieces::from_flat(chosen, polygons, Mode::Convex, outlines.source)
 }
 
 /// Hertel–Mehlhorn alone, on every polygon (see [`convex`]).
 #[cfg(feature = "internals")]
 pub(crate) fn hertel_mehlhorn(outlines: &Outlines, cap: usize) -> Pieces {
-    let (rings, _) = merged_by_polygon(outlines, cap.max(3), usize::MAX);
-    Pieces::from_flat(rings, Mode::Convex, outlines.source)
+    let (rings, start) = merged_by_polygon(outlines, cap.max(3), usize::MAX);
+    let polygons = (0..outlines.num_polygons())
+        .flat_map(|p| (start[p]..start[p + 1]).map(move |_| p as u32))
+        .collect();
+    Pieces::from_flat(rings, polygons, Mode::Convex, outlines.source)
 }
 
 /// The Hertel–Mehlhorn pieces of every polygon of at most `limit` vertices,
