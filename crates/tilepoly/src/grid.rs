@@ -348,6 +348,47 @@ impl Grid {
         Ok(())
     }
 
+    /// Sets row `y` from one byte per cell: cell x is solid iff `cells[x] == value`.
+    /// A reader that knows each cell's class (a byte) packs each class's grid
+    /// with this, 64 cells at a time without a call per cell.
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::OutOfBounds`] if `y` is past the last row;
+    /// [`GridError::LengthMismatch`] if `cells.len()` is not the width.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let mut grid = tilepoly::Grid::new(4, 1)?;
+    /// grid.set_row_eq(0, &[2, 1, 2, 0], 2)?;
+    /// assert_eq!(grid.row(0), &[0b0101]);
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn set_row_eq(&mut self, y: u32, cells: &[u8], value: u8) -> Result<(), GridError> {
+        if y >= self.height {
+            return Err(GridError::OutOfBounds {
+                x: 0,
+                y,
+                width: self.width,
+                height: self.height,
+            });
+        }
+        if cells.len() as u64 != self.width as u64 {
+            return Err(GridError::LengthMismatch {
+                expected: self.width as u64,
+                actual: cells.len() as u64,
+            });
+        }
+        let splat = u64::from_le_bytes([value; 8]);
+        let out = self.row_mut(y);
+        out.fill(0);
+        pack_row(cells, out, |c| {
+            nonzero_bytes(u64::from_le_bytes(*c) ^ splat) ^ 0x0101_0101_0101_0101
+        });
+        Ok(())
+    }
+
     /// The packed words of row `y` (bits past the width are zero).
     ///
     /// # Examples
@@ -509,17 +550,28 @@ pub(crate) fn run_start_in(row: &[u64], x: u32, solid: bool) -> u32 {
     k as u32 * 64 + 64 - differ.leading_zeros()
 }
 
-/// Packs one row of cells into words, 8 cells at a time: `eight` turns 8
-/// cells into a word whose byte k is 1 if cell k is solid, else 0 (for
-/// bytes, [`nonzero_bytes`]), and one multiply gathers those 8 bits. No
-/// branch and no call per cell: about 2× a `memcpy` of the bytes.
+/// Packs one row of cells into words: `eight` turns 8 cells into a word
+/// whose byte k is 1 if cell k is solid, else 0 (for bytes,
+/// [`nonzero_bytes`]). A word of 64 cells is 8 such words, each shifted by
+/// its group and ORed (bit g of byte k is then cell 8g + k), and one 8 × 8 bit
+/// transpose (three delta swaps) puts cell 8g + k at bit 8g + k. No branch,
+/// no multiply and no call per cell: about a `memcpy` of the bytes.
 fn pack_row<T: Copy>(row: &[T], out: &mut [u64], eight: impl Fn(&[T; 8]) -> u64) {
-    let mut groups = row.chunks_exact(8);
+    let mut words = row.chunks_exact(64);
+    for (c, o) in (&mut words).zip(out.iter_mut()) {
+        let mut t = 0u64;
+        for (g, e) in c.chunks_exact(8).enumerate() {
+            t |= eight(e.try_into().expect("chunks of 8")) << g;
+        }
+        *o = transpose8(t);
+    }
+    let done = row.len() - words.remainder().len();
+    let mut groups = words.remainder().chunks_exact(8);
     for (g, c) in (&mut groups).enumerate() {
         let ones = eight(c.try_into().expect("chunks of 8"));
         // Bit 0 of byte k → bit 56 + k, then down to bits 0..8.
         let byte = ones.wrapping_mul(0x0102_0408_1020_4080) >> 56;
-        out[g / 8] |= byte << ((g % 8) * 8);
+        out[done / 64] |= byte << (g * 8);
     }
     let base = row.len() - groups.remainder().len();
     for (i, c) in groups.remainder().iter().enumerate() {
@@ -527,6 +579,18 @@ fn pack_row<T: Copy>(row: &[T], out: &mut [u64], eight: impl Fn(&[T; 8]) -> u64)
         let x = base + i;
         out[x / 64] |= bit << (x % 64);
     }
+}
+
+/// Transposes the 8 × 8 bit matrix whose row r is byte r of `x` (bit c of
+/// byte r becomes bit r of byte c).
+#[inline]
+fn transpose8(mut x: u64) -> u64 {
+    let mut t = (x ^ (x >> 7)) & 0x00AA_00AA_00AA_00AA;
+    x ^= t ^ (t << 7);
+    t = (x ^ (x >> 14)) & 0x0000_CCCC_0000_CCCC;
+    x ^= t ^ (t << 14);
+    t = (x ^ (x >> 28)) & 0x0000_0000_F0F0_F0F0;
+    x ^ t ^ (t << 28)
 }
 
 /// Byte k of the result is 1 where byte k of `v` is non-zero, else 0.
@@ -589,6 +653,19 @@ mod tests {
                 want,
                 "width {width}"
             );
+            // Classes by equality, on a grid whose rows start dirty.
+            for value in [0u8, 1, 255, bytes.first().copied().unwrap_or(9)] {
+                let want = Grid::from_fn(width, height, |x, y| {
+                    bytes[(y * width + x) as usize] == value
+                })
+                .unwrap();
+                let mut g = Grid::from_fn(width, height, |_, _| true).unwrap();
+                for y in 0..height {
+                    let row = &bytes[(y * width) as usize..((y + 1) * width) as usize];
+                    g.set_row_eq(y, row, value).unwrap();
+                }
+                assert_eq!(g, want, "width {width}, value {value}");
+            }
         }
         // Every single byte value on its own.
         let all: Vec<u8> = (0..=255).collect();

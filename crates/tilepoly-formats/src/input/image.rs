@@ -100,7 +100,7 @@ pub(crate) fn read_png_noting(
             png::ColorType::Indexed => return Err(ReadError::Image("palette not expanded".into())),
         }
         for (k, grid) in grids.iter_mut().enumerate() {
-            grid.set_row(y, |x| kinds[x as usize] == k as u8)?;
+            grid.set_row_eq(y, &kinds, k as u8)?;
         }
         y += 1;
     }
