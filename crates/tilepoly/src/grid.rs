@@ -348,6 +348,49 @@ impl Grid {
         Ok(())
     }
 
+    /// Sets row `y` from packed words, as [`Grid::row`] gives them: cell x is
+    /// bit `x % 64` of `words[x / 64]`; bits past the width are ignored. For
+    /// readers whose input is already one bit per cell (1-bit images).
+    ///
+    /// # Errors
+    ///
+    /// [`GridError::OutOfBounds`] if `y` is past the last row;
+    /// [`GridError::LengthMismatch`] if `words` is not as long as a [`Grid::row`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let mut grid = tilepoly::Grid::new(3, 1)?;
+    /// grid.set_row_bits(0, &[u64::MAX])?;
+    /// assert_eq!(grid.row(0), &[0b111]);
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn set_row_bits(&mut self, y: u32, words: &[u64]) -> Result<(), GridError> {
+        if y >= self.height {
+            return Err(GridError::OutOfBounds {
+                x: 0,
+                y,
+                width: self.width,
+                height: self.height,
+            });
+        }
+        if words.len() != self.words_per_row {
+            return Err(GridError::LengthMismatch {
+                expected: self.words_per_row as u64,
+                actual: words.len() as u64,
+            });
+        }
+        let tail = self.width % 64;
+        let row = self.row_mut(y);
+        row.copy_from_slice(words);
+        if tail != 0 {
+            if let Some(last) = row.last_mut() {
+                *last &= (1u64 << tail) - 1;
+            }
+        }
+        Ok(())
+    }
+
     /// Sets row `y` from one byte per cell: cell x is solid iff `cells[x] == value`.
     /// A reader that knows each cell's class (a byte) packs each class's grid
     /// with this, 64 cells at a time without a call per cell.

@@ -31,10 +31,19 @@ pub(crate) fn read_png_noting(
     decoder.set_transformations(png::Transformations::normalize_to_color8());
     let header = decoder.read_header_info().map_err(image)?;
     let (w, h) = (header.width as u64, header.height as u64);
+    // 1-bit grey without transparency (what bitmaps of a map usually are):
+    // the rows are already one bit per cell, so they are not expanded.
+    let bits = header.color_type == png::ColorType::Grayscale
+        && header.bit_depth == png::BitDepth::One
+        && header.trns.is_none()
+        && !header.interlaced;
     let mut grids = options.grids(w, h)?;
+    if bits {
+        decoder.set_transformations(png::Transformations::IDENTITY);
+    }
     let mut reader = decoder.read_info().map_err(image)?;
     let (color, depth) = reader.output_color_type();
-    if depth != png::BitDepth::Eight {
+    if depth != png::BitDepth::Eight && !bits {
         return Err(ReadError::Image(format!(
             "unexpected bit depth {depth:?} after expansion"
         )));
@@ -49,6 +58,9 @@ pub(crate) fn read_png_noting(
                 c.name
             ));
         }
+    }
+    if bits {
+        return read_bits(&mut reader, &classes, grids, options);
     }
     let channels = color.samples();
     let mut kinds = vec![u8::MAX; w as usize];
@@ -112,10 +124,76 @@ pub(crate) fn read_png_noting(
     Ok(options.map(grids))
 }
 
+/// The rows of a 1-bit grey image without transparency, packed straight into
+/// the grids: a pixel is 0 (black) or 1 (white), so each class's row is the
+/// row's bits, their complement, all or nothing. PNG packs a row's first
+/// pixel into a byte's top bit; a grid word holds cell 0 in its low bit, so
+/// 8 bytes read big-endian and bit-reversed are a grid word.
+fn read_bits<R: std::io::BufRead + std::io::Seek>(
+    reader: &mut png::Reader<R>,
+    classes: &[crate::ClassSpec],
+    mut grids: Vec<tilepoly::Grid>,
+    options: &ReadOptions,
+) -> Result<Map, ReadError> {
+    let image = |e: png::DecodingError| ReadError::Image(e.to_string());
+    let class = |v: u8| {
+        class_of(
+            classes,
+            &Cell::Pixel {
+                rgb: [v; 3],
+                alpha: 255,
+            },
+        )
+    };
+    let (black, white) = (class(0), class(255));
+    let Some(first) = grids.first() else {
+        return Ok(options.map(grids));
+    };
+    let (w, h) = (first.width() as usize, first.height());
+    if h == 0 {
+        return Ok(options.map(grids));
+    }
+    let mut words = vec![0u64; first.row(0).len()];
+    let mut picked = words.clone();
+    let mut y = 0u32;
+    while let Some(row) = reader.next_row().map_err(image)? {
+        let row = row.data();
+        if y >= h || row.len() < w.div_ceil(8) {
+            return Err(ReadError::Image("a row of unexpected size".into()));
+        }
+        for (word, chunk) in words.iter_mut().zip(row.chunks(8)) {
+            let mut b = [0u8; 8];
+            b[..chunk.len()].copy_from_slice(chunk);
+            *word = u64::from_be_bytes(b).reverse_bits();
+        }
+        for (k, grid) in grids.iter_mut().enumerate() {
+            let (on_black, on_white) = (black == Some(k), white == Some(k));
+            if !(on_black || on_white) {
+                continue;
+            }
+            for (out, &v) in picked.iter_mut().zip(&words) {
+                *out = match (on_black, on_white) {
+                    (true, true) => u64::MAX,
+                    (true, false) => !v,
+                    _ => v,
+                };
+            }
+            grid.set_row_bits(y, &picked)?;
+        }
+        y += 1;
+    }
+    if y < h {
+        return Err(ReadError::Image(format!(
+            "the image ends after {y} of its {h} rows (truncated?)"
+        )));
+    }
+    Ok(options.map(grids))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SolidRule;
+    use crate::{ClassSpec, SolidRule};
 
     /// A PNG of `w × h` RGBA pixels.
     fn png(w: u32, h: u32, pixels: &[[u8; 4]]) -> Vec<u8> {
@@ -127,6 +205,63 @@ mod tests {
         wr.write_image_data(pixels.concat().as_slice()).unwrap();
         wr.finish().unwrap();
         out
+    }
+
+    /// A grey PNG of `w × h` pixels (0 black, 1 white) at this bit depth.
+    fn grey(w: u32, h: u32, px: &[u8], depth: png::BitDepth) -> Vec<u8> {
+        let mut out = Vec::new();
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Grayscale);
+        enc.set_depth(depth);
+        let data: Vec<u8> = if depth == png::BitDepth::One {
+            px.chunks(w as usize)
+                .flat_map(|row| {
+                    row.chunks(8).map(|c| {
+                        c.iter()
+                            .enumerate()
+                            .fold(0u8, |b, (i, &v)| b | (v & 1) << (7 - i))
+                    })
+                })
+                .collect()
+        } else {
+            px.iter().map(|&v| v * 255).collect()
+        };
+        let mut wr = enc.write_header().unwrap();
+        wr.write_image_data(&data).unwrap();
+        wr.finish().unwrap();
+        out
+    }
+
+    /// 1-bit images are packed without expansion; they read as the same
+    /// image at 8 bits does, at widths around the word and byte sizes, for
+    /// classes on black, on white, on both and on neither.
+    #[test]
+    fn one_bit_images_read_as_eight_bit_ones() {
+        let classes = || {
+            [
+                ClassSpec::new("dark", SolidRule::Dark),
+                ClassSpec::new("white", SolidRule::Color([255; 3])),
+                ClassSpec::new("red", SolidRule::Color([255, 0, 0])),
+                ClassSpec::new("all", SolidRule::Alpha(1)),
+            ]
+        };
+        for w in [1u32, 7, 8, 9, 63, 64, 65, 130] {
+            let h = 3;
+            let px: Vec<u8> = (0..w * h)
+                .map(|i| ((i * 7 + i / 5) % 3 == 0) as u8)
+                .collect();
+            let opts = ReadOptions::default().with_classes(classes());
+            let one = read_png(&grey(w, h, &px, png::BitDepth::One), &opts).unwrap();
+            let eight = read_png(&grey(w, h, &px, png::BitDepth::Eight), &opts).unwrap();
+            for (a, b) in one.classes.iter().zip(&eight.classes) {
+                assert_eq!(a.grid, b.grid, "width {w}, class {}", a.name);
+            }
+            assert_eq!(
+                one.classes[0].grid.count_solid() as usize,
+                px.iter().filter(|&&v| v == 0).count()
+            );
+            assert_eq!(one.classes[2].grid.count_solid(), 0);
+        }
     }
 
     #[test]

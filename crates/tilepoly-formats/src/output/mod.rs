@@ -183,16 +183,36 @@ impl OutputFormat {
 
 /// Writes coordinates: integers when the transform keeps them integral, else
 /// the shortest decimal that reads back as the same `f64`.
+///
+/// Rings are formatted into one reused byte buffer and handed to the writer
+/// in blocks, and an integral transform is one integer multiply-add per
+/// coordinate: the writers run at hundreds of MB/s (`benches/writers.rs`).
 pub(crate) struct Coords {
     t: Transform,
     integral: bool,
+    /// An integral transform as x' = ax·x + bx, y' = ay·y + by (it is affine).
+    lin: Option<[i64; 4]>,
+    buf: std::cell::Cell<Vec<u8>>,
 }
+
+/// Bytes gathered before a ring's text goes to the writer.
+const BLOCK: usize = 1 << 16;
 
 impl Coords {
     pub fn new(t: Transform) -> Coords {
+        let integral = t.is_integral();
+        let lin = integral
+            .then(|| {
+                let at = |x, y| t.apply_int(Point::new(x, y));
+                let ([bx, by], [x1, _], [_, y1]) = (at(0, 0)?, at(1, 0)?, at(0, 1)?);
+                Some([x1 - bx, bx, y1 - by, by])
+            })
+            .flatten();
         Coords {
-            integral: t.is_integral(),
+            integral,
+            lin,
             t,
+            buf: Default::default(),
         }
     }
 
@@ -231,6 +251,39 @@ impl Coords {
 
     /// Writes a ring as `[[x,y],…]`, closed (first point repeated) if `close`.
     pub fn ring(&self, out: &mut impl Write, ring: &[Point], close: bool) -> io::Result<()> {
+        let Some([ax, bx, ay, by]) = self.lin else {
+            return self.ring_slow(out, ring, close);
+        };
+        let mut buf = self.buf.take();
+        buf.clear();
+        buf.push(b'[');
+        let mut num = itoa::Buffer::new();
+        let last = close.then(|| ring.first()).flatten();
+        for (i, p) in self.t.ring_order(ring).chain(last.copied()).enumerate() {
+            if i > 0 {
+                buf.push(b',');
+            }
+            buf.push(b'[');
+            buf.extend_from_slice(num.format(ax * p.x as i64 + bx).as_bytes());
+            buf.push(b',');
+            buf.extend_from_slice(num.format(ay * p.y as i64 + by).as_bytes());
+            buf.push(b']');
+            if buf.len() >= BLOCK {
+                if let Err(e) = out.write_all(&buf) {
+                    self.buf.set(buf);
+                    return Err(e);
+                }
+                buf.clear();
+            }
+        }
+        buf.push(b']');
+        let r = out.write_all(&buf);
+        self.buf.set(buf);
+        r
+    }
+
+    /// [`Coords::ring`] point by point, for transforms that are not integral.
+    fn ring_slow(&self, out: &mut impl Write, ring: &[Point], close: bool) -> io::Result<()> {
         out.write_all(b"[")?;
         for (i, p) in self.t.ring_order(ring).enumerate() {
             if i > 0 {

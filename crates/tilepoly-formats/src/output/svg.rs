@@ -80,12 +80,23 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
             unit * 0.04
         )?;
         let xy = |p: Point| (p.x as f64 * tw + ox, p.y as f64 * th + oy);
-        let path = |out: &mut dyn Write, ring: &[Point]| -> io::Result<()> {
+        // A ring's path text is gathered in `buf` and written in blocks.
+        let mut buf: Vec<u8> = Vec::new();
+        let mut path = |out: &mut dyn Write, ring: &[Point]| -> io::Result<()> {
+            buf.clear();
             for (i, &p) in ring.iter().enumerate() {
                 let (x, y) = xy(p);
-                write!(out, "{}{x} {y}", if i == 0 { "M" } else { "L" })?;
+                buf.push(if i == 0 { b'M' } else { b'L' });
+                number(&mut buf, x);
+                buf.push(b' ');
+                number(&mut buf, y);
+                if buf.len() >= 1 << 16 {
+                    out.write_all(&buf)?;
+                    buf.clear();
+                }
             }
-            out.write_all(b"Z")
+            buf.push(b'Z');
+            out.write_all(&buf)
         };
         let stroke_w = unit * 0.06;
         for (name, geometry) in &m.classes {
@@ -128,4 +139,42 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
         }
     }
     out.write_all(b"</svg>\n")
+}
+
+/// Appends `v` as `{v}` would print it: integers (the common case, tile
+/// corners at integral sizes) through `itoa`, the rest as Rust's shortest
+/// round-trip decimal.
+fn number(buf: &mut Vec<u8>, v: f64) {
+    // Below 2^53 an integral f64 is an exact i64; -0 prints as "-0".
+    if v.fract() == 0.0 && v.abs() < (1u64 << 53) as f64 && !(v == 0.0 && v.is_sign_negative()) {
+        buf.extend_from_slice(itoa::Buffer::new().format(v as i64).as_bytes());
+    } else {
+        use std::io::Write as _;
+        let _ = write!(buf, "{v}");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn numbers_print_as_display_does() {
+        for v in [
+            0.0,
+            -0.0,
+            1.0,
+            -3.0,
+            0.5,
+            1e15,
+            9007199254740991.0,
+            9007199254740992.0,
+            1e20,
+            -1e-7,
+            0.1 + 0.2,
+            123456.75,
+        ] {
+            let mut buf = Vec::new();
+            super::number(&mut buf, v);
+            assert_eq!(String::from_utf8(buf).unwrap(), format!("{v}"), "{v:?}");
+        }
+    }
 }
