@@ -5,6 +5,7 @@
 
 mod args;
 mod edits;
+mod progress;
 mod run;
 
 use clap::Parser;

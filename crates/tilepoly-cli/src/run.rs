@@ -1,6 +1,7 @@
 //! args → load → build → write. No geometry here: the core does it.
 
 use crate::args::{is_tiled_path, Args, Format};
+use crate::progress::Progress;
 use anyhow::{bail, Context, Result};
 use std::fs;
 use std::io::{self, BufWriter, Read, Write};
@@ -16,6 +17,8 @@ use tilepoly_formats::{
 /// Runs the command. Errors carry their context (file, line, cause).
 pub fn run(args: &Args) -> Result<()> {
     let started = Instant::now();
+    let progress = Progress::start();
+    progress.stage("reading");
     let input = Input::of(args);
     if let Some(out) = &args.output {
         if !input.stdin && same_file(&args.input, out) {
@@ -29,15 +32,16 @@ pub fn run(args: &Args) -> Result<()> {
     let out = output_kind(plain, format, &input.name)?;
     let options = read_options(args);
     let parsing = Instant::now();
+    progress.stage("building grids");
     let loaded = format
         .read(&args.input, &bytes, &mut FsResources, &options)
         .map_err(|e| input.error(&e))?;
     let grid_time = parsing.elapsed();
     for n in &loaded.notes {
-        eprintln!("tilepoly: note: {}: {n}", input.name);
+        progress.eprintln(&format!("tilepoly: note: {}: {n}", input.name));
     }
     for w in &loaded.warnings {
-        eprintln!("tilepoly: warning: {}: {w}", input.name);
+        progress.eprintln(&format!("tilepoly: warning: {}: {w}", input.name));
     }
     if args.strict && !loaded.warnings.is_empty() {
         bail!(
@@ -48,6 +52,7 @@ pub fn run(args: &Args) -> Result<()> {
         );
     }
     if let Some(script) = &args.edits {
+        progress.stage("replaying edits");
         return crate::edits::replay(args, &input.name, script, &loaded);
     }
     // Only Tiled output needs the input again.
@@ -57,13 +62,14 @@ pub fn run(args: &Args) -> Result<()> {
         Vec::new()
     };
     let traced = Instant::now();
-    let doc = build(args, &loaded);
+    let doc = build(args, &loaded, &progress);
     let trace_time = traced.elapsed();
     check_finite(&doc)?;
     if matches!(out, Out::Tiled(_)) && doc.maps.len() != 1 {
         bail!("{}: Tiled output holds one map", input.name);
     }
     let writing = Instant::now();
+    progress.stage("writing");
     write(args, out, &original, &doc)?;
     let write_time = writing.elapsed();
     if args.stats {
@@ -210,12 +216,14 @@ fn read_options(args: &Args) -> ReadOptions {
 }
 
 /// Every class of every map, built in the chosen mode, with the world transform.
-fn build(args: &Args, loaded: &Loaded) -> Document {
+fn build(args: &Args, loaded: &Loaded, progress: &Progress) -> Document {
     let options = BuildOptions::default()
         .with_mode(args.mode.mode())
         .with_connectivity(args.connectivity())
         .with_max_vertices(args.max_vertices.unwrap_or(8));
     let mut tracer = Tracer::new();
+    let total: usize = loaded.maps.iter().map(|m| m.classes.len()).sum();
+    let mut done = 0;
     let maps = loaded
         .maps
         .iter()
@@ -223,7 +231,15 @@ fn build(args: &Args, loaded: &Loaded) -> Document {
             let classes = map
                 .classes
                 .iter()
-                .map(|class| (class.name.clone(), tracer.build(&class.grid, &options)))
+                .map(|class| {
+                    done += 1;
+                    progress.stage(format!(
+                        "{} {} ({done}/{total})",
+                        options.mode.name(),
+                        class.name
+                    ));
+                    (class.name.clone(), tracer.build(&class.grid, &options))
+                })
                 .collect();
             MapGeometry::new(map, classes)
         })

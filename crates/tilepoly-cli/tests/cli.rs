@@ -343,3 +343,55 @@ fn special_and_linked_outputs_are_written_in_place() {
         .collect();
     assert_eq!(names.len(), 2, "no temporary file left: {names:?}");
 }
+
+/// The progress line: never drawn when standard error is not a terminal; on
+/// a terminal (a pseudo-terminal from util-linux `script`, where present),
+/// drawn once the run has taken `TILEPOLY_PROGRESS_AFTER_MS`, naming the
+/// stage, and cleared at the end, the output unchanged.
+#[test]
+fn progress_only_on_a_terminal() {
+    let map = testdata("bench/platformer_4096.png");
+    let dir = scratch();
+    let (piped, shown) = (dir.join("piped.json"), dir.join("shown.json"));
+    let o = bin()
+        .env("TILEPOLY_PROGRESS_AFTER_MS", "0")
+        .args([map.to_str().unwrap(), "--solid", "color:#000000", "-o"])
+        .arg(&piped)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "", "a pipe gets no progress");
+    let script = Path::new("/usr/bin/script");
+    if !script.exists() {
+        eprintln!("no /usr/bin/script: the terminal half is skipped");
+        return;
+    }
+    let cmd = format!(
+        "{} {} --solid color:#000000 -o {}",
+        env!("CARGO_BIN_EXE_tilepoly"),
+        map.display(),
+        shown.display()
+    );
+    let o = Command::new(script)
+        .env("TILEPOLY_PROGRESS_AFTER_MS", "0")
+        .args(["-qec", &cmd, "/dev/null"])
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let seen = String::from_utf8_lossy(&o.stdout);
+    assert!(seen.contains("tilepoly: "), "{seen:?}");
+    assert!(
+        seen.contains("outlines solid (1/1)") || seen.contains("writing"),
+        "{seen:?}"
+    );
+    // Cleared: the last thing drawn erases the line.
+    assert!(
+        seen.trim_end_matches(['\r', '\n']).ends_with("\x1b[2K"),
+        "{seen:?}"
+    );
+    assert_eq!(
+        std::fs::read(&piped).unwrap(),
+        std::fs::read(&shown).unwrap()
+    );
+}
