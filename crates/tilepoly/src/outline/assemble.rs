@@ -143,7 +143,7 @@ pub(crate) fn ring_of(ring_starts: &[u32], slot: u32) -> u32 {
 /// Fills the polygon offsets of `out`: a counting sort of ring indices by
 /// polygon, stable, so each polygon lists its outer ring and then its holes in
 /// canonical order.
-fn group_by_polygon(rings: &Rings, out: &mut Outlines) {
+pub(crate) fn group_by_polygon(rings: &Rings, out: &mut Outlines) {
     let np = rings.num_polygons as usize;
     out.polygon_starts.clear();
     out.polygon_starts.resize(np + 1, 0);

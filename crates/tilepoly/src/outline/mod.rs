@@ -1,6 +1,7 @@
 //! Grid → rings: the sweep ([`scan`]), pinch resolution and ring assembly ([`assemble`]).
 
 pub(crate) mod assemble;
+mod par;
 pub(crate) mod scan;
 
 use crate::geom::Source;
@@ -78,12 +79,51 @@ pub struct Tracer {
     rings: Rings,
     stack: Vec<u32>,
     pub(crate) bridge: crate::bridge::Scratch,
+    /// Threads for [`Tracer::outlines`]; 0 and 1 are one.
+    threads: usize,
+    par: par::Scratch,
+    /// Tests trace small grids in bands too (default: [`par::MIN_CELLS`]).
+    #[cfg(test)]
+    pub(crate) min_cells: Option<u64>,
 }
 
 impl Tracer {
     /// A tracer with empty scratch buffers.
     pub fn new() -> Tracer {
         Tracer::default()
+    }
+
+    /// Traces [`Tracer::outlines`] (and the modes built on outlines) on
+    /// `threads` threads; 0 means every core
+    /// ([`std::thread::available_parallelism`]). The output is byte-identical
+    /// whatever the number. Default: 1 (a library does not start threads
+    /// unless asked). Grids under 2^18 cells are always traced on one
+    /// thread, and without the `threads` feature (default on) the bands run
+    /// one after the other. Bridged output is traced on one thread.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use tilepoly::{Grid, OutlineOptions, Tracer};
+    /// let grid = Grid::from_fn(1000, 1000, |x, y| (x / 3 + y / 5) % 2 == 0)?;
+    /// let opts = OutlineOptions::default();
+    /// let one = Tracer::new().outlines(&grid, &opts);
+    /// let two = Tracer::new().with_threads(2).outlines(&grid, &opts);
+    /// assert_eq!(one, two);
+    /// # Ok::<(), tilepoly::GridError>(())
+    /// ```
+    pub fn with_threads(mut self, threads: usize) -> Tracer {
+        self.threads = if threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            threads
+        };
+        self
+    }
+
+    /// The number of threads [`Tracer::outlines`] uses on large grids.
+    pub fn threads(&self) -> usize {
+        self.threads.max(1)
     }
 
     /// As [`outlines`], reusing this tracer's buffers.
@@ -95,9 +135,29 @@ impl Tracer {
 
     /// As [`outlines`], writing into `out` (its buffers are reused).
     pub fn outlines_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Outlines) {
+        out.source = Source::of(grid, options.connectivity);
+        #[cfg(test)]
+        let min_cells = self.min_cells.unwrap_or(par::MIN_CELLS);
+        #[cfg(not(test))]
+        let min_cells = par::MIN_CELLS;
+        if self.threads > 1 && grid.width() as u64 * grid.height() as u64 >= min_cells {
+            let t = &mut self.trace;
+            let (pos, next, pinch) = (&mut t.pos, &mut t.next, &mut t.pinch);
+            let (rings, s, n) = (&mut self.rings, &mut self.par, self.threads);
+            let done = match options.connectivity {
+                Connectivity::Four => {
+                    par::outlines::<true>(grid, n, pos, next, pinch, rings, s, out)
+                }
+                Connectivity::Eight => {
+                    par::outlines::<false>(grid, n, pos, next, pinch, rings, s, out)
+                }
+            };
+            if done {
+                return;
+            }
+        }
         self.sweep(grid, options);
         self.walk(options, out);
-        out.source = Source::of(grid, options.connectivity);
     }
 
     /// Walks the swept rings (see [`assemble::walk`]).

@@ -42,6 +42,26 @@ pub(crate) struct Trace {
     pub cands: Vec<(u32, u32)>,
     open: Vec<u32>,
     zero_row: Vec<u64>,
+    /// What a band sweep defers (empty for a whole-grid sweep).
+    links: BandLinks,
+}
+
+/// What a sweep of a band of lattice rows (`super::par`) cannot resolve
+/// itself, because it needs the bands above: edges up into an earlier band
+/// and hole witnesses there. It also lists the band's tops, where its rings
+/// can start.
+#[derive(Default, Debug)]
+pub(crate) struct BandLinks {
+    /// (x, node, up_out): node's vertical edge goes up at column x into an
+    /// earlier band (to the node left open there), running up if `up_out`.
+    pub dangling: Vec<(u32, u32, bool)>,
+    /// (index into `cands`, column): the witness is the node left open at
+    /// that column by an earlier band.
+    pub deferred: Vec<(u32, u32)>,
+    /// The nodes a ring can start at, ascending: corners with neither an
+    /// edge up nor one on the left, and the node of each pinch that has (or,
+    /// once a ring is split there, gets) the edges down and right.
+    pub tops: Vec<u32>,
 }
 
 impl Trace {
@@ -95,55 +115,18 @@ impl Trace {
             let mut cx = Ctx {
                 y,
                 below,
+                base: 0,
+                band: false,
                 pos: &mut self.pos[..],
                 next: &mut self.next[..],
                 pinch: &mut self.pinch[..],
                 open: &mut self.open[..],
                 cands: &mut self.cands,
+                links: &mut self.links,
                 len: self.len as u32,
                 pending: NONE,
             };
-            let (mut carry_a, mut carry_c) = (0u64, 0u64);
-            for k in 0..nwords {
-                let ra = above.get(k).copied().unwrap_or(0);
-                let rc = below.get(k).copied().unwrap_or(0);
-                let (b, d) = (ra, rc);
-                let a = ra << 1 | carry_a;
-                let c = rc << 1 | carry_c;
-                carry_a = ra >> 63;
-                carry_c = rc >> 63;
-                let (u, v, hl) = (a ^ b, c ^ d, a ^ c);
-                let mut verts = (u ^ v) | (u & v & hl);
-                while verts != 0 {
-                    let i = verts.trailing_zeros();
-                    verts &= verts - 1;
-                    // Bit i + 1 of a is bit i of b (a is b shifted by one), so one
-                    // shift gives both cells above, and one both below; but at
-                    // i = 63 the cell b is the top bit of b itself.
-                    let code = if i < 63 {
-                        (a >> i & 3) | (c >> i & 3) << 2
-                    } else {
-                        (a >> 63) | (b >> 63) << 1 | (c >> 63) << 2 | (d >> 63) << 3
-                    };
-                    let x = k as u32 * 64 + i;
-                    // Cells a = 1, b = 2, c = 4, d = 8. A node has an edge up if
-                    // a != b (running up if b is solid), else down; one on the left
-                    // if a != c (running right if c is solid), else on the right.
-                    //                          UP     UP_OUT LEFT   LEFT_IN CAND
-                    match code {
-                        0b0001 => cx.corner::<true, false, true, false, false>(x),
-                        0b0010 => cx.corner::<true, true, false, false, false>(x),
-                        0b0100 => cx.corner::<false, false, true, true, false>(x),
-                        0b1000 => cx.corner::<false, false, false, false, false>(x),
-                        0b0111 => cx.corner::<false, false, false, false, true>(x),
-                        0b1011 => cx.corner::<false, false, true, false, false>(x),
-                        0b1101 => cx.corner::<true, false, false, false, false>(x),
-                        0b1110 => cx.corner::<true, true, true, true, false>(x),
-                        0b1001 => cx.pinch::<FOUR, true>(x),
-                        _ => cx.pinch::<FOUR, false>(x),
-                    }
-                }
-            }
+            sweep_row::<FOUR>(&mut cx, above, below, nwords);
             self.len = cx.len as usize;
         }
         self.row_start.push(self.len as u32);
@@ -151,19 +134,96 @@ impl Trace {
     }
 }
 
-/// The sweep's state within one lattice row, borrowed from [`Trace`].
-struct Ctx<'a> {
-    y: u32,
+/// One lattice row of a sweep: the vertices between the cell rows `above`
+/// and `below`, a word at a time, handed to `cx` in x order.
+#[inline(always)]
+pub(crate) fn sweep_row<const FOUR: bool>(
+    cx: &mut Ctx,
+    above: &[u64],
+    below: &[u64],
+    nwords: usize,
+) {
+    let (mut carry_a, mut carry_c) = (0u64, 0u64);
+    for k in 0..nwords {
+        let ra = above.get(k).copied().unwrap_or(0);
+        let rc = below.get(k).copied().unwrap_or(0);
+        let (b, d) = (ra, rc);
+        let a = ra << 1 | carry_a;
+        let c = rc << 1 | carry_c;
+        carry_a = ra >> 63;
+        carry_c = rc >> 63;
+        let (u, v, hl) = (a ^ b, c ^ d, a ^ c);
+        let mut verts = (u ^ v) | (u & v & hl);
+        while verts != 0 {
+            let i = verts.trailing_zeros();
+            verts &= verts - 1;
+            // Bit i + 1 of a is bit i of b (a is b shifted by one), so one
+            // shift gives both cells above, and one both below; but at
+            // i = 63 the cell b is the top bit of b itself.
+            let code = if i < 63 {
+                (a >> i & 3) | (c >> i & 3) << 2
+            } else {
+                (a >> 63) | (b >> 63) << 1 | (c >> 63) << 2 | (d >> 63) << 3
+            };
+            let x = k as u32 * 64 + i;
+            // Cells a = 1, b = 2, c = 4, d = 8. A node has an edge up if
+            // a != b (running up if b is solid), else down; one on the left
+            // if a != c (running right if c is solid), else on the right.
+            //                          UP     UP_OUT LEFT   LEFT_IN CAND
+            match code {
+                0b0001 => cx.corner::<true, false, true, false, false>(x),
+                0b0010 => cx.corner::<true, true, false, false, false>(x),
+                0b0100 => cx.corner::<false, false, true, true, false>(x),
+                0b1000 => cx.corner::<false, false, false, false, false>(x),
+                0b0111 => cx.corner::<false, false, false, false, true>(x),
+                0b1011 => cx.corner::<false, false, true, false, false>(x),
+                0b1101 => cx.corner::<true, false, false, false, false>(x),
+                0b1110 => cx.corner::<true, true, true, true, false>(x),
+                0b1001 => cx.pinch::<FOUR, true>(x),
+                _ => cx.pinch::<FOUR, false>(x),
+            }
+        }
+    }
+}
+
+/// The number of nodes lattice row `y` makes between the cell rows `above`
+/// and `below` (a pinch makes two), without making them.
+pub(crate) fn count_row(above: &[u64], below: &[u64], nwords: usize) -> u32 {
+    let (mut carry_a, mut carry_c) = (0u64, 0u64);
+    let mut n = 0;
+    for k in 0..nwords {
+        let ra = above.get(k).copied().unwrap_or(0);
+        let rc = below.get(k).copied().unwrap_or(0);
+        let a = ra << 1 | carry_a;
+        let c = rc << 1 | carry_c;
+        carry_a = ra >> 63;
+        carry_c = rc >> 63;
+        let (u, v, hl) = (a ^ ra, c ^ rc, a ^ c);
+        n += ((u ^ v) | (u & v & hl)).count_ones() + (u & v & hl).count_ones();
+    }
+    n
+}
+
+/// The sweep's state within one lattice row, borrowed from [`Trace`] or a band.
+pub(crate) struct Ctx<'a> {
+    pub y: u32,
     /// The cell row below this lattice row (row y), packed.
-    below: &'a [u64],
-    pos: &'a mut [Point],
-    next: &'a mut [u32],
-    pinch: &'a mut [u64],
-    open: &'a mut [u32],
-    cands: &'a mut Vec<(u32, u32)>,
-    len: u32,
+    pub below: &'a [u64],
+    /// The first node of `pos`, `next` and `pinch` (a multiple of 64): node n
+    /// is at n - base.
+    pub base: u32,
+    /// A band sweep: `open` starts empty, and what needs an earlier band
+    /// goes to `links`.
+    pub band: bool,
+    pub pos: &'a mut [Point],
+    pub next: &'a mut [u32],
+    pub pinch: &'a mut [u64],
+    pub open: &'a mut [u32],
+    pub cands: &'a mut Vec<(u32, u32)>,
+    pub links: &'a mut BandLinks,
+    pub len: u32,
     /// The node whose horizontal edge is still open to the right.
-    pending: u32,
+    pub pending: u32,
 }
 
 impl Ctx<'_> {
@@ -172,9 +232,13 @@ impl Ctx<'_> {
     #[inline(always)]
     fn link_up(&mut self, x: u32, n: u32, up_out: bool) {
         let m = self.open[x as usize];
+        if self.band && m == NONE {
+            self.links.dangling.push((x, n, up_out));
+            return;
+        }
         debug_assert_ne!(m, NONE);
         let (src, dst) = if up_out { (n, m) } else { (m, n) };
-        self.next[src as usize] = dst;
+        self.next[(src - self.base) as usize] = dst;
     }
 
     /// Links node `n` to the pending node on its left; the edge runs right
@@ -184,7 +248,7 @@ impl Ctx<'_> {
         let p = self.pending;
         debug_assert_ne!(p, NONE);
         let (src, dst) = if left_in { (p, n) } else { (n, p) };
-        self.next[src as usize] = dst;
+        self.next[(src - self.base) as usize] = dst;
     }
 
     /// The witness of a possible hole starting at (x, y), where cell (x-1, y) is
@@ -192,15 +256,19 @@ impl Ctx<'_> {
     /// Columns left of x are done for this row, so `open` already holds it.
     #[inline(always)]
     fn candidate(&mut self, x: u32, n: u32) {
-        let w = self.open[run_start_in(self.below, x - 1, true) as usize];
-        debug_assert_ne!(w, NONE);
+        let col = run_start_in(self.below, x - 1, true);
+        let w = self.open[col as usize];
+        if self.band && w == NONE {
+            self.links.deferred.push((self.cands.len() as u32, col));
+        }
+        debug_assert!(self.band || w != NONE);
         self.cands.push((n, w));
     }
 
     #[inline(always)]
     fn new_node(&mut self, x: u32) -> u32 {
         let n = self.len;
-        self.pos[n as usize] = Point::new(x as i32, self.y as i32);
+        self.pos[(n - self.base) as usize] = Point::new(x as i32, self.y as i32);
         self.len += 1;
         n
     }
@@ -233,6 +301,9 @@ impl Ctx<'_> {
         if !LEFT {
             self.pending = n;
         }
+        if self.band && !UP && !LEFT {
+            self.links.tops.push(n);
+        }
     }
 
     /// A pinch: two diagonal solid cells, two nodes. Pairing X joins (up, left)
@@ -253,10 +324,19 @@ impl Ctx<'_> {
         self.link_left(left, !AD);
         if FOUR {
             // n1 and n2 are consecutive, so two bits of one word or of two.
-            self.pinch[n1 as usize / 64] |= 1 << (n1 % 64);
-            self.pinch[n2 as usize / 64] |= 1 << (n2 % 64);
+            let (l1, l2) = ((n1 - self.base) as usize, (n2 - self.base) as usize);
+            self.pinch[l1 / 64] |= 1 << (l1 % 64);
+            self.pinch[l2 / 64] |= 1 << (l2 % 64);
         }
         self.open[x as usize] = n2;
         self.pending = right;
+        if self.band {
+            // With pairing X, n2 has the edges down and right. With Y (n1 up
+            // and right, n2 down and left) n1 gets them if the walk swaps the
+            // pair's successors to split a ring (4-connectivity). A node
+            // listed that does not start a ring is walked before its turn
+            // (its ring's start is smaller) and skipped.
+            self.links.tops.push(if pair_x { n2 } else { n1 });
+        }
     }
 }

@@ -1,0 +1,633 @@
+//! Tracing on several threads ([`crate::Tracer::with_threads`]): the lattice
+//! rows are cut into one band per thread, each band is swept and walked on its
+//! own thread, and the bands are joined. The output is byte-identical to one
+//! thread's: the same nodes, links and rings, met in the same canonical order.
+//!
+//! 1. A counting pass gives each lattice row's number of nodes, so the bands
+//!    get about equal shares of nodes, and each band its own range of node
+//!    numbers (starting at a multiple of 64, so that bands share no word of
+//!    the pinch bitmap). Numbers are in (y, x) order, as in one sweep.
+//! 2. Each band sweeps its rows with the real cell rows around them, so it
+//!    makes exactly the nodes and links one sweep makes there, except those
+//!    that need an earlier band: edges up into it (`dangling`) and hole
+//!    witnesses in it (`deferred`). Joining the bands in order resolves them
+//!    from the nodes each band leaves open at its bottom. The node graph is
+//!    then the one-thread sweep's.
+//! 3. Each band walks the rings that lie inside it, from its tops (the only
+//!    nodes a ring can start at), exactly as the one-thread walk does,
+//!    splitting rings at points they pass twice (4-connectivity). A walk that
+//!    steps out of the band puts its links back, marks its nodes, and leaves
+//!    the ring to the join. A ring inside a band is met there at its smallest
+//!    node, which is a top of that band.
+//! 4. One thread walks what is left (rings that cross a band border, and
+//!    stretches split off them), merges all rings by their first node (the
+//!    canonical order), gives holes their polygon through their witness (a
+//!    ring earlier in that order), and copies the points into place.
+
+use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
+use super::scan::{count_row, sweep_row, BandLinks, Ctx, NONE};
+use crate::{Grid, Outlines, Point};
+
+/// Marks a node walked in the join (its slot is in the join's buffer).
+const JOINED: u32 = 1 << 30;
+
+/// Below this many cells a grid is traced on one thread: splitting costs
+/// more than it saves.
+pub(crate) const MIN_CELLS: u64 = 1 << 18;
+
+/// Nor with fewer nodes than this (a count pass tells).
+#[cfg(not(test))]
+const MIN_NODES: u64 = 1 << 18;
+#[cfg(test)]
+const MIN_NODES: u64 = 1;
+
+/// Nor with more nodes per cell than this (a checkerboard has 2, noise
+/// 0.75, caves 0.18): there the work is mostly streaming memory, which on
+/// the project's 2-core machine does not go faster on two threads (a copy
+/// went slower), while the bands' extra pass over the output costs.
+#[cfg(not(test))]
+const MAX_NODES_PER_CELL: u64 = 1;
+#[cfg(test)]
+const MAX_NODES_PER_CELL: u64 = u64::MAX / (1 << 40);
+
+/// One band of lattice rows and what its sweep left for the join.
+/// (Aligned to its own cache lines: the bands' threads push to their
+/// vectors all the time, and vector lengths sharing a line slowed both.)
+#[derive(Default, Debug)]
+#[repr(align(128))]
+struct Band {
+    /// Lattice rows `y0..y1`.
+    y0: u32,
+    y1: u32,
+    /// Its nodes are `base..base + len`.
+    base: u32,
+    len: u32,
+    links: BandLinks,
+    cands: Vec<(u32, u32)>,
+    /// `open` after the band's last row: the node at the top of each vertical
+    /// edge still open below the band (where the band has one).
+    open: Vec<u32>,
+    /// First node of each of the band's lattice rows.
+    row_start: Vec<u32>,
+    /// The nodes of rings its walk left to the join (a bit per node).
+    marks: Vec<u64>,
+}
+
+/// The rings one walk made, in the order it met them (ascending first node).
+/// (Aligned to its own cache lines, as [`Band`].)
+#[derive(Default, Debug)]
+#[repr(align(128))]
+struct Walked {
+    points: Vec<Point>,
+    ring_starts: Vec<u32>,
+    /// Each ring's first node.
+    start: Vec<u32>,
+    /// [`NONE`] for an outer ring; for a hole, its witness node.
+    witness: Vec<u32>,
+    /// The polygon of each ring (filled by the merge).
+    polygon: Vec<u32>,
+    /// The nodes of the ring being walked.
+    stack: Vec<u32>,
+    /// A band's walk: the tops it left to the join (on a ring that leaves
+    /// the band), ascending. Every top of a ring the join must walk is here.
+    left: Vec<u32>,
+}
+
+impl Walked {
+    fn clear(&mut self) {
+        self.points.clear();
+        self.ring_starts.clear();
+        self.start.clear();
+        self.witness.clear();
+        self.polygon.clear();
+        self.left.clear();
+    }
+}
+
+/// The buffers of a banded trace, kept by the tracer between calls.
+#[derive(Default, Debug)]
+pub(crate) struct Scratch {
+    bands: Vec<Band>,
+    walked: Vec<Walked>,
+    counts: Vec<u32>,
+    open: Vec<u32>,
+    tops: Vec<u32>,
+    cands: Vec<(u32, u32)>,
+}
+
+/// Runs `f` on every job, on rayon's threads with the `threads` feature.
+fn run_all<T: Send>(jobs: Vec<T>, f: impl Fn(T) + Sync + Send) {
+    #[cfg(feature = "threads")]
+    {
+        use rayon::prelude::*;
+        jobs.into_par_iter().for_each(f);
+    }
+    #[cfg(not(feature = "threads"))]
+    jobs.into_iter().for_each(f);
+}
+
+/// The outlines of `grid` in `threads` bands, into `out` (as
+/// `Tracer::outlines_into`); `pos`, `next` and `pinch` are the tracer's
+/// node arrays. Returns false (doing nothing) where one thread does better
+/// or must: fewer than [`MIN_NODES`] nodes, or more than the join's marks
+/// hold (2^30).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn outlines<const FOUR: bool>(
+    grid: &Grid,
+    threads: usize,
+    pos: &mut Vec<Point>,
+    next: &mut Vec<u32>,
+    pinch: &mut Vec<u64>,
+    rings: &mut Rings,
+    scratch: &mut Scratch,
+    out: &mut Outlines,
+) -> bool {
+    let (w, h) = (grid.width(), grid.height());
+    let nwords = w as usize / 64 + 1;
+    let zero = vec![0u64; grid.words_per_row()];
+    let rows = |y: u32| -> (&[u64], &[u64]) {
+        let above: &[u64] = if y > 0 { grid.row(y - 1) } else { &zero };
+        let below: &[u64] = if y < h { grid.row(y) } else { &zero };
+        (above, below)
+    };
+    // 1. Nodes per lattice row (none between equal cell rows), and the bands.
+    let counts = &mut scratch.counts;
+    counts.clear();
+    counts.extend((0..=h).map(|y| {
+        if y > 0 && y < h && grid.row(y - 1) == grid.row(y) {
+            return 0;
+        }
+        let (a, b) = rows(y);
+        count_row(a, b, nwords)
+    }));
+    let total: u64 = counts.iter().map(|&c| c as u64).sum();
+    let dense = total > w as u64 * h as u64 * MAX_NODES_PER_CELL;
+    if total < MIN_NODES || dense || total + 64 * threads as u64 >= JOINED as u64 {
+        return false;
+    }
+    let bands = &mut scratch.bands;
+    bands.resize_with(threads, Band::default);
+    let share = total.div_ceil(threads as u64).max(1);
+    let (mut nb, mut y0, mut acc, mut base) = (0usize, 0u32, 0u64, 0u32);
+    for y in 0..=h {
+        acc += counts[y as usize] as u64;
+        if y == h || (acc >= share && nb + 1 < threads) {
+            let band = &mut bands[nb];
+            (band.y0, band.y1, band.base, band.len) = (y0, y + 1, base, acc as u32);
+            base = (base + acc as u32).next_multiple_of(64);
+            (nb, y0, acc) = (nb + 1, y + 1, 0);
+        }
+    }
+    bands.truncate(nb);
+    // Every node's slots are written by the sweep; the gaps between bands
+    // (and one past the end) hold no point, so no pinch partner is found there.
+    let slots = base as usize + 64;
+    if pos.len() < slots + 1 {
+        pos.resize(slots + 1, Point::new(-1, -1));
+        next.resize(slots + 1, NONE);
+    }
+    for b in bands.iter() {
+        pos[(b.base + b.len) as usize..(b.base + b.len).next_multiple_of(64) as usize + 1]
+            .fill(Point::new(-1, -1));
+    }
+    pinch.clear();
+    pinch.resize(slots / 64 + 2, 0);
+
+    // 2. Sweep the bands, then join their links.
+    {
+        let jobs = split(bands, pos, next, pinch);
+        run_all(jobs, |(band, pos, next, pinch)| {
+            sweep_band::<FOUR>(grid, band, pos, next, pinch, nwords)
+        });
+    }
+    let open = &mut scratch.open;
+    open.clear();
+    open.resize(w as usize + 1, NONE);
+    for band in bands.iter_mut() {
+        for &(i, col) in &band.links.deferred {
+            band.cands[i as usize].1 = open[col as usize];
+        }
+        for &(x, n, up_out) in &band.links.dangling {
+            let m = open[x as usize];
+            debug_assert_ne!(m, NONE, "an edge up reaches an earlier band");
+            let (src, dst) = if up_out { (n, m) } else { (m, n) };
+            next[src as usize] = dst;
+        }
+        // Vertical edges below the band's last lattice row: where the cells
+        // of its last cell row differ across a column.
+        if band.y1 <= h {
+            let row = grid.row(band.y1 - 1);
+            for x in 0..=w {
+                let left = x > 0 && grid.get(x - 1, band.y1 - 1);
+                let right = x < w && row[(x / 64) as usize] >> (x % 64) & 1 == 1;
+                if left != right && band.open[x as usize] != NONE {
+                    open[x as usize] = band.open[x as usize];
+                }
+            }
+        }
+    }
+
+    let bands_base: Vec<u32> = bands.iter().map(|b| b.base).collect();
+    // 3. Walk each band's inner rings.
+    let walked = &mut scratch.walked;
+    walked.resize_with(bands.len() + 1, Walked::default);
+    walked.truncate(bands.len() + 1);
+    {
+        let pos: &[Point] = pos;
+        let mut jobs = Vec::new();
+        let (mut next_rest, mut pinch_rest) = (&mut next[..], &mut pinch[..]);
+        let mut walked_rest = &mut walked[..];
+        for (b, band) in bands.iter_mut().enumerate() {
+            let end = match bands_base.get(b + 1) {
+                Some(&nb) => nb,
+                None => slots as u32 + 1,
+            } - band.base;
+            let (nb, nr) = next_rest.split_at_mut(end as usize);
+            let words = (end as usize).div_ceil(64).min(pinch_rest.len());
+            let (pb, pr) = pinch_rest.split_at_mut(words);
+            let (wb, wr) = walked_rest.split_at_mut(1);
+            jobs.push((band, nb, pb, &mut wb[0]));
+            (next_rest, pinch_rest, walked_rest) = (nr, pr, wr);
+        }
+        run_all(jobs, |(band, next, pinch, walked)| {
+            walked.clear();
+            walked.points.reserve(band.len as usize);
+            band.marks.clear();
+            band.marks.resize(next.len().div_ceil(64), 0);
+            let Band {
+                links,
+                cands,
+                marks,
+                base,
+                ..
+            } = band;
+            walk::<FOUR, true>(
+                &links.tops,
+                cands,
+                *base,
+                pos,
+                next,
+                pinch,
+                marks,
+                0,
+                walked,
+            )
+        });
+    }
+
+    // 4. The rest, on this thread; then merge.
+    let (tops, cands) = (&mut scratch.tops, &mut scratch.cands);
+    tops.clear();
+    cands.clear();
+    for (b, w) in bands.iter().zip(walked.iter()) {
+        tops.extend_from_slice(&w.left);
+        cands.extend_from_slice(&b.cands);
+    }
+    let nb = bands.len();
+    let join = &mut walked[nb];
+    join.clear();
+    walk::<FOUR, false>(tops, cands, 0, pos, next, pinch, &mut [], JOINED, join);
+    merge(walked, &bands_base, next, rings, out);
+    true
+}
+
+/// The bands with their disjoint slices of the node arrays.
+type SweepJob<'a> = (&'a mut Band, &'a mut [Point], &'a mut [u32], &'a mut [u64]);
+
+fn split<'a>(
+    bands: &'a mut [Band],
+    pos: &'a mut [Point],
+    next: &'a mut [u32],
+    pinch: &'a mut [u64],
+) -> Vec<SweepJob<'a>> {
+    let starts: Vec<u32> = bands.iter().map(|b| b.base).collect();
+    let mut jobs = Vec::new();
+    let (mut pr, mut nr, mut wr) = (pos, next, pinch);
+    for (b, band) in bands.iter_mut().enumerate() {
+        let end = match starts.get(b + 1) {
+            Some(&s) => (s - band.base) as usize,
+            None => pr.len(),
+        };
+        let (p, p2) = pr.split_at_mut(end);
+        let (n, n2) = nr.split_at_mut(end);
+        let (k, k2) = wr.split_at_mut(end.div_ceil(64).min(wr.len()));
+        jobs.push((band, p, n, k));
+        (pr, nr, wr) = (p2, n2, k2);
+    }
+    jobs
+}
+
+/// Sweeps the band's lattice rows into its slices (node `base + i` at `i`).
+fn sweep_band<const FOUR: bool>(
+    grid: &Grid,
+    band: &mut Band,
+    pos: &mut [Point],
+    next: &mut [u32],
+    pinch: &mut [u64],
+    nwords: usize,
+) {
+    let (w, h) = (grid.width(), grid.height());
+    let zero = vec![0u64; grid.words_per_row()];
+    band.open.clear();
+    band.open.resize(w as usize + 1, NONE);
+    band.links.dangling.clear();
+    band.links.deferred.clear();
+    band.links.tops.clear();
+    band.cands.clear();
+    band.row_start.clear();
+    let mut len = band.base;
+    for y in band.y0..band.y1 {
+        band.row_start.push(len);
+        let quiet = y > band.y0 && band.row_start[band.row_start.len() - 2] == len;
+        if quiet && y < h && grid.row(y - 1) == grid.row(y) {
+            continue;
+        }
+        let above: &[u64] = if y > 0 { grid.row(y - 1) } else { &zero };
+        let below: &[u64] = if y < h { grid.row(y) } else { &zero };
+        let mut cx = Ctx {
+            y,
+            below,
+            base: band.base,
+            band: true,
+            pos: &mut pos[..],
+            next: &mut next[..],
+            pinch: &mut pinch[..],
+            open: &mut band.open[..],
+            cands: &mut band.cands,
+            links: &mut band.links,
+            len,
+            pending: NONE,
+        };
+        sweep_row::<FOUR>(&mut cx, above, below, nwords);
+        len = cx.len;
+    }
+    debug_assert_eq!(len - band.base, band.len, "the count pass agrees");
+}
+
+/// Walks the rings starting at `tops` (ascending) whose nodes are all in
+/// `next` (node `base + i` at `i`) into `walked`, marking nodes
+/// `VISITED | flag | slot`. A band's walk (`BAND`) that steps out of
+/// `next`'s range or onto a node in `marks` puts its links back (with any
+/// split it made) and marks its nodes in `marks` instead; the join's walk
+/// (not `BAND`) has every ring inside.
+#[allow(clippy::too_many_arguments)]
+fn walk<const FOUR: bool, const BAND: bool>(
+    tops: &[u32],
+    cands: &[(u32, u32)],
+    base: u32,
+    pos: &[Point],
+    next: &mut [u32],
+    pinch: &[u64],
+    marks: &mut [u64],
+    flag: u32,
+    walked: &mut Walked,
+) {
+    let len = next.len();
+    let bit = |bits: &[u64], i: usize| bits[i / 64] >> (i % 64) & 1 == 1;
+    // Outside the band (a wrapped difference past its length), or left to the join.
+    let out_of_band = |i: u32, marks: &[u64]| {
+        BAND && (i.wrapping_sub(base) as usize >= len || bit(marks, (i - base) as usize))
+    };
+    walked.ring_starts.push(0);
+    let mut stack = std::mem::take(&mut walked.stack);
+    let mut cand = 0usize;
+    for &t in tops {
+        let lt = (t - base) as usize;
+        if next[lt] & VISITED != 0 {
+            continue;
+        }
+        if BAND && bit(marks, lt) {
+            walked.left.push(t);
+            continue;
+        }
+        let first = pos[t as usize];
+        let is_outer = pos[next[lt] as usize].y == first.y;
+        let witness = if is_outer {
+            NONE
+        } else {
+            if BAND {
+                while cands[cand].0 < t {
+                    cand += 1;
+                }
+            } else {
+                // The join meets few rings: a search each.
+                cand = cands.partition_point(|c| c.0 < t);
+            }
+            debug_assert_eq!(cands[cand].0, t, "a hole starts at a candidate");
+            cands[cand].1
+        };
+        let ring_start = walked.points.len();
+        stack.clear();
+        let mut i = t;
+        let mut left = false;
+        loop {
+            if out_of_band(i, marks) {
+                left = true;
+                break;
+            }
+            let li = (i - base) as usize;
+            if FOUR && bit(pinch, li) {
+                // The other node of i's pinch: its neighbour at the same point.
+                let partner = if pos[i as usize + 1] == pos[i as usize] {
+                    li + 1
+                } else {
+                    li - 1
+                };
+                let np = next[partner];
+                let slot = (np & !(VISITED | JOINED)) as usize;
+                if np & VISITED != 0 && np & JOINED == flag && slot >= ring_start {
+                    // Second pass through this point on this ring: split it here.
+                    let at = slot - ring_start;
+                    let rest = next[li];
+                    let stretch = &stack[at + 1..];
+                    for s in stretch.windows(2) {
+                        next[(s[0] - base) as usize] = s[1];
+                    }
+                    next[(*stretch.last().expect("a stretch") - base) as usize] = i;
+                    next[li] = stretch[0];
+                    stack.truncate(at + 1);
+                    walked.points.truncate(ring_start + at + 1);
+                    i = rest;
+                    if i == t {
+                        break;
+                    }
+                    continue;
+                }
+            }
+            let k = walked.points.len() as u32;
+            stack.push(i);
+            walked.points.push(pos[i as usize]);
+            let n = next[li];
+            next[li] = VISITED | flag | k;
+            i = n;
+            if i == t {
+                break;
+            }
+        }
+        if left {
+            // Links back as they were (with any split made), nodes marked.
+            for (j, &s) in stack.iter().enumerate() {
+                let ls = (s - base) as usize;
+                next[ls] = stack.get(j + 1).copied().unwrap_or(i);
+                marks[ls / 64] |= 1 << (ls % 64);
+            }
+            walked.points.truncate(ring_start);
+            walked.left.push(t);
+            continue;
+        }
+        walked.ring_starts.push(walked.points.len() as u32);
+        walked.start.push(t);
+        walked.witness.push(witness);
+    }
+    walked.stack = stack;
+}
+
+/// Merges the walks' rings by first node into `out`, numbering polygons in
+/// that order and giving each hole its witness's polygon. Rings come in runs
+/// from one walk (a band's, between the join's few): each run's points are
+/// copied at once.
+fn merge(
+    walked: &mut [Walked],
+    bases: &[u32],
+    next: &[u32],
+    rings: &mut Rings,
+    out: &mut Outlines,
+) {
+    let nw = walked.len();
+    rings.polygon.clear();
+    rings.holes.clear();
+    rings.num_polygons = 0;
+    out.flat.ring_starts.clear();
+    out.flat.ring_starts.push(0);
+    for w in walked.iter_mut() {
+        w.polygon.clear();
+    }
+    let mut heads = vec![0usize; nw];
+    // (walk, first point, end) of each run, and the points so far.
+    let mut runs: Vec<(usize, usize, usize)> = Vec::new();
+    let mut at = 0usize;
+    loop {
+        // The walk with the smallest next ring, and how far its run goes.
+        let mut best: Option<(u32, usize)> = None;
+        for (s, w) in walked.iter().enumerate() {
+            if let Some(&first) = w.start.get(heads[s]) {
+                if best.is_none_or(|(b, _)| first < b) {
+                    best = Some((first, s));
+                }
+            }
+        }
+        let Some((_, s)) = best else { break };
+        let bound = walked
+            .iter()
+            .enumerate()
+            .filter(|&(o, _)| o != s)
+            .filter_map(|(o, w)| w.start.get(heads[o]).copied())
+            .min()
+            .unwrap_or(u32::MAX);
+        let (from, to) = {
+            let w = &walked[s];
+            (
+                heads[s],
+                heads[s] + w.start[heads[s]..].partition_point(|&f| f < bound),
+            )
+        };
+        for i in from..to {
+            let witness = walked[s].witness[i];
+            let polygon = if witness == NONE {
+                rings.num_polygons += 1;
+                rings.num_polygons - 1
+            } else {
+                rings.holes.push(rings.polygon.len() as u32);
+                let v = next[witness as usize];
+                debug_assert!(v & VISITED != 0, "the witness ring was walked");
+                let slot = v & !(VISITED | JOINED);
+                let src = if v & JOINED != 0 {
+                    nw - 1
+                } else {
+                    bases.partition_point(|&b| b <= witness) - 1
+                };
+                let local = ring_of(&walked[src].ring_starts, slot) as usize;
+                debug_assert!(src != s || local < i, "the witness ring comes first");
+                walked[src].polygon[local]
+            };
+            rings.polygon.push(polygon);
+            walked[s].polygon.push(polygon);
+        }
+        let w = &walked[s];
+        let (a, b) = (w.ring_starts[from] as usize, w.ring_starts[to] as usize);
+        let shift = at as u32 - a as u32;
+        out.flat
+            .ring_starts
+            .extend(w.ring_starts[from + 1..=to].iter().map(|&r| r + shift));
+        runs.push((s, a, b));
+        at += b - a;
+        heads[s] = to;
+    }
+    // The points, run by run, on every thread. A buffer already long enough
+    // is not cleared first: every point is written.
+    let points = &mut out.flat.points;
+    if points.len() < at {
+        points.resize(at, Point::default());
+    }
+    points.truncate(at);
+    let mut jobs = Vec::with_capacity(runs.len());
+    let mut rest = &mut points[..];
+    for &(s, a, b) in &runs {
+        let (dst, r) = rest.split_at_mut(b - a);
+        jobs.push((dst, &walked[s].points[a..b]));
+        rest = r;
+    }
+    run_all(jobs, |(dst, src)| dst.copy_from_slice(src));
+    group_by_polygon(rings, out);
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Connectivity, Grid, OutlineOptions, Tracer};
+    use proptest::prelude::*;
+
+    fn banded(threads: usize) -> Tracer {
+        let mut t = Tracer::new().with_threads(threads);
+        t.min_cells = Some(0);
+        t
+    }
+
+    /// Every band count gives one thread's output, on grids of every kind.
+    fn same(grid: &Grid) {
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            let opts = OutlineOptions::default().with_connectivity(conn);
+            let one = Tracer::new().outlines(grid, &opts);
+            for threads in [2, 3, 5, 16] {
+                let many = banded(threads).outlines(grid, &opts);
+                assert_eq!(many, one, "{threads} bands, {conn:?}, {grid:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn bands_trace_as_one_thread_does() {
+        for kind in testkit::MapKind::ALL {
+            for size in [1, 2, 7, 64, 65, 200] {
+                // (testkit's Grid is another build of this crate's.)
+                let g = kind.generate(size, size.max(3) - 2, 7);
+                same(&Grid::from_fn(g.width(), g.height(), |x, y| g.get(x, y)).unwrap());
+            }
+        }
+        same(&Grid::new(0, 0).unwrap());
+        same(&Grid::new(5, 0).unwrap());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+        #[test]
+        fn random_grids_trace_as_one_thread_does(
+            (w, h, cells) in (1u32..40, 1u32..40).prop_flat_map(|(w, h)| {
+                (Just(w), Just(h), proptest::collection::vec(0u8..4, (w * h) as usize))
+            }),
+            density in 1u8..4,
+        ) {
+            let bits: Vec<bool> = cells.iter().map(|&c| c < density).collect();
+            same(&Grid::from_bools(w, h, &bits).unwrap());
+        }
+    }
+}
