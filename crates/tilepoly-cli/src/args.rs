@@ -113,6 +113,11 @@ pub struct Args {
     /// or the pieces of --mode per chunk), so an edit rebuilds only the chunks it touches.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub chunk_size: Option<u32>,
+
+    /// Trace on N threads (0: every core). The output is the same whatever N; large maps
+    /// are traced in bands of rows, one per thread (docs/cli.md, "Threads").
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
 }
 
 impl Args {

@@ -221,7 +221,7 @@ fn build(args: &Args, loaded: &Loaded, progress: &Progress) -> Document {
         .with_mode(args.mode.mode())
         .with_connectivity(args.connectivity())
         .with_max_vertices(args.max_vertices.unwrap_or(8));
-    let mut tracer = Tracer::new();
+    let mut tracer = Tracer::new().with_threads(args.threads);
     let total: usize = loaded.maps.iter().map(|m| m.classes.len()).sum();
     let mut done = 0;
     let maps = loaded

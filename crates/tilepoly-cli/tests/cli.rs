@@ -395,3 +395,40 @@ fn progress_only_on_a_terminal() {
         std::fs::read(&shown).unwrap()
     );
 }
+
+/// `--threads`: the same bytes on one thread, two and every core, on maps
+/// large enough to be traced in bands (caves in both connectivities, noise;
+/// checker is traced on one thread whatever N, see docs/cli.md). The
+/// library's own tests compare bands with one thread on many small grids.
+#[test]
+fn threads_give_the_same_bytes() {
+    for (map, conn) in [("caves", "4"), ("caves", "8"), ("noise", "4")] {
+        let path = testdata(&format!("bench/{map}_4096.png"));
+        {
+            let outs: Vec<Vec<u8>> = ["1", "2", "0"]
+                .iter()
+                .map(|n| {
+                    let o = bin()
+                        .arg(&path)
+                        .args([
+                            "--solid",
+                            "color:#000000",
+                            "--connectivity",
+                            conn,
+                            "--threads",
+                            n,
+                        ])
+                        .output()
+                        .unwrap();
+                    assert!(o.status.success(), "{}", stderr(&o));
+                    o.stdout
+                })
+                .collect();
+            assert!(outs[0].len() > 1000);
+            assert!(
+                outs[1] == outs[0] && outs[2] == outs[0],
+                "{map}, connectivity {conn}"
+            );
+        }
+    }
+}

@@ -8,7 +8,8 @@
 //! Every contender starts from the same byte grid (one byte per cell, non-zero = solid)
 //! and builds what it needs from it inside the timed region:
 //! - tilepoly: `Grid::from_bytes` then `outlines` (4-connectivity, a fresh output,
-//!   one thread; the tracer's scratch reused, as a game re-tracing its level does);
+//!   the tracer's scratch reused, as a game re-tracing its level does), on one
+//!   thread (the ratio) and on every core (`Tracer::with_threads(0)`);
 //! - imageproc 0.27 `find_contours` (Suzuki–Abe, every boundary pixel) on a copy of the
 //!   grid framed by one empty pixel, so that borders touching the map's edge are found;
 //! - x_overlay 0.1: union (`OverlayRule::Subject`, non-zero) of one rectangle per row
@@ -128,23 +129,25 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(5);
+    let threads = Tracer::new().with_threads(0).threads();
     println!(
         "peers: medians of {reps} interleaved reps, ms; vertices = exact outline vertices (4-connectivity)"
     );
     println!(
-        "| 4096² map (vertices) | fastest peer ÷ tilepoly | tilepoly bytes→outlines | imageproc find_contours | x_overlay (runs) | floor |"
+        "| 4096² map (vertices) | fastest peer ÷ tilepoly | tilepoly bytes→outlines | tilepoly, {threads} threads | imageproc find_contours | x_overlay (runs) | floor |"
     );
-    println!("|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|");
     for name in MAPS {
         if !wanted.is_empty() && !wanted.iter().any(|w| name.contains(w.as_str())) {
             continue;
         }
         let (w, h, bytes) = load(name);
         let mut tracer = Tracer::new();
+        let mut all = Tracer::new().with_threads(0);
         let grid = Grid::from_bytes(w, h, &bytes).unwrap();
         let vertices = tilepoly_outlines(w, h, &bytes, &mut tracer);
         let mut scratch = Vec::new();
-        let mut times = vec![Vec::new(); 4];
+        let mut times = vec![Vec::new(); 5];
         for _ in 0..reps {
             let t = Instant::now();
             assert_eq!(
@@ -161,13 +164,20 @@ fn main() {
             let t = Instant::now();
             black_box(floor(black_box(&grid), vertices, &mut scratch));
             times[3].push(t.elapsed());
+            let t = Instant::now();
+            assert_eq!(
+                black_box(tilepoly_outlines(w, h, &bytes, &mut all)),
+                vertices
+            );
+            times[4].push(t.elapsed());
         }
         let m: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
         let fastest = m[1].min(m[2]);
         println!(
-            "| {name} ({vertices}) | {:.1}× | {:.1} | {:.0} | {:.0} | {:.1} |",
+            "| {name} ({vertices}) | {:.1}× | {:.1} | {:.1} | {:.0} | {:.0} | {:.1} |",
             fastest / m[0],
             m[0],
+            m[4],
             m[1],
             m[2],
             m[3]
