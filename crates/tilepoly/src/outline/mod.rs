@@ -140,6 +140,8 @@ impl Tracer {
         let min_cells = self.min_cells.unwrap_or(par::MIN_CELLS);
         #[cfg(not(test))]
         let min_cells = par::MIN_CELLS;
+        // Bands only on several threads: run one after another on one thread
+        // they measured slower than the plain sweep and walk.
         if self.threads > 1 && grid.width() as u64 * grid.height() as u64 >= min_cells {
             let t = &mut self.trace;
             let (pos, next, pinch) = (&mut t.pos, &mut t.next, &mut t.pinch);

@@ -115,7 +115,8 @@ pub(crate) struct Scratch {
     cands: Vec<(u32, u32)>,
 }
 
-/// Runs `f` on every job, on rayon's threads with the `threads` feature.
+/// Runs `f` on every job, on rayon's threads with the `threads` feature
+/// (else one after the other).
 fn run_all<T: Send>(jobs: Vec<T>, f: impl Fn(T) + Sync + Send) {
     #[cfg(feature = "threads")]
     {
