@@ -51,8 +51,9 @@ const MAX_NODES_PER_CELL: u64 = 1;
 const MAX_NODES_PER_CELL: u64 = u64::MAX / (1 << 40);
 
 /// One band of lattice rows and what its sweep left for the join.
-/// (Aligned to its own cache lines: the bands' threads push to their
-/// vectors all the time, and vector lengths sharing a line slowed both.)
+/// (Aligned to its own cache lines: each band's thread pushes to its
+/// vectors all the time, so their lengths should share no line with
+/// another band's.)
 #[derive(Default, Debug)]
 #[repr(align(128))]
 struct Band {
