@@ -96,8 +96,8 @@ impl Tracer {
     /// Traces [`Tracer::outlines`] (and the modes built on outlines) on
     /// `threads` threads; 0 means every core
     /// ([`std::thread::available_parallelism`]). The output is byte-identical
-    /// whatever the number. Default: 1 (a library does not start threads
-    /// unless asked). Grids under 2^18 cells are always traced on one
+    /// whatever the number (any number is taken; a trace is cut into at most
+    /// 256 bands). Default: 1 (a library does not start threads unless asked). Grids under 2^18 cells are always traced on one
     /// thread, and without the `threads` feature (default on) the bands run
     /// one after the other. Bridged output is traced on one thread.
     ///

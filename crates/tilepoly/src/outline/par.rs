@@ -35,6 +35,9 @@ const JOINED: u32 = 1 << 30;
 /// more than it saves.
 pub(crate) const MIN_CELLS: u64 = 1 << 18;
 
+/// The most bands a trace is cut into, whatever the number of threads.
+const MAX_BANDS: usize = 256;
+
 /// Nor with fewer nodes than this (a count pass tells).
 #[cfg(not(test))]
 const MIN_NODES: u64 = 1 << 18;
@@ -145,6 +148,8 @@ pub(crate) fn outlines<const FOUR: bool>(
     out: &mut Outlines,
 ) -> bool {
     let (w, h) = (grid.width(), grid.height());
+    // Any number of threads is taken; more bands than this only cost.
+    let threads = threads.clamp(1, MAX_BANDS);
     let nwords = w as usize / 64 + 1;
     let zero = vec![0u64; grid.words_per_row()];
     let rows = |y: u32| -> (&[u64], &[u64]) {
@@ -604,6 +609,17 @@ mod tests {
                 assert_eq!(many, one, "{threads} bands, {conn:?}, {grid:?}");
             }
         }
+    }
+
+    #[test]
+    fn any_number_of_threads_is_taken() {
+        let grid = Grid::from_fn(70, 40, |x, y| (x * 7 + y * 3) % 5 < 2).unwrap();
+        let opts = OutlineOptions::default();
+        let one = Tracer::new().outlines(&grid, &opts);
+        for n in [usize::MAX, 1 << 40, 257] {
+            assert_eq!(banded(n).outlines(&grid, &opts), one, "{n} threads");
+        }
+        assert_eq!(Tracer::new().with_threads(usize::MAX).threads(), usize::MAX);
     }
 
     #[test]
