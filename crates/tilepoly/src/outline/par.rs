@@ -201,8 +201,22 @@ pub(crate) fn outlines<const FOUR: bool>(
     pinch.resize(slots / 64 + 2, 0);
 
     // 2. Sweep the bands, then join their links.
+    // Each band's share of the node arrays: its nodes and the gap after them
+    // (and of the pinch bitmap, the words of those nodes: bases are multiples of 64).
+    let lens: Vec<usize> = bands
+        .windows(2)
+        .map(|b| (b[1].base - b[0].base) as usize)
+        .chain([usize::MAX])
+        .collect();
+    let words: Vec<usize> = lens.iter().map(|l| l / 64).collect();
     {
-        let jobs = split(bands, pos, next, pinch);
+        let jobs: Vec<_> = bands
+            .iter_mut()
+            .zip(split_by(pos, &lens))
+            .zip(split_by(next, &lens))
+            .zip(split_by(pinch, &words))
+            .map(|(((band, pos), next), pinch)| (band, pos, next, pinch))
+            .collect();
         run_all(jobs, |(band, pos, next, pinch)| {
             sweep_band::<FOUR>(grid, band, pos, next, pinch, nwords)
         });
@@ -224,10 +238,10 @@ pub(crate) fn outlines<const FOUR: bool>(
         // of its last cell row differ across a column.
         if band.y1 <= h {
             let row = grid.row(band.y1 - 1);
+            let cell = |x: u32| x < w && row[(x / 64) as usize] >> (x % 64) & 1 == 1;
             for x in 0..=w {
-                let left = x > 0 && grid.get(x - 1, band.y1 - 1);
-                let right = x < w && row[(x / 64) as usize] >> (x % 64) & 1 == 1;
-                if left != right && band.open[x as usize] != NONE {
+                let left = x > 0 && cell(x - 1);
+                if left != cell(x) && band.open[x as usize] != NONE {
                     open[x as usize] = band.open[x as usize];
                 }
             }
@@ -241,21 +255,13 @@ pub(crate) fn outlines<const FOUR: bool>(
     walked.truncate(bands.len() + 1);
     {
         let pos: &[Point] = pos;
-        let mut jobs = Vec::new();
-        let (mut next_rest, mut pinch_rest) = (&mut next[..], &mut pinch[..]);
-        let mut walked_rest = &mut walked[..];
-        for (b, band) in bands.iter_mut().enumerate() {
-            let end = match bands_base.get(b + 1) {
-                Some(&nb) => nb,
-                None => slots as u32 + 1,
-            } - band.base;
-            let (nb, nr) = next_rest.split_at_mut(end as usize);
-            let words = (end as usize).div_ceil(64).min(pinch_rest.len());
-            let (pb, pr) = pinch_rest.split_at_mut(words);
-            let (wb, wr) = walked_rest.split_at_mut(1);
-            jobs.push((band, nb, pb, &mut wb[0]));
-            (next_rest, pinch_rest, walked_rest) = (nr, pr, wr);
-        }
+        let jobs: Vec<_> = bands
+            .iter_mut()
+            .zip(split_by(next, &lens))
+            .zip(split_by(pinch, &words))
+            .zip(walked.iter_mut())
+            .map(|(((band, next), pinch), walked)| (band, next, pinch, walked))
+            .collect();
         run_all(jobs, |(band, next, pinch, walked)| {
             walked.clear();
             walked.points.reserve(band.len as usize);
@@ -298,30 +304,22 @@ pub(crate) fn outlines<const FOUR: bool>(
     true
 }
 
-/// The bands with their disjoint slices of the node arrays.
-type SweepJob<'a> = (&'a mut Band, &'a mut [Point], &'a mut [u32], &'a mut [u64]);
-
-fn split<'a>(
-    bands: &'a mut [Band],
-    pos: &'a mut [Point],
-    next: &'a mut [u32],
-    pinch: &'a mut [u64],
-) -> Vec<SweepJob<'a>> {
-    let starts: Vec<u32> = bands.iter().map(|b| b.base).collect();
-    let mut jobs = Vec::new();
-    let (mut pr, mut nr, mut wr) = (pos, next, pinch);
-    for (b, band) in bands.iter_mut().enumerate() {
-        let end = match starts.get(b + 1) {
-            Some(&s) => (s - band.base) as usize,
-            None => pr.len(),
+/// `all` cut into consecutive slices of these lengths (the last one takes
+/// the rest).
+fn split_by<'a, T>(all: &'a mut [T], lens: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(lens.len());
+    let mut rest = all;
+    for (b, &len) in lens.iter().enumerate() {
+        let len = if b + 1 == lens.len() {
+            rest.len()
+        } else {
+            len.min(rest.len())
         };
-        let (p, p2) = pr.split_at_mut(end);
-        let (n, n2) = nr.split_at_mut(end);
-        let (k, k2) = wr.split_at_mut(end.div_ceil(64).min(wr.len()));
-        jobs.push((band, p, n, k));
-        (pr, nr, wr) = (p2, n2, k2);
+        let (head, tail) = rest.split_at_mut(len);
+        out.push(head);
+        rest = tail;
     }
-    jobs
+    out
 }
 
 /// Sweeps the band's lattice rows into its slices (node `base + i` at `i`).
