@@ -45,9 +45,10 @@ const MIN_NODES: u64 = 1 << 18;
 const MIN_NODES: u64 = 1;
 
 /// Nor with more nodes per cell than this (a checkerboard has 2, noise
-/// 0.75, caves 0.18): there the work is mostly streaming memory, which on
-/// the project's 2-core machine does not go faster on two threads (a copy
-/// went slower), while the bands' extra pass over the output costs.
+/// 0.75, caves 0.18): there the work is mostly streaming memory, which
+/// scales poorly on the project's 2-core machine (`benches/growth.rs`'s copy
+/// line: 0.75–1.43×), while the bands' extra pass over the output costs; a
+/// banded checkerboard measured slower than one thread.
 #[cfg(not(test))]
 const MAX_NODES_PER_CELL: u64 = 1;
 #[cfg(test)]
