@@ -282,6 +282,16 @@ impl Geometry {
         }
     }
 
+    /// Lattice points per tile side of its coordinates: 1 for a grid of whole
+    /// cells, [`crate::SUBTILE`] for a map with tile shapes (`docs/shapes.md`).
+    pub fn unit(&self) -> u32 {
+        match self {
+            Geometry::Outlines(o) => o.unit(),
+            Geometry::Bridged(b) => b.unit(),
+            Geometry::Pieces(p) => p.unit(),
+        }
+    }
+
     /// Shapes (polygons, bridged rings or pieces), holes, and vertices.
     pub fn counts(&self) -> (usize, usize, usize) {
         match self {
@@ -307,7 +317,9 @@ impl Geometry {
     /// # Ok::<(), tilepoly::GridError>(())
     /// ```
     pub fn to_world(&self, transform: &Transform) -> Vec<WorldRing> {
-        let t = transform.or_extent((0, 0), self.size().1);
+        let t = transform
+            .or_extent((0, 0), self.size().1)
+            .with_unit_of(self.unit());
         self.rings().map(|r| t.ring(r)).collect()
     }
 }
@@ -354,6 +366,87 @@ impl Tracer {
             )),
             Mode::Rects => Geometry::Pieces(pieces::rects(grid, &self.outlines(grid, &opts)).0),
             Mode::Slabs => Geometry::Pieces(pieces::slabs(grid, &self.outlines(grid, &opts))),
+        }
+    }
+}
+
+/// The solid of a shaped map (full cells and [`crate::TileShape`]s) as a
+/// [`Geometry`] of `options.mode` (the contract: `docs/shapes.md`).
+///
+/// Without partial shapes it is exactly [`build`] of the grid. Otherwise
+/// every mode starts from [`crate::shaped_outlines`], on the sub-tile
+/// lattice ([`Geometry::unit`] = [`crate::SUBTILE`]):
+///
+/// - outlines: that union;
+/// - bridged: holes joined along triangulation edges (visible, inside the solid);
+/// - triangles: constrained Delaunay over its vertices (no point added);
+/// - convex: Hertel–Mehlhorn under `options.max_vertices` (at least 3), on every polygon;
+/// - rects and slabs: the polygons of whole cells that no shape touches as
+///   [`build`] cuts them; every polygon a shape takes part in is cut into
+///   convex pieces (Hertel–Mehlhorn under `options.max_vertices`), because
+///   a slope is not a union of rectangles. [`Pieces::polygon_of`] is `None`
+///   for the rectangles and names the polygon for those convex pieces.
+///
+/// # Examples
+///
+/// ```
+/// use tilepoly::{build_shaped, BuildOptions, BuiltinShape, Corner, Grid, Mode, ShapedGrid};
+/// let mut map = ShapedGrid::new(Grid::from_fn(4, 2, |_, y| y == 1)?)?;
+/// map.add(3, 0, &BuiltinShape::Slope45(Corner::BottomRight).shape())?;
+/// let tris = build_shaped(&map, &BuildOptions::default().with_mode(Mode::Triangles));
+/// assert_eq!(tris.counts().0, 3); // 5 vertices, no holes
+/// let rects = build_shaped(&map, &BuildOptions::default().with_mode(Mode::Rects));
+/// assert_eq!(rects.mode(), Mode::Rects); // one polygon with a slope: convex pieces
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn build_shaped(shaped: &crate::ShapedGrid, options: &BuildOptions) -> Geometry {
+    Tracer::new().build_shaped(shaped, options)
+}
+
+impl Tracer {
+    /// As [`build_shaped`], reusing this tracer's buffers.
+    pub fn build_shaped(&mut self, shaped: &crate::ShapedGrid, options: &BuildOptions) -> Geometry {
+        if shaped.num_shaped() == 0 {
+            return self.build(shaped.grid(), options);
+        }
+        let opts = options.outline_options();
+        let full = self.outlines(shaped.grid(), &opts);
+        let u = crate::shapes::union(shaped, &full, options.connectivity);
+        let o = &u.outlines;
+        match options.mode {
+            Mode::Outlines => Geometry::Outlines(u.outlines),
+            Mode::Bridged => {
+                let plain = self.bridged(shaped.grid(), &opts);
+                Geometry::Bridged(crate::shapes::bridge_general(&u, &plain))
+            }
+            Mode::Triangles => Geometry::Pieces(pieces::triangles(o)),
+            Mode::Convex => Geometry::Pieces(pieces::hertel_mehlhorn(o, options.max_vertices)),
+            Mode::Rects | Mode::Slabs => {
+                let whole = self.outlines(&u.whole, &opts);
+                let cut = match options.mode {
+                    Mode::Rects => pieces::rects(&u.whole, &whole).0,
+                    _ => pieces::slabs(&u.whole, &whole),
+                };
+                let hm = pieces::hertel_mehlhorn(o, options.max_vertices);
+                let mut flat = crate::geom::FlatRings::empty();
+                let k = crate::SUBTILE_BITS;
+                for r in cut.pieces() {
+                    flat.push_ring(r.iter().map(|p| Point::new(p.x << k, p.y << k)));
+                }
+                let mut polygons = vec![u32::MAX; flat.len()];
+                for (i, r) in hm.pieces().enumerate() {
+                    let p = hm.polygons[i];
+                    if u.origin[p as usize] == crate::shapes::SHAPED {
+                        flat.push_ring(r.iter().copied());
+                        polygons.push(p);
+                    }
+                }
+                let mut out = Pieces::from_flat(flat, polygons, options.mode, o.source);
+                if out.polygons.iter().all(|&p| p == u32::MAX) {
+                    out.polygons.clear();
+                }
+                Geometry::Pieces(out)
+            }
         }
     }
 }

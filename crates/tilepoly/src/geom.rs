@@ -117,12 +117,15 @@ pub struct Outlines {
     pub(crate) source: Source,
 }
 
-/// What a geometry was made from: the grid's size and the connectivity.
+/// What a geometry was made from: the grid's size, the connectivity, and
+/// the lattice (`shift`: log2 of the lattice points per tile side, 0 for
+/// plain grids, [`crate::SUBTILE_BITS`] for maps with tile shapes).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub(crate) struct Source {
     pub connectivity: Connectivity,
     pub width: u32,
     pub height: u32,
+    pub shift: u8,
 }
 
 impl Source {
@@ -131,6 +134,7 @@ impl Source {
             connectivity,
             width: grid.width(),
             height: grid.height(),
+            shift: 0,
         }
     }
 }
@@ -152,6 +156,11 @@ macro_rules! source_accessors {
             #[doc = concat!("Height in cells of the grid ", $made, " from.")]
             pub fn height(&self) -> u32 {
                 self.source.height
+            }
+
+            #[doc = concat!("Lattice points per tile side of the geometry ", $made, " on: 1 for a grid of whole cells, [`crate::SUBTILE`] (2^16) for a map with tile shapes (`docs/shapes.md`).")]
+            pub fn unit(&self) -> u32 {
+                1 << self.source.shift
             }
         }
     };
@@ -294,9 +303,11 @@ impl<'a> PolygonRef<'a> {
         self.rings.iter().map(move |&r| flat.ring(r as usize))
     }
 
-    /// The area in cells.
+    /// The area in lattice units: cells, or on a shaped map
+    /// ([`Outlines::unit`] > 1) cells × unit².
     pub fn area(&self) -> i64 {
-        // A traced grid's area is at most 2^30 cells: it fits i64.
+        // A traced grid's area is at most 2^30 cells, a shaped one's
+        // 16,000² × 2^32 lattice units: both fit i64.
         (self.rings().map(signed_area2).sum::<i128>() / 2) as i64
     }
 

@@ -8,13 +8,14 @@ mod grid;
 mod live;
 mod outline;
 mod pieces;
+mod shapes;
 mod transform;
 
 #[cfg(feature = "internals")]
 #[doc(hidden)]
 pub use build::internals;
 #[doc(inline)]
-pub use build::{build, BuildOptions, Geometry, Mode, Shape, UnknownMode};
+pub use build::{build, build_shaped, BuildOptions, Geometry, Mode, Shape, UnknownMode};
 #[doc(inline)]
 pub use geom::{signed_area2, Bridged, Outlines, Point, Polygon, PolygonRef};
 #[doc(inline)]
@@ -28,5 +29,10 @@ pub use live::{
 pub use outline::{bridged, outlines, Connectivity, OutlineOptions, Tracer};
 #[doc(inline)]
 pub use pieces::{Mesh, Meshes, Pieces};
+#[doc(inline)]
+pub use shapes::{
+    shaped_outlines, BuiltinShape, Corner, ShapeError, ShapedGrid, TileShape, MAX_SHAPED_SIDE,
+    MAX_SHAPE_REACH, SUBTILE, SUBTILE_BITS,
+};
 #[doc(inline)]
 pub use transform::{Transform, WorldRing};

@@ -53,6 +53,11 @@ pub struct Transform {
     /// The map's extent: the tile of its cell (0, 0) and its height in
     /// cells. Default: none (see the type's docs).
     pub extent: Option<((i64, i64), u32)>,
+    /// log2 of the lattice points per tile side of the points it is applied
+    /// to: 0 for whole cells, [`crate::SUBTILE_BITS`] for the geometry of a
+    /// map with tile shapes. Default: 0; [`crate::Geometry::to_world`] and
+    /// the writers set it from the geometry ([`Transform::with_unit_of`]).
+    pub unit_bits: u8,
 }
 
 impl Default for Transform {
@@ -65,6 +70,7 @@ impl Default for Transform {
             y_up: false,
             reverse: false,
             extent: None,
+            unit_bits: 0,
         }
     }
 }
@@ -109,6 +115,13 @@ impl Transform {
         self
     }
 
+    /// Sets [`Transform::unit_bits`] to that of a geometry with `unit`
+    /// lattice points per tile side (a power of two: `Outlines::unit`).
+    pub fn with_unit_of(mut self, unit: u32) -> Self {
+        self.unit_bits = unit.trailing_zeros() as u8;
+        self
+    }
+
     /// Sets [`Transform::reverse`].
     pub fn with_reverse(mut self, reverse: bool) -> Self {
         self.reverse = reverse;
@@ -118,9 +131,11 @@ impl Transform {
     /// World coordinates of a lattice point.
     pub fn apply(&self, p: Point) -> [f64; 2] {
         let (x, y) = self.tile(p);
+        // Sub-tile points: x / 2^k exactly (a power of two), then one rounding.
+        let scale = 1.0 / (1u64 << self.unit_bits) as f64;
         [
-            x as f64 * self.tile_width + self.origin_x,
-            y as f64 * self.tile_height + self.origin_y,
+            x as f64 * (self.tile_width * scale) + self.origin_x,
+            y as f64 * (self.tile_height * scale) + self.origin_y,
         ]
     }
 
@@ -135,30 +150,39 @@ impl Transform {
         self.ring_order(ring).map(|p| self.apply(p)).collect()
     }
 
-    /// Tile coordinates of a lattice point: the offset added, y flipped if `y_up`.
-    /// In `i128`, where no offset, height and point can overflow.
+    /// A point on the map's lattice with the offset added (scaled to the
+    /// lattice), y flipped if `y_up`. In `i128`, where no offset, height and
+    /// point can overflow.
     fn tile(&self, p: Point) -> (i128, i128) {
         let (offset, height) = self.extent.unwrap_or(((0, 0), 0));
+        let k = self.unit_bits;
+        let (ox, oy, h) = (
+            (offset.0 as i128) << k,
+            (offset.1 as i128) << k,
+            (height as i128) << k,
+        );
         let y = if self.y_up {
-            offset.1 as i128 + height as i128 - p.y as i128
+            oy + h - p.y as i128
         } else {
-            offset.1 as i128 + p.y as i128
+            oy + p.y as i128
         };
-        (offset.0 as i128 + p.x as i128, y)
+        (ox + p.x as i128, y)
     }
 
     /// Whether world coordinates are exact integers that [`Transform::apply_int`]
-    /// gives: integral tile size and origin below 2^28, offset below 2^31.
+    /// gives: whole-cell points ([`Transform::unit_bits`] 0), integral tile
+    /// size and origin below 2^28, offset below 2^31.
     pub fn is_integral(&self) -> bool {
         let (offset, _) = self.extent.unwrap_or(((0, 0), 0));
-        [
-            self.tile_width,
-            self.tile_height,
-            self.origin_x,
-            self.origin_y,
-        ]
-        .iter()
-        .all(|v| v.fract() == 0.0 && v.abs() < (1u64 << 28) as f64)
+        self.unit_bits == 0
+            && [
+                self.tile_width,
+                self.tile_height,
+                self.origin_x,
+                self.origin_y,
+            ]
+            .iter()
+            .all(|v| v.fract() == 0.0 && v.abs() < (1u64 << 28) as f64)
             && offset.0.unsigned_abs() < 1 << 31
             && offset.1.unsigned_abs() < 1 << 31
     }

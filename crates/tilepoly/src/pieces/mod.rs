@@ -17,9 +17,7 @@ pub(crate) mod triangulate;
 
 pub(crate) use rects::rects;
 pub(crate) use slabs::slabs;
-#[cfg(feature = "internals")]
-pub(crate) use triangulate::hertel_mehlhorn;
-pub(crate) use triangulate::{convex, triangles};
+pub(crate) use triangulate::{convex, hertel_mehlhorn, triangles};
 pub use triangulate::{Mesh, Meshes};
 
 use crate::geom::{FlatRings, Source};
@@ -74,10 +72,15 @@ impl Pieces {
 
     /// The polygon (its index in the outlines of the same grid and
     /// connectivity) that triangle or convex piece `i` was cut from; `None`
-    /// for rects and slabs (a rect covers exactly its bounding box's cells)
-    /// and past the last piece.
+    /// for rects and slabs (a rect covers exactly its bounding box's cells;
+    /// on a shaped map, the convex pieces of polygons with shapes do name
+    /// theirs, see [`crate::build_shaped`]) and past the last piece.
     pub fn polygon_of(&self, i: usize) -> Option<usize> {
-        self.polygons.get(i).map(|&p| p as usize)
+        // u32::MAX: a rectangle among the convex pieces of a shaped map.
+        self.polygons
+            .get(i)
+            .filter(|&&p| p != u32::MAX)
+            .map(|&p| p as usize)
     }
 
     /// Piece `i`; `None` past the last piece.
@@ -116,10 +119,11 @@ impl Pieces {
             }
         }
         let ring = |i: usize| flat.ring(i);
-        // By first vertex (lattice points are not negative), ties by the whole ring.
+        // By first vertex (the sign bit flipped: shape points may be
+        // negative), ties by the whole ring.
         let key = |i: usize| {
             let p = flat.points[flat.ring_starts[i] as usize];
-            (p.y as u32 as u64) << 32 | p.x as u32 as u64
+            ((p.y as u32 ^ 1 << 31) as u64) << 32 | (p.x as u32 ^ 1 << 31) as u64
         };
         let mut order: Vec<(u64, u32)> = (0..n).map(|i| (key(i), i as u32)).collect();
         if !order.windows(2).all(|w| w[0].0 < w[1].0) {

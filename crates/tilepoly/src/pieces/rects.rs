@@ -441,6 +441,20 @@ impl CellPolygons {
         (k < rs.len() && rs[k].0 <= x).then_some(self.row[y as usize] + k)
     }
 
+    /// Every run `(y, x0, x1)` with its polygon, row after row.
+    pub(crate) fn runs(&self) -> impl Iterator<Item = (u32, u32, u32, usize)> + '_ {
+        (0..self.row.len().saturating_sub(1)).flat_map(move |y| {
+            (self.row[y]..self.row[y + 1]).map(move |r| {
+                (
+                    y as u32,
+                    self.runs[r].0,
+                    self.runs[r].1,
+                    self.polygon[r] as usize,
+                )
+            })
+        })
+    }
+
     /// The polygon of solid cell (x, y).
     pub(crate) fn of(&self, x: u32, y: u32) -> usize {
         self.run_of(x, y)

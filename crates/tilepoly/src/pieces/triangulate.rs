@@ -64,7 +64,12 @@ pub(crate) fn triangulate(poly: PolygonRef<'_>, out: &mut Triangulated, delaunay
     // the diagonal from its first vertex, which is Delaunay (the four points
     // are co-circular).
     let outer = poly.outer();
-    if poly.holes().len() == 0 && outer.len() == 4 {
+    let axis = |i: usize| {
+        let (a, b) = (outer[i], outer[(i + 1) % 4]);
+        a.x == b.x || a.y == b.y
+    };
+    // (Four axis-aligned edges: a rectangle; a shaped map's quadrilaterals need not be.)
+    if poly.holes().len() == 0 && outer.len() == 4 && (0..4).all(axis) {
         out.verts.extend_from_slice(outer);
         out.tris.extend([[0, 1, 2], [0, 2, 3]]);
         out.across.extend([[NONE, NONE, 1], [0, NONE, NONE]]);
@@ -206,8 +211,8 @@ pub(crate) fn convex(grid: &Grid, outlines: &Outlines, cap: usize) -> Pieces {
     Pieces::from_flat(chosen, polygons, Mode::Convex, outlines.source)
 }
 
-/// Hertel–Mehlhorn alone, on every polygon (see [`convex`]).
-#[cfg(feature = "internals")]
+/// Hertel–Mehlhorn alone, on every polygon (see [`convex`]): the convex
+/// pieces of maps with tile shapes, whose polygons need not be rectilinear.
 pub(crate) fn hertel_mehlhorn(outlines: &Outlines, cap: usize) -> Pieces {
     let (rings, start) = merged_by_polygon(outlines, cap.max(3), usize::MAX);
     let polygons = (0..outlines.num_polygons())
