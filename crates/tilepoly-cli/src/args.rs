@@ -3,7 +3,7 @@
 use clap::{Parser, ValueEnum};
 use std::path::PathBuf;
 use tilepoly::{Connectivity, Mode};
-use tilepoly_formats::{ClassSpec, InputFormat, SolidRule};
+use tilepoly_formats::{ClassSpec, InputFormat, ShapeSpec, SolidRule};
 
 /// Collision geometry from tile maps: exact outlines, zero-width-channel rings, triangles,
 /// convex pieces and the fewest rectangles.
@@ -67,6 +67,12 @@ pub struct Args {
     /// class it matches), e.g. `--class solid=property:collides --class oneway=gids:12,13`.
     #[arg(long, value_name = "NAME=RULE", value_parser = str::parse::<ClassSpec>)]
     pub class: Vec<ClassSpec>,
+
+    /// A built-in tile shape for cells of a value (repeatable): VALUE=KIND, VALUE a CSV or
+    /// LDtk IntGrid value or a Tiled gid (its flips flip the shape), KIND one of full,
+    /// half-top|bottom|left|right, slope45-bl|br|tl|tr, slope22-bl|br|tl|tr-low|high.
+    #[arg(long, value_name = "VALUE=KIND", value_parser = str::parse::<ShapeSpec>)]
+    pub shape: Vec<ShapeSpec>,
 
     /// Tiled/LDtk: read this tile/IntGrid layer (repeatable; `*` = all). Default: the layers named
     /// like collision, collide, wall or solid.

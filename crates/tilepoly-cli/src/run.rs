@@ -51,6 +51,18 @@ pub fn run(args: &Args) -> Result<()> {
             if loaded.warnings.len() == 1 { "" } else { "s" }
         );
     }
+    let shaped = loaded
+        .maps
+        .iter()
+        .flat_map(|m| &m.classes)
+        .any(|c| c.has_shapes());
+    if shaped && (args.edits.is_some() || args.provenance) {
+        bail!(
+            "{}: {} is not available for maps with tile shapes (--shape) yet: cells are whole tiles there",
+            input.name,
+            if args.provenance { "--provenance" } else { "--edits" }
+        );
+    }
     if let Some(script) = &args.edits {
         progress.stage("replaying edits");
         return crate::edits::replay(args, &input.name, script, &loaded);
@@ -213,6 +225,7 @@ fn read_options(args: &Args) -> ReadOptions {
         .with_layers(args.layer.iter().cloned())
         .with_level(args.level.clone())
         .with_max_cells(args.max_cells)
+        .with_shapes(args.shape.iter().copied())
 }
 
 /// Every class of every map, built in the chosen mode, with the world transform.
@@ -238,7 +251,14 @@ fn build(args: &Args, loaded: &Loaded, progress: &Progress) -> Document {
                         options.mode.name(),
                         class.name
                     ));
-                    (class.name.clone(), tracer.build(&class.grid, &options))
+                    let geometry = if class.has_shapes() {
+                        // The reader checked the size a shaped map may have.
+                        let shaped = class.to_shaped().expect("a shaped map of a readable size");
+                        tracer.build_shaped(&shaped, &options)
+                    } else {
+                        tracer.build(&class.grid, &options)
+                    };
+                    (class.name.clone(), geometry)
                 })
                 .collect();
             MapGeometry::new(map, classes)

@@ -28,7 +28,7 @@ pub mod output;
 
 pub use input::{
     load, Class, ClassSpec, FsResources, InputFormat, Loaded, Map, NoResources, Position,
-    ReadError, ReadOptions, Resources, RuleError, SolidRule,
+    ReadError, ReadOptions, Resources, RuleError, ShapeSpec, SolidRule,
 };
 pub use output::{Document, MapGeometry, OutputFormat};
 pub use tilepoly::{Geometry, Mode, Transform};

@@ -1,7 +1,7 @@
 //! CSV grids: integers separated by commas, one row per line.
 
 use super::{
-    check_rules, class_of, lines, Cell, InputFormat, Map, Position, ReadError, ReadOptions,
+    check_rules, class_of, lines, Cell, InputFormat, Map, Position, ReadError, ReadOptions, Shaped,
 };
 
 /// Reads a CSV grid: integers separated by commas (spaces around them
@@ -63,6 +63,8 @@ pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
     }
     let width = width.unwrap_or(0) as u64;
     let mut grids = options.grids(width, height)?;
+    let mut shaped = Shaped::default();
+    let shapes = !options.shapes.is_empty();
     for (y, (start, line)) in lines(body).enumerate() {
         let mut offset = 0;
         for (x, field) in line.split(|&b| b == b',').enumerate() {
@@ -76,12 +78,17 @@ pub fn read_csv(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
                 }
             })?;
             if let Some(k) = class_of(&options.classes, &Cell::Value(value)) {
+                if shapes {
+                    let make = || options.value_shape(value).map(|b| b.shape());
+                    let id = shaped.id(value as u64, make);
+                    shaped.note(&grids, k, x as u32, y as u32, id);
+                }
                 grids[k].set(x as u32, y as u32, true)?;
             }
             offset += field.len() + 1;
         }
     }
-    Ok(options.map(grids))
+    options.map_shaped(grids, shaped)
 }
 
 #[cfg(test)]

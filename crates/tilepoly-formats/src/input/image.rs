@@ -26,6 +26,7 @@ pub(crate) fn read_png_noting(
     notes: &mut Vec<String>,
 ) -> Result<Map, ReadError> {
     check_rules(&options.classes, InputFormat::Png)?;
+    options.check_shapes(InputFormat::Png)?;
     let image = |e: png::DecodingError| ReadError::Image(e.to_string());
     let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::normalize_to_color8());

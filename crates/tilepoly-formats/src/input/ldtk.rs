@@ -249,6 +249,8 @@ pub fn read_ldtk(
         let g = grid_size as u64;
         let (w, h) = (level.px_wid.div_ceil(g), level.px_hei.div_ceil(g));
         let mut grids = options.grids(w, h)?;
+        let mut shaped = super::Shaped::default();
+        let shapes = !options.shapes.is_empty();
         for inst in level.layer_instances.iter().flatten() {
             if inst.kind != "IntGrid" || !chosen.iter().any(|l| l.identifier == inst.identifier) {
                 continue;
@@ -289,7 +291,12 @@ pub fn read_ldtk(
                     break;
                 }
                 if let Some(k) = class_of(&options.classes, &Cell::Value(v)) {
-                    claim(&mut grids, k, (count % w) as u32, (count / w) as u32)?;
+                    let (x, y) = ((count % w) as u32, (count / w) as u32);
+                    if shapes {
+                        let id = shaped.id(v as u64, || options.value_shape(v).map(|b| b.shape()));
+                        shaped.note(&grids, k, x, y, id);
+                    }
+                    claim(&mut grids, k, x, y)?;
                 }
                 count += 1;
             }
@@ -305,7 +312,7 @@ pub fn read_ldtk(
                 )));
             }
         }
-        let mut map = options.map(grids);
+        let mut map = options.map_shaped(grids, shaped)?;
         map.name = level.identifier;
         map.world = (
             world_x as f64 / grid_size as f64,

@@ -1,6 +1,6 @@
 //! What a reader returns: maps, each with its collision classes.
 
-use tilepoly::{Grid, Transform};
+use tilepoly::{Grid, ShapeError, ShapedGrid, TileShape, Transform};
 
 /// A map read from a file (one level of an LDtk project): its size, where it
 /// lies, and per collision class a grid.
@@ -43,8 +43,13 @@ pub struct Map {
 pub struct Class {
     /// The class name written to the output (`solid` unless chosen).
     pub name: String,
-    /// Its cells.
+    /// Its full cells.
     pub grid: Grid,
+    /// Its cells with a partial shape (`--shape`): (x, y, index in
+    /// [`Class::palette`]); a cell may appear several times (several layers).
+    pub shaped: Vec<(u32, u32, u32)>,
+    /// The shapes [`Class::shaped`] names.
+    pub palette: Vec<TileShape>,
 }
 
 impl Class {
@@ -53,7 +58,23 @@ impl Class {
         Class {
             name: name.into(),
             grid,
+            shaped: Vec::new(),
+            palette: Vec::new(),
         }
+    }
+
+    /// Whether any of its cells holds a partial shape.
+    pub fn has_shapes(&self) -> bool {
+        !self.shaped.is_empty()
+    }
+
+    /// Its full cells and shapes, for [`tilepoly::build_shaped`].
+    pub fn to_shaped(&self) -> Result<ShapedGrid, ShapeError> {
+        let mut s = ShapedGrid::new(self.grid.clone())?;
+        for &(x, y, k) in &self.shaped {
+            s.add(x, y, &self.palette[k as usize])?;
+        }
+        Ok(s)
     }
 }
 

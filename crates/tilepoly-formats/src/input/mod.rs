@@ -15,6 +15,7 @@ mod map;
 mod options;
 mod resources;
 mod rule;
+mod shapes;
 mod text;
 #[cfg(feature = "tiled")]
 pub(crate) mod tiled;
@@ -30,6 +31,8 @@ pub use options::ReadOptions;
 pub(crate) use resources::normalize;
 pub use resources::{FsResources, NoResources, Resources, MAX_RESOURCE_BYTES};
 pub use rule::{ClassSpec, RuleError, SolidRule};
+pub use shapes::ShapeSpec;
+pub(crate) use shapes::Shaped;
 pub use text::read_text;
 #[cfg(feature = "tiled")]
 pub use tiled::{read_tmj, read_tmx};

@@ -1,6 +1,6 @@
 //! Options shared by the readers.
 
-use super::{Class, ClassSpec, Map, ReadError, SolidRule};
+use super::{Class, ClassSpec, Map, ReadError, ShapeSpec, Shaped, SolidRule};
 use tilepoly::Grid;
 
 /// The most classes one read takes (a cell's class fits a byte).
@@ -35,6 +35,9 @@ pub struct ReadOptions {
     /// Refuse maps with more cells than this, before allocating them.
     /// Default: 2^30 (also the core's [`Grid::MAX_CELLS`]).
     pub max_cells: u64,
+    /// Built-in shapes by value (`--shape VALUE=KIND`): CSV and LDtk IntGrid
+    /// values, Tiled global tile ids. Default: none (every solid cell full).
+    pub shapes: Vec<ShapeSpec>,
 }
 
 impl Default for ReadOptions {
@@ -44,6 +47,7 @@ impl Default for ReadOptions {
             layers: Vec::new(),
             level: None,
             max_cells: Grid::MAX_CELLS,
+            shapes: Vec::new(),
         }
     }
 }
@@ -77,6 +81,35 @@ impl ReadOptions {
     pub fn with_max_cells(mut self, max_cells: u64) -> Self {
         self.max_cells = max_cells;
         self
+    }
+
+    /// Sets [`ReadOptions::shapes`].
+    pub fn with_shapes(mut self, shapes: impl IntoIterator<Item = ShapeSpec>) -> Self {
+        self.shapes = shapes.into_iter().collect();
+        self
+    }
+
+    /// The shape `--shape` gives cells of `value` (the first that names it).
+    pub(crate) fn value_shape(&self, value: i64) -> Option<tilepoly::BuiltinShape> {
+        self.shapes.iter().find(|s| s.value == value).map(|s| s.shape)
+    }
+
+    /// The map of these class grids and shaped cells.
+    pub(crate) fn map_shaped(&self, grids: Vec<Grid>, shaped: Shaped) -> Result<Map, ReadError> {
+        let mut map = self.map(grids);
+        shaped.finish(&mut map.classes)?;
+        Ok(map)
+    }
+
+    /// Refuses `--shape` for a format without values.
+    pub(crate) fn check_shapes(&self, format: super::InputFormat) -> Result<(), ReadError> {
+        use super::InputFormat as F;
+        if self.shapes.is_empty() || matches!(format, F::Csv | F::Ldtk | F::Tiled | F::TiledJson) {
+            return Ok(());
+        }
+        Err(ReadError::Invalid(format!(
+            "--shape gives shapes to values: CSV, LDtk IntGrid or Tiled gids, not {format} cells"
+        )))
     }
 
     pub(crate) fn check_size(&self, width: u64, height: u64) -> Result<(), ReadError> {

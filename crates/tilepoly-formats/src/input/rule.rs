@@ -78,6 +78,9 @@ pub enum RuleError {
     /// A class without `=`.
     #[error("'{0}' is not NAME=RULE (e.g. solid=property:collides)")]
     NotAClass(String),
+    /// A shape that is not `VALUE=KIND`.
+    #[error("'{0}' is not VALUE=KIND with KIND one of full, half-top, half-bottom, half-left, half-right, slope45-bl/br/tl/tr, slope22-bl/br/tl/tr-low/high (e.g. 3=slope45-br)")]
+    NotAShape(String),
     /// A class with an empty name.
     #[error("'{0}': the class name is empty")]
     EmptyClassName(String),

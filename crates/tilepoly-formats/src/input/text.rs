@@ -24,6 +24,7 @@ use tilepoly::Grid;
 pub fn read_text(bytes: &[u8], options: &ReadOptions) -> Result<Map, ReadError> {
     // Only the default rule applies, so '#' cells belong to the first class.
     check_rules(&options.classes, InputFormat::Text)?;
+    options.check_shapes(InputFormat::Text)?;
     let bytes = super::strip_bom(bytes);
     // First pass: validate and measure, so nothing is allocated for a bad or huge input.
     let mut width = None;

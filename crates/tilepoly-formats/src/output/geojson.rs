@@ -16,9 +16,10 @@ pub fn write_geojson(out: &mut impl Write, doc: &Document) -> io::Result<()> {
     let mut first = true;
     let mode = doc.mode().name();
     for map in &doc.maps {
-        let c = Coords::new(doc.transform_for(map));
+        let t = doc.transform_for(map);
         let level = &map.name;
         for (name, geometry) in &map.classes {
+            let c = Coords::new(t.with_unit_of(geometry.unit()));
             for shape in geometry.shapes() {
                 start_feature(out, &mut first, name, mode, level)?;
                 for (j, ring) in shape.rings().enumerate() {

@@ -39,7 +39,7 @@ pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
     )?;
     out.write_all(b"\"maps\":[")?;
     for (m, map) in doc.maps.iter().enumerate() {
-        let c = Coords::new(doc.transform_for(map));
+        let t = doc.transform_for(map);
         if m > 0 {
             out.write_all(b",")?;
         }
@@ -61,6 +61,11 @@ pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
             }
             out.write_all(b"\n{\"class\":")?;
             json_str(out, name)?;
+            // A class with tile shapes: points on the 2^-16 tile lattice (docs/shapes.md).
+            let c = Coords::new(t.with_unit_of(geometry.unit()));
+            if geometry.unit() > 1 {
+                write!(out, ",\"subtile\":{}", geometry.unit())?;
+            }
             let mode = geometry.mode();
             out.write_all(match mode {
                 Mode::Outlines => b",\"polygons\":[",

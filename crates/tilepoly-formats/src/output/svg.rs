@@ -79,13 +79,17 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
             m.height as f64 * th,
             unit * 0.04
         )?;
-        let xy = |p: Point| (p.x as f64 * tw + ox, p.y as f64 * th + oy);
+        // Lattice points per tile: 1, or 2^16 for a class with tile shapes.
+        let xy = |p: Point, unit: u32| {
+            let s = 1.0 / unit as f64;
+            (p.x as f64 * (tw * s) + ox, p.y as f64 * (th * s) + oy)
+        };
         // A ring's path text is gathered in `buf` and written in blocks.
         let mut buf: Vec<u8> = Vec::new();
-        let mut path = |out: &mut dyn Write, ring: &[Point]| -> io::Result<()> {
+        let mut path = |out: &mut dyn Write, ring: &[Point], unit: u32| -> io::Result<()> {
             buf.clear();
             for (i, &p) in ring.iter().enumerate() {
-                let (x, y) = xy(p);
+                let (x, y) = xy(p, unit);
                 buf.push(if i == 0 { b'M' } else { b'L' });
                 number(&mut buf, x);
                 buf.push(b' ');
@@ -125,14 +129,14 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
                     )?,
                 }
                 for ring in shape.rings() {
-                    path(out, ring)?;
+                    path(out, ring, geometry.unit())?;
                 }
                 out.write_all(b"\"/>\n")?;
             }
             writeln!(out, r#"<g stroke="none" fill="{stroke}">"#)?;
             let r = unit * 0.11;
             for &p in geometry.points() {
-                let (x, y) = xy(p);
+                let (x, y) = xy(p, geometry.unit());
                 writeln!(out, r#"<circle cx="{x}" cy="{y}" r="{r}"/>"#)?;
             }
             out.write_all(b"</g>\n</g>\n")?;

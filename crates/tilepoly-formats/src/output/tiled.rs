@@ -18,12 +18,33 @@ pub enum TiledForm {
     Tmj,
 }
 
-/// One object to add: a ring in pixels, its name and type (a rectangle
-/// object for types `rect` and `slab`, else a polygon).
+/// One object to add: a ring in pixels × `unit` (1, or 2^16 for a class
+/// with tile shapes), its name and type (a rectangle object for types
+/// `rect` and `slab`, else a polygon).
 struct Object {
     kind: &'static str,
     name: String,
     points: Vec<(i64, i64)>,
+    unit: i64,
+}
+
+/// `v / unit` as Tiled reads it: an integer, or the shortest decimal that
+/// reads back (exact: below 2^53, a quotient by a power of two is an f64).
+fn px(v: i64, unit: i64) -> String {
+    if v % unit == 0 {
+        (v / unit).to_string()
+    } else {
+        (v as f64 / unit as f64).to_string()
+    }
+}
+
+/// [`px`] as a JSON number.
+fn px_json(v: i64, unit: i64) -> serde_json::Value {
+    if v % unit == 0 {
+        serde_json::Value::from(v / unit)
+    } else {
+        serde_json::Value::from(v as f64 / unit as f64)
+    }
 }
 
 /// The object layers to add: (layer name, objects), one per class.
@@ -43,10 +64,16 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
             "the map's tile size or origin is too large for Tiled pixels",
         ));
     }
-    let ring = |r: &[Point]| {
+    // Pixels × unit: (origin × unit + point) × tile size, exact in i128.
+    let ring = |r: &[Point], unit: i64| {
+        let (ox, oy) = (map.origin.0 as i128 * unit as i128, map.origin.1 as i128 * unit as i128);
         r.iter()
-            .filter_map(|&p| pixels.apply_int(p))
-            .map(|[x, y]| (x, y))
+            .map(|p| {
+                (
+                    ((ox + p.x as i128) * tw as i128) as i64,
+                    ((oy + p.y as i128) * th as i128) as i64,
+                )
+            })
             .collect::<Vec<_>>()
     };
     Ok(map
@@ -54,33 +81,48 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
         .iter()
         .map(|(class, geometry)| {
             let mode = geometry.mode();
+            let unit = geometry.unit() as i64;
             let mut objects = Vec::new();
             for (i, shape) in geometry.shapes().enumerate() {
+                // On a map with tile shapes, rects and slabs mode cut polygons
+                // with shapes into convex pieces (docs/shapes.md).
+                let rect = is_rectangle(shape.outer());
                 let (kind, name) = match mode {
                     Mode::Outlines => ("outer", format!("polygon {i}")),
                     Mode::Bridged => ("bridged", format!("polygon {i}")),
-                    Mode::Rects => ("rect", format!("piece {i}")),
-                    Mode::Slabs => ("slab", format!("piece {i}")),
+                    Mode::Rects if rect => ("rect", format!("piece {i}")),
+                    Mode::Slabs if rect => ("slab", format!("piece {i}")),
                     Mode::Triangles => ("triangle", format!("piece {i}")),
                     _ => ("convex", format!("piece {i}")),
                 };
                 objects.push(Object {
                     kind,
                     name,
-                    points: ring(shape.outer()),
+                    points: ring(shape.outer(), unit),
+                    unit,
                 });
                 // Tiled polygons have no holes: each is its own object.
                 for (j, hole) in shape.holes().enumerate() {
                     objects.push(Object {
                         kind: "hole",
                         name: format!("polygon {i} hole {j}"),
-                        points: ring(hole),
+                        points: ring(hole, unit),
+                        unit,
                     });
                 }
             }
             (format!("tilepoly {class}"), objects)
         })
         .collect())
+}
+
+/// Four points, edges axis-aligned.
+fn is_rectangle(r: &[Point]) -> bool {
+    r.len() == 4
+        && (0..4).all(|i| {
+            let (a, b) = (r[i], r[(i + 1) % 4]);
+            a.x == b.x || a.y == b.y
+        })
 }
 
 impl Object {
@@ -339,31 +381,36 @@ fn write_tmx(
         layer_id += 1;
         for o in objects {
             let (x0, y0) = o.points[0];
+            let u = o.unit;
             if o.is_rect() {
                 let (x1, y1) = o.points[2];
                 writeln!(
                     added,
-                    "  <object id=\"{object_id}\" name=\"{}\" type=\"{}\" x=\"{x0}\" y=\"{y0}\" width=\"{}\" height=\"{}\"/>",
+                    "  <object id=\"{object_id}\" name=\"{}\" type=\"{}\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/>",
                     xml_escape(&o.name),
                     o.kind,
-                    x1 - x0,
-                    y1 - y0
+                    px(x0, u),
+                    px(y0, u),
+                    px(x1 - x0, u),
+                    px(y1 - y0, u)
                 )?;
                 object_id += 1;
                 continue;
             }
             write!(
                 added,
-                "  <object id=\"{object_id}\" name=\"{}\" type=\"{}\" x=\"{x0}\" y=\"{y0}\">\n   <polygon points=\"",
+                "  <object id=\"{object_id}\" name=\"{}\" type=\"{}\" x=\"{}\" y=\"{}\">\n   <polygon points=\"",
                 xml_escape(&o.name),
-                o.kind
+                o.kind,
+                px(x0, u),
+                px(y0, u)
             )?;
             object_id += 1;
             for (i, &(x, y)) in o.points.iter().enumerate() {
                 if i > 0 {
                     added.push(b' ');
                 }
-                write!(added, "{},{}", x - x0, y - y0)?;
+                write!(added, "{},{}", px(x - x0, u), px(y - y0, u))?;
             }
             added.extend_from_slice(b"\"/>\n  </object>\n");
         }
@@ -449,19 +496,21 @@ fn write_tmj(
             .iter()
             .map(|o| {
                 let (x0, y0) = o.points[0];
+                let u = o.unit;
                 let id = object_id;
                 object_id += 1;
                 if o.is_rect() {
                     let (x1, y1) = o.points[2];
                     return json!({
                         "id": id, "name": o.name, "type": o.kind,
-                        "x": x0, "y": y0, "width": x1 - x0, "height": y1 - y0, "rotation": 0, "visible": true,
+                        "x": px_json(x0, u), "y": px_json(y0, u), "width": px_json(x1 - x0, u),
+                        "height": px_json(y1 - y0, u), "rotation": 0, "visible": true,
                     });
                 }
                 json!({
                     "id": id, "name": o.name, "type": o.kind,
-                    "x": x0, "y": y0, "width": 0, "height": 0, "rotation": 0, "visible": true,
-                    "polygon": o.points.iter().map(|&(x, y)| json!({"x": x - x0, "y": y - y0})).collect::<Vec<_>>(),
+                    "x": px_json(x0, u), "y": px_json(y0, u), "width": 0, "height": 0, "rotation": 0, "visible": true,
+                    "polygon": o.points.iter().map(|&(x, y)| json!({"x": px_json(x - x0, u), "y": px_json(y - y0, u)})).collect::<Vec<_>>(),
                 })
             })
             .collect();

@@ -399,6 +399,8 @@ impl TileMap {
         }
         // Each distinct gid is classified once; runs of one gid skip the table.
         let mut classified: HashMap<u32, Option<usize>> = HashMap::new();
+        let mut shaped = super::Shaped::default();
+        let shapes = !options.shapes.is_empty();
         let mut last: Option<(u32, Option<usize>)> = None;
         for layer in &layers {
             for chunk in &layer.chunks {
@@ -436,13 +438,24 @@ impl TileMap {
                         }
                     };
                     if let Some(k) = class {
-                        claim(&mut grids, k, (x - x0) as u32, (y - y0) as u32)?;
+                        let (x, y) = ((x - x0) as u32, (y - y0) as u32);
+                        if shapes {
+                            // The tile's flips flip its shape (Tiled's order: diagonal first).
+                            let make = || {
+                                let s = options.value_shape(gid as i64)?.shape();
+                                let f = |bit: u32| raw & bit != 0;
+                                Some(s.flipped(f(1 << 31), f(1 << 30), f(1 << 29)))
+                            };
+                            let id = shaped.id(raw as u64, make);
+                            shaped.note(&grids, k, x, y, id);
+                        }
+                        claim(&mut grids, k, x, y)?;
                     }
                     Ok(())
                 })?;
             }
         }
-        let mut map = options.map(grids);
+        let mut map = options.map_shaped(grids, shaped)?;
         map.origin = (x0, y0);
         map.tile_pixels = Some((self.tile_width, self.tile_height));
         Ok(Loaded {

@@ -1,0 +1,126 @@
+//! Built-in tile shapes by value (`--shape VALUE=KIND`) through the readers
+//! and the writers (docs/shapes.md).
+
+use std::path::Path;
+use tilepoly::{build_shaped, BuildOptions, BuiltinShape, Corner, Mode, Point, SUBTILE};
+use tilepoly_formats::input::{read_csv, read_text, read_tmx};
+use tilepoly_formats::output::{write_json, write_tiled, TiledForm};
+use tilepoly_formats::{Document, Map, MapGeometry, NoResources, ReadOptions, ShapeSpec, Transform};
+
+fn shapes(specs: &[&str]) -> ReadOptions {
+    ReadOptions::default().with_shapes(specs.iter().map(|s| s.parse::<ShapeSpec>().unwrap()))
+}
+
+/// The JSON of `map`'s classes in `mode`, at tile size 1 or the map's pixels.
+fn json(map: &Map, mode: Mode, transform: Transform) -> serde_json::Value {
+    let classes = map
+        .classes
+        .iter()
+        .map(|c| {
+            let opts = BuildOptions::default().with_mode(mode);
+            (c.name.clone(), build_shaped(&c.to_shaped().unwrap(), &opts))
+        })
+        .collect();
+    let doc = Document::of_maps(transform, vec![MapGeometry::new(map, classes)]);
+    let mut out = Vec::new();
+    write_json(&mut out, &doc).unwrap();
+    serde_json::from_slice(&out).unwrap()
+}
+
+#[test]
+fn csv_values_take_their_shapes_and_the_json_carries_halves_exactly() {
+    let map = read_csv(b"0,2,3\n1,1,1\n", &shapes(&["2=slope45-br", "3=half-bottom"])).unwrap();
+    let class = &map.classes[0];
+    assert_eq!(class.grid.count_solid(), 3, "the floor; the shaped cells are not full");
+    assert_eq!(class.shaped.len(), 2);
+    let v = json(&map, Mode::Outlines, Transform::default());
+    let c = &v["maps"][0]["classes"][0];
+    assert_eq!(c["subtile"], SUBTILE);
+    let outer = c["polygons"][0]["outer"].clone();
+    let want: serde_json::Value = serde_json::from_str(
+        "[[2,0],[2,0.5],[3,0.5],[3,2],[0,2],[0,1],[1,1]]",
+    )
+    .unwrap();
+    assert_eq!(outer, want);
+}
+
+#[test]
+fn a_value_without_a_shape_and_a_full_shape_are_full_cells() {
+    let map = read_csv(b"2,3\n", &shapes(&["3=full"])).unwrap();
+    assert_eq!(map.classes[0].grid.count_solid(), 2);
+    assert!(!map.classes[0].has_shapes());
+}
+
+#[test]
+fn shapes_follow_the_class_rules() {
+    // Value 2 is not solid under this rule, so its shape does not count.
+    let opts = shapes(&["2=slope45-br"]).with_solid("1".parse().unwrap());
+    let map = read_csv(b"2,1\n", &opts).unwrap();
+    assert!(!map.classes[0].has_shapes());
+    assert_eq!(map.classes[0].grid.count_solid(), 1);
+}
+
+#[test]
+fn formats_without_values_refuse_shapes() {
+    let e = read_text(b"#.\n", &shapes(&["1=full"])).unwrap_err();
+    assert!(e.to_string().contains("--shape"), "{e}");
+}
+
+const TMX: &str = r#"<map version="1.10" orientation="orthogonal" width="3" height="2" tilewidth="16" tileheight="16" nextlayerid="2" nextobjectid="1">
+ <tileset firstgid="1" name="t" tilewidth="16" tileheight="16" tilecount="4" columns="4"/>
+ <layer id="1" name="collision" width="3" height="2"><data encoding="csv">
+0,2,2147483650,
+1,1,1
+</data></layer>
+</map>"#;
+
+#[test]
+fn tiled_gids_take_shapes_and_their_flips_flip_them() {
+    let loaded = read_tmx(
+        Path::new("m.tmx"),
+        TMX.as_bytes(),
+        &mut NoResources,
+        &shapes(&["2=slope45-br"]),
+    )
+    .unwrap();
+    let class = &loaded.maps[0].classes[0];
+    let s = class.to_shaped().unwrap();
+    let got: Vec<(u32, u32, tilepoly::TileShape)> =
+        s.shaped().map(|(x, y, t)| (x, y, t.clone())).collect();
+    // Gid 2 as is, and gid 2 flipped horizontally (bit 31): the other slope.
+    assert_eq!(
+        got,
+        [
+            (1, 0, BuiltinShape::Slope45(Corner::BottomRight).shape()),
+            (2, 0, BuiltinShape::Slope45(Corner::BottomLeft).shape()),
+        ]
+    );
+    // Together a hill: one polygon, its peak at the middle of x = 2.
+    let out = tilepoly::shaped_outlines(&s, &Default::default());
+    assert_eq!(out.ring(0).unwrap()[0], Point::new(2 * SUBTILE, 0));
+}
+
+#[test]
+fn tiled_write_back_carries_fractional_pixels() {
+    // Half tiles on 5-px tiles put vertices at 2.5 px.
+    let tmx = TMX.replace("\"16\"", "\"5\"");
+    let opts = shapes(&["2=half-bottom"]);
+    let loaded = read_tmx(Path::new("m.tmx"), tmx.as_bytes(), &mut NoResources, &opts).unwrap();
+    let map = &loaded.maps[0];
+    let classes = map
+        .classes
+        .iter()
+        .map(|c| (c.name.clone(), build_shaped(&c.to_shaped().unwrap(), &BuildOptions::default())))
+        .collect();
+    let doc = Document::of_maps(map.transform(), vec![MapGeometry::new(map, classes)]);
+    let mut out = Vec::new();
+    write_tiled(&mut out, tmx.as_bytes(), TiledForm::Tmx, &doc).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    // The floor with two half tiles on it: the object starts at (5, 2.5).
+    assert!(text.contains(r#"x="5" y="2.5""#), "{text}");
+    assert!(text.contains(r#"points="0,0 10,0 10,7.5 -5,7.5 -5,2.5 0,2.5""#), "{text}");
+    // And the JSON of the same document reads 2.5 back exactly.
+    let mut out = Vec::new();
+    write_json(&mut out, &doc).unwrap();
+    assert!(String::from_utf8(out).unwrap().contains("[5,2.5]"));
+}
