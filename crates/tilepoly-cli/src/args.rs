@@ -74,6 +74,11 @@ pub struct Args {
     #[arg(long, value_name = "VALUE=KIND", value_parser = str::parse::<ShapeSpec>)]
     pub shape: Vec<ShapeSpec>,
 
+    /// Tiled: how far (pixels) the polygon of an ellipse or capsule collision object may
+    /// stray inside the curve; its vertices lie on it. Default 0.0625 (1/16 px).
+    #[arg(long, value_name = "PX", default_value_t = 0.0625, value_parser = parse_deviation)]
+    pub max_deviation: f64,
+
     /// Tiled/LDtk: read this tile/IntGrid layer (repeatable; `*` = all). Default: the layers named
     /// like collision, collide, wall or solid.
     #[arg(long, value_name = "NAME")]
@@ -358,6 +363,13 @@ fn parse_max_vertices(s: &str) -> Result<usize, String> {
         Ok(n) if n >= 3 => Ok(n),
         Ok(n) => Err(format!("{n} is below 3 (a piece has at least 3 vertices)")),
         Err(_) => Err(format!("'{s}' is not a number")),
+    }
+}
+
+fn parse_deviation(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v.is_finite() => Ok(v),
+        _ => Err(format!("'{s}' is not a positive number of pixels")),
     }
 }
 

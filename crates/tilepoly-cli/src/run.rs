@@ -226,6 +226,7 @@ fn read_options(args: &Args) -> ReadOptions {
         .with_level(args.level.clone())
         .with_max_cells(args.max_cells)
         .with_shapes(args.shape.iter().copied())
+        .with_max_deviation(args.max_deviation)
 }
 
 /// Every class of every map, built in the chosen mode, with the world transform.

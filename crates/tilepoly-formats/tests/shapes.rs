@@ -5,7 +5,9 @@ use std::path::Path;
 use tilepoly::{build_shaped, BuildOptions, BuiltinShape, Corner, Mode, Point, SUBTILE};
 use tilepoly_formats::input::{read_csv, read_text, read_tmx};
 use tilepoly_formats::output::{write_json, write_tiled, TiledForm};
-use tilepoly_formats::{Document, Map, MapGeometry, NoResources, ReadOptions, ShapeSpec, Transform};
+use tilepoly_formats::{
+    Document, Map, MapGeometry, NoResources, ReadOptions, ShapeSpec, Transform,
+};
 
 fn shapes(specs: &[&str]) -> ReadOptions {
     ReadOptions::default().with_shapes(specs.iter().map(|s| s.parse::<ShapeSpec>().unwrap()))
@@ -29,18 +31,24 @@ fn json(map: &Map, mode: Mode, transform: Transform) -> serde_json::Value {
 
 #[test]
 fn csv_values_take_their_shapes_and_the_json_carries_halves_exactly() {
-    let map = read_csv(b"0,2,3\n1,1,1\n", &shapes(&["2=slope45-br", "3=half-bottom"])).unwrap();
+    let map = read_csv(
+        b"0,2,3\n1,1,1\n",
+        &shapes(&["2=slope45-br", "3=half-bottom"]),
+    )
+    .unwrap();
     let class = &map.classes[0];
-    assert_eq!(class.grid.count_solid(), 3, "the floor; the shaped cells are not full");
+    assert_eq!(
+        class.grid.count_solid(),
+        3,
+        "the floor; the shaped cells are not full"
+    );
     assert_eq!(class.shaped.len(), 2);
     let v = json(&map, Mode::Outlines, Transform::default());
     let c = &v["maps"][0]["classes"][0];
     assert_eq!(c["subtile"], SUBTILE);
     let outer = c["polygons"][0]["outer"].clone();
-    let want: serde_json::Value = serde_json::from_str(
-        "[[2,0],[2,0.5],[3,0.5],[3,2],[0,2],[0,1],[1,1]]",
-    )
-    .unwrap();
+    let want: serde_json::Value =
+        serde_json::from_str("[[2,0],[2,0.5],[3,0.5],[3,2],[0,2],[0,1],[1,1]]").unwrap();
     assert_eq!(outer, want);
 }
 
@@ -110,7 +118,12 @@ fn tiled_write_back_carries_fractional_pixels() {
     let classes = map
         .classes
         .iter()
-        .map(|c| (c.name.clone(), build_shaped(&c.to_shaped().unwrap(), &BuildOptions::default())))
+        .map(|c| {
+            (
+                c.name.clone(),
+                build_shaped(&c.to_shaped().unwrap(), &BuildOptions::default()),
+            )
+        })
         .collect();
     let doc = Document::of_maps(map.transform(), vec![MapGeometry::new(map, classes)]);
     let mut out = Vec::new();
@@ -118,7 +131,10 @@ fn tiled_write_back_carries_fractional_pixels() {
     let text = String::from_utf8(out).unwrap();
     // The floor with two half tiles on it: the object starts at (5, 2.5).
     assert!(text.contains(r#"x="5" y="2.5""#), "{text}");
-    assert!(text.contains(r#"points="0,0 10,0 10,7.5 -5,7.5 -5,2.5 0,2.5""#), "{text}");
+    assert!(
+        text.contains(r#"points="0,0 10,0 10,7.5 -5,7.5 -5,2.5 0,2.5""#),
+        "{text}"
+    );
     // And the JSON of the same document reads 2.5 back exactly.
     let mut out = Vec::new();
     write_json(&mut out, &doc).unwrap();

@@ -184,7 +184,7 @@ impl Loaded {
                     continue;
                 }
                 let solid = c.grid.count_solid();
-                if solid == 0 {
+                if solid == 0 && !c.has_shapes() {
                     self.warnings
                         .push(format!("{level}{named} is empty: no cell matched its rule"));
                 } else if solid == cells && cells > 1 {

@@ -19,7 +19,7 @@ pub(crate) const MAX_CLASSES: usize = 250;
 /// assert_eq!(opts.classes[0].name, "solid");
 /// # Ok::<(), tilepoly_formats::RuleError>(())
 /// ```
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct ReadOptions {
     /// The classes to read, in output order. Default: one class `solid`
@@ -38,6 +38,10 @@ pub struct ReadOptions {
     /// Built-in shapes by value (`--shape VALUE=KIND`): CSV and LDtk IntGrid
     /// values, Tiled global tile ids. Default: none (every solid cell full).
     pub shapes: Vec<ShapeSpec>,
+    /// How far, in pixels, the polygon of a Tiled ellipse or capsule
+    /// collision object may stray inside the curve (its vertices lie on it).
+    /// Default: [`ReadOptions::DEFAULT_MAX_DEVIATION`].
+    pub max_deviation: f64,
 }
 
 impl Default for ReadOptions {
@@ -48,6 +52,7 @@ impl Default for ReadOptions {
             level: None,
             max_cells: Grid::MAX_CELLS,
             shapes: Vec::new(),
+            max_deviation: ReadOptions::DEFAULT_MAX_DEVIATION,
         }
     }
 }
@@ -83,6 +88,15 @@ impl ReadOptions {
         self
     }
 
+    /// The default [`ReadOptions::max_deviation`]: 1/16 pixel.
+    pub const DEFAULT_MAX_DEVIATION: f64 = 0.0625;
+
+    /// Sets [`ReadOptions::max_deviation`] (pixels, above 0).
+    pub fn with_max_deviation(mut self, pixels: f64) -> Self {
+        self.max_deviation = pixels;
+        self
+    }
+
     /// Sets [`ReadOptions::shapes`].
     pub fn with_shapes(mut self, shapes: impl IntoIterator<Item = ShapeSpec>) -> Self {
         self.shapes = shapes.into_iter().collect();
@@ -91,7 +105,10 @@ impl ReadOptions {
 
     /// The shape `--shape` gives cells of `value` (the first that names it).
     pub(crate) fn value_shape(&self, value: i64) -> Option<tilepoly::BuiltinShape> {
-        self.shapes.iter().find(|s| s.value == value).map(|s| s.shape)
+        self.shapes
+            .iter()
+            .find(|s| s.value == value)
+            .map(|s| s.shape)
     }
 
     /// The map of these class grids and shaped cells.

@@ -40,8 +40,12 @@ pub enum SolidRule {
         /// Its expected value, compared as text; `None` means `true`.
         value: Option<String>,
     },
-    /// Tiled: tiles with collision shapes in their tileset (the whole cell counts).
+    /// Tiled: tiles with collision objects in their tileset; each such cell
+    /// is the union of its tile's objects (`docs/shapes.md`).
     Shapes,
+    /// Tiled: tiles with collision objects in their tileset, each the whole
+    /// cell whatever its objects (`shapes:whole`; what `shapes` was before 0.2).
+    ShapesWhole,
     /// Tiled: tiles whose class (Tiled's tile "Class", formerly "Type") is this.
     TileClass(String),
     /// Images: alpha at least this.
@@ -73,7 +77,7 @@ pub enum RuleError {
     #[error("'{0}' is not a colour (expected #rrggbb)")]
     NotAColor(String),
     /// None of the rule forms.
-    #[error("'{0}' is not a rule (expected any, 1,3, gids:2,3, property:NAME[=VALUE], shapes, class:NAME, alpha:N, color:#rrggbb, dark, or LDtk IntGrid value names such as walls,ice)")]
+    #[error("'{0}' is not a rule (expected any, 1,3, gids:2,3, property:NAME[=VALUE], shapes, shapes:whole, class:NAME, alpha:N, color:#rrggbb, dark, or LDtk IntGrid value names such as walls,ice)")]
     Unknown(String),
     /// A class without `=`.
     #[error("'{0}' is not NAME=RULE (e.g. solid=property:collides)")]
@@ -111,6 +115,7 @@ impl FromStr for SolidRule {
         match (kind.as_str(), arg) {
             ("any" | "nonempty" | "non-empty", None) => Ok(SolidRule::Any),
             ("shapes", None) => Ok(SolidRule::Shapes),
+            ("shapes", Some("whole")) => Ok(SolidRule::ShapesWhole),
             ("dark", None) => Ok(SolidRule::Dark),
             ("names", Some(a)) => names(a).ok_or_else(|| RuleError::Unknown(spec.to_string())),
             ("values", Some(a)) => list(a).map(SolidRule::Values),
@@ -178,6 +183,7 @@ impl fmt::Display for SolidRule {
                 value: Some(v),
             } => write!(f, "property:{name}={v}"),
             SolidRule::Shapes => f.write_str("shapes"),
+            SolidRule::ShapesWhole => f.write_str("shapes:whole"),
             SolidRule::TileClass(c) => write!(f, "class:{c}"),
             SolidRule::Alpha(a) => write!(f, "alpha:{a}"),
             SolidRule::Color([r, g, b]) => write!(f, "color:#{r:02x}{g:02x}{b:02x}"),
@@ -225,6 +231,7 @@ impl SolidRule {
             SolidRule::Gids(_)
             | SolidRule::Property { .. }
             | SolidRule::Shapes
+            | SolidRule::ShapesWhole
             | SolidRule::TileClass(_) => matches!(format, F::Tiled | F::TiledJson),
             SolidRule::Alpha(_) | SolidRule::Color(_) | SolidRule::Dark => format == F::Png,
             SolidRule::Names(_) => format == F::Ldtk,
@@ -243,7 +250,9 @@ impl SolidRule {
             (SolidRule::Property { name, value }, Cell::Tile { properties, .. }) => properties
                 .iter()
                 .any(|(n, v)| n == name && v == value.as_deref().unwrap_or("true")),
-            (SolidRule::Shapes, Cell::Tile { has_shapes, .. }) => has_shapes,
+            (SolidRule::Shapes | SolidRule::ShapesWhole, Cell::Tile { has_shapes, .. }) => {
+                has_shapes
+            }
             (SolidRule::TileClass(want), Cell::Tile { class, .. }) => class == want,
             (SolidRule::Alpha(t), Cell::Pixel { alpha, .. }) => alpha >= *t,
             (SolidRule::Color(c), Cell::Pixel { rgb, alpha }) => alpha > 0 && rgb == *c,
@@ -270,7 +279,7 @@ impl SolidRule {
                 "expected any, a list of values such as 1,3, or of value names such as walls,ice"
             }
             InputFormat::Tiled | InputFormat::TiledJson => {
-                "expected any, gids:2,3, property:NAME[=VALUE], shapes or class:NAME"
+                "expected any, gids:2,3, property:NAME[=VALUE], shapes, shapes:whole or class:NAME"
             }
             InputFormat::Png => "expected any, alpha:N, color:#rrggbb or dark",
         };

@@ -68,10 +68,19 @@ impl Shaped {
     /// The shape id of cells of `key` (`make` gives their shape the first
     /// time); `None` for a full tile.
     pub fn id(&mut self, key: u64, make: impl FnOnce() -> Option<TileShape>) -> Option<u32> {
+        self.try_id(key, || Ok::<_, ()>(make())).unwrap_or(None)
+    }
+
+    /// As [`Shaped::id`], for a `make` that can fail.
+    pub fn try_id<E>(
+        &mut self,
+        key: u64,
+        make: impl FnOnce() -> Result<Option<TileShape>, E>,
+    ) -> Result<Option<u32>, E> {
         if let Some(&id) = self.cache.get(&key) {
-            return id;
+            return Ok(id);
         }
-        let id = make().filter(|s| !s.is_full()).map(|s| {
+        let id = make()?.filter(|s| !s.is_full()).map(|s| {
             let next = self.palette.len() as u32;
             *self.index.entry(s.clone()).or_insert_with(|| {
                 self.palette.push(s);
@@ -79,7 +88,7 @@ impl Shaped {
             })
         });
         self.cache.insert(key, id);
-        id
+        Ok(id)
     }
 
     /// Notes that a tile of class `k` with shape `id` (`None`: full) lies
@@ -125,7 +134,14 @@ impl Shaped {
             let mut row = Vec::new();
             for y in 0..class.grid.height() {
                 row.clear();
-                row.extend(class.grid.row(y).iter().zip(full.row(y)).map(|(a, b)| a & b));
+                row.extend(
+                    class
+                        .grid
+                        .row(y)
+                        .iter()
+                        .zip(full.row(y))
+                        .map(|(a, b)| a & b),
+                );
                 class.grid.set_row_bits(y, &row).map_err(ReadError::Grid)?;
             }
             if !cells.is_empty() {

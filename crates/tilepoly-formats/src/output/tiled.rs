@@ -66,7 +66,10 @@ fn layers(doc: &Document) -> io::Result<Vec<(String, Vec<Object>)>> {
     }
     // Pixels × unit: (origin × unit + point) × tile size, exact in i128.
     let ring = |r: &[Point], unit: i64| {
-        let (ox, oy) = (map.origin.0 as i128 * unit as i128, map.origin.1 as i128 * unit as i128);
+        let (ox, oy) = (
+            map.origin.0 as i128 * unit as i128,
+            map.origin.1 as i128 * unit as i128,
+        );
         r.iter()
             .map(|p| {
                 (

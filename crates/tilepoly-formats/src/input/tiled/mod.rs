@@ -4,6 +4,7 @@
 //! rules and builds the grids.
 
 mod data;
+pub(crate) mod shapes;
 mod tmj;
 mod tmx;
 
@@ -137,6 +138,10 @@ pub(crate) struct TileInfo {
     pub has_shapes: bool,
     /// Its class (Tiled's tile "Class", formerly "Type"); empty if none.
     pub class: String,
+    /// Its collision objects (the `--solid shapes` rule unions them).
+    pub objects: Vec<shapes::Obj>,
+    /// Its size in pixels: its own image's in an image collection, else the tileset's tiles'.
+    pub size: (f64, f64),
 }
 
 /// A tile layer: name, class, and its cells as chunks (one for a finite map).
@@ -320,7 +325,7 @@ impl TileMap {
             )),
             _ if default_rule && tiles().any(|t| t.has_shapes) => Some((
                 SolidRule::Shapes,
-                "tiles with collision shapes in their tileset (the whole cell)".to_string(),
+                "tiles with collision shapes in their tileset (their shapes, unioned)".to_string(),
             )),
             _ => None,
         };
@@ -400,6 +405,8 @@ impl TileMap {
         // Each distinct gid is classified once; runs of one gid skip the table.
         let mut classified: HashMap<u32, Option<usize>> = HashMap::new();
         let mut shaped = super::Shaped::default();
+        // Gids whose collision objects include some without area (warned once).
+        let mut ignored: Vec<u32> = Vec::new();
         let shapes = !options.shapes.is_empty();
         let mut last: Option<(u32, Option<usize>)> = None;
         for layer in &layers {
@@ -439,14 +446,40 @@ impl TileMap {
                     };
                     if let Some(k) = class {
                         let (x, y) = ((x - x0) as u32, (y - y0) as u32);
-                        if shapes {
+                        let objects = options.classes[k].rule == SolidRule::Shapes;
+                        if shapes || objects {
                             // The tile's flips flip its shape (Tiled's order: diagonal first).
-                            let make = || {
-                                let s = options.value_shape(gid as i64)?.shape();
-                                let f = |bit: u32| raw & bit != 0;
-                                Some(s.flipped(f(1 << 31), f(1 << 30), f(1 << 29)))
+                            let f = |bit: u32| raw & bit != 0;
+                            let flips = (f(1 << 31), f(1 << 30), f(1 << 29));
+                            let make = || -> Result<Option<tilepoly::TileShape>, ReadError> {
+                                if let Some(b) = options.value_shape(gid as i64) {
+                                    return Ok(Some(b.shape().flipped(flips.0, flips.1, flips.2)));
+                                }
+                                if !objects {
+                                    return Ok(None);
+                                }
+                                let (ts, id) =
+                                    self.lookup(gid, &layer.name, x as i64 + x0, y as i64 + y0)?;
+                                let Some(tile) = ts.tiles.get(&id) else {
+                                    return Ok(None);
+                                };
+                                let mut rings = Vec::new();
+                                for o in &tile.objects {
+                                    match o.ring(options.max_deviation) {
+                                        Some(r) => rings.push(r),
+                                        None => ignored.push(gid),
+                                    }
+                                }
+                                let cell = (self.tile_width, self.tile_height);
+                                shapes::tile_shape(&rings, tile.size, cell, flips)
+                                    .map(Some)
+                                    .map_err(|e| {
+                                        ReadError::Invalid(format!(
+                                            "tile {gid}'s collision objects: {e}"
+                                        ))
+                                    })
                             };
-                            let id = shaped.id(raw as u64, make);
+                            let id = shaped.try_id(raw as u64 | (k as u64) << 32, make)?;
                             shaped.note(&grids, k, x, y, id);
                         }
                         claim(&mut grids, k, x, y)?;
@@ -454,6 +487,16 @@ impl TileMap {
                     Ok(())
                 })?;
             }
+        }
+        ignored.sort_unstable();
+        ignored.dedup();
+        if !ignored.is_empty() {
+            warnings.push(format!(
+                "collision objects without area (points, polylines, text) are ignored, on {} tile{} (gid {})",
+                ignored.len(),
+                if ignored.len() == 1 { "" } else { "s" },
+                ignored.iter().take(5).map(u32::to_string).collect::<Vec<_>>().join(", ")
+            ));
         }
         let mut map = options.map_shaped(grids, shaped)?;
         map.origin = (x0, y0);

@@ -123,6 +123,11 @@ struct JTile {
     properties: Vec<JProperty>,
     #[serde(default)]
     objectgroup: Option<JObjectGroup>,
+    /// An image collection tile's own image size.
+    #[serde(default)]
+    imagewidth: u32,
+    #[serde(default)]
+    imageheight: u32,
 }
 
 #[derive(Deserialize)]
@@ -284,6 +289,7 @@ fn flatten(
 impl JTilesetBody {
     /// What the tileset says, starting at `firstgid`.
     fn info(mut self, firstgid: u32) -> TilesetInfo {
+        let tile_size = (self.tilewidth, self.tileheight);
         if self.tilecount == 0 && self.image.is_some() {
             // As Tiled computes it: whole tiles between the margins.
             let (margin, spacing) = (self.margin as u64, self.spacing as u64);
@@ -309,6 +315,8 @@ impl JTilesetBody {
                         class: String::new(),
                         properties: Vec::new(),
                         objectgroup: None,
+                        imagewidth: 0,
+                        imageheight: 0,
                     });
                     self.tiles.len() - 1
                 }
@@ -335,13 +343,23 @@ impl JTilesetBody {
                         .into_iter()
                         .filter_map(|p| value_text(&p.value).map(|v| (p.name, v)))
                         .collect();
-                    let has_shapes = t.objectgroup.is_some_and(|g| !g.objects.is_empty());
+                    let objects: Vec<super::shapes::Obj> = t
+                        .objectgroup
+                        .map(|g| g.objects.iter().map(super::shapes::Obj::of_json).collect())
+                        .unwrap_or_default();
+                    let size = if t.imagewidth > 0 && t.imageheight > 0 {
+                        (t.imagewidth as f64, t.imageheight as f64)
+                    } else {
+                        (tile_size.0 as f64, tile_size.1 as f64)
+                    };
                     (
                         t.id,
                         TileInfo {
                             properties,
-                            has_shapes,
+                            has_shapes: !objects.is_empty(),
                             class: t.class,
+                            objects,
+                            size,
                         },
                     )
                 })

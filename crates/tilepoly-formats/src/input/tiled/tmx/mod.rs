@@ -209,12 +209,28 @@ pub(crate) fn tileset_info(ts: &tiled::Tileset, firstgid: u32, unknown_size: boo
                     .collision
                     .as_ref()
                     .is_some_and(|c| !c.object_data().is_empty());
+                let objects = tile
+                    .collision
+                    .as_ref()
+                    .map(|c| {
+                        c.object_data()
+                            .iter()
+                            .map(super::shapes::Obj::of_tiled)
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let size = match &tile.image {
+                    Some(i) => (i.width as f64, i.height as f64),
+                    None => (ts.tile_width as f64, ts.tile_height as f64),
+                };
                 (
                     id,
                     TileInfo {
                         properties,
                         has_shapes,
                         class: tile.user_type.clone(),
+                        objects,
+                        size,
                     },
                 )
             })
