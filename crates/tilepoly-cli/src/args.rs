@@ -79,6 +79,12 @@ pub struct Args {
     #[arg(long, value_name = "PX", default_value_t = 0.0625, value_parser = parse_deviation)]
     pub max_deviation: f64,
 
+    /// Tiled: read the objects of this object layer as collision shapes (repeatable; `*` = all):
+    /// rectangles, polygons, ellipses, capsules, rotated, tile objects as their tile's
+    /// collision shapes. Default: the object layers named like collision.
+    #[arg(long, value_name = "LAYER")]
+    pub objects: Vec<String>,
+
     /// Tiled/LDtk: read this tile/IntGrid layer (repeatable; `*` = all). Default: the layers named
     /// like collision, collide, wall or solid.
     #[arg(long, value_name = "NAME")]

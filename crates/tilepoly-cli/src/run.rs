@@ -227,6 +227,7 @@ fn read_options(args: &Args) -> ReadOptions {
         .with_max_cells(args.max_cells)
         .with_shapes(args.shape.iter().copied())
         .with_max_deviation(args.max_deviation)
+        .with_objects(args.objects.iter().cloned())
 }
 
 /// Every class of every map, built in the chosen mode, with the world transform.

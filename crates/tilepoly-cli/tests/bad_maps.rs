@@ -124,7 +124,7 @@ fn bad_tiled_input() {
         zlib.as_bytes(),
         &[],
         &["--layer", "Nope"],
-        "no tile layer named 'Nope' (there are: 'Tile Layer 1'; not read: object layers 'Object group')",
+        "no tile layer named 'Nope' (there are: 'Tile Layer 1'; not read: object layers 'Object group' (read with --objects))",
     );
     // Two tile layers, neither named nor holding tiles marked as collision.
     let layer_xml = &zlib[zlib.find("<layer").unwrap()..zlib.find("</layer>").unwrap() + 8];

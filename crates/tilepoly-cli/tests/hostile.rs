@@ -537,10 +537,14 @@ fn the_first_run_guesses_and_says_what_it_chose() {
             <objectgroup id="3" name="Collisions"><object id="1" x="0" y="0" width="8" height="8"/></objectgroup></map>"#
         ),
     );
-    fails(
-        &run(&[path(&objects)]),
-        &objects,
-        "the collision is in object layer 'Collisions', which tilepoly cannot read yet",
+    // (read now: its objects are the collision shapes, no tile layer is read)
+    let o = run(&[path(&objects)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(class_areas(&json(&o)), [("solid".to_string(), 1)]);
+    assert!(
+        stderr(&o).contains("read only object layer 'Collisions'"),
+        "{}",
+        stderr(&o)
     );
     // An opaque PNG: dark pixels, said in a note.
     let png = dir.join("opaque.png");

@@ -140,3 +140,154 @@ fn tiled_write_back_carries_fractional_pixels() {
     write_json(&mut out, &doc).unwrap();
     assert!(String::from_utf8(out).unwrap().contains("[5,2.5]"));
 }
+
+const OBJECTS_TMX: &str = r#"<map version="1.10" orientation="orthogonal" width="4" height="3" tilewidth="16" tileheight="16" nextlayerid="4" nextobjectid="9">
+ <tileset firstgid="1" name="t" tilewidth="16" tileheight="16" tilecount="4" columns="4">
+  <tile id="1"><objectgroup><object id="1" x="0" y="8" width="16" height="8"/></objectgroup></tile>
+ </tileset>
+ <layer id="1" name="art" width="4" height="3"><data encoding="csv">
+1,1,1,1,
+0,0,0,0,
+1,1,1,1
+</data></layer>
+ <objectgroup id="3" name="Collisions" offsetx="0" offsety="0">
+  <object id="1" x="0" y="32" width="64" height="16"/>
+  <object id="2" type="OneWay" x="8" y="16"><polygon points="0,0 8,-8 16,0"/></object>
+  <object id="4" gid="2147483650" x="32" y="32" width="32" height="16"/>
+  <object id="5" x="1" y="1"><point/></object>
+  <object id="6" x="48" y="0" width="16" height="8" rotation="90"/>
+ </objectgroup>
+</map>"#;
+
+/// Rings in pixels.
+type Rings = Vec<Vec<(f64, f64)>>;
+
+/// The rings of `map`'s classes in pixels, by class name.
+fn pixel_rings(map: &Map) -> Vec<(String, Rings)> {
+    map.classes
+        .iter()
+        .map(|c| {
+            let g = build_shaped(&c.to_shaped().unwrap(), &BuildOptions::default());
+            let t = map.transform().with_unit_of(g.unit());
+            let rings = g
+                .rings()
+                .map(|r| {
+                    r.iter()
+                        .map(|&p| {
+                            let [x, y] = t.apply(p);
+                            (x, y)
+                        })
+                        .collect()
+                })
+                .collect();
+            (c.name.clone(), rings)
+        })
+        .collect()
+}
+
+#[test]
+fn object_layers_named_like_collision_are_read_rotated_flipped_and_by_class() {
+    let opts = ReadOptions::default().with_classes([
+        "oneway=class:OneWay".parse().unwrap(),
+        "solid=any".parse().unwrap(),
+    ]);
+    let loaded = read_tmx(
+        Path::new("m.tmx"),
+        OBJECTS_TMX.as_bytes(),
+        &mut NoResources,
+        &opts,
+    )
+    .unwrap();
+    assert!(
+        loaded
+            .notes
+            .iter()
+            .any(|n| n.contains("read only object layer 'Collisions'")),
+        "{:?}",
+        loaded.notes
+    );
+    assert!(
+        loaded
+            .warnings
+            .iter()
+            .any(|w| w.contains("1 object without area")),
+        "{:?}",
+        loaded.warnings
+    );
+    let rings = pixel_rings(&loaded.maps[0]);
+    // The OneWay triangle alone in its class.
+    assert_eq!(
+        rings[0],
+        (
+            "oneway".to_string(),
+            vec![vec![(16.0, 8.0), (24.0, 16.0), (8.0, 16.0)]]
+        )
+    );
+    let solid = &rings[1].1;
+    // The 16 × 8 rectangle rotated 90° clockwise about (48, 0): x 40..48, y 0..16.
+    assert_eq!(
+        solid[0],
+        [(40.0, 0.0), (48.0, 0.0), (48.0, 16.0), (40.0, 16.0)]
+    );
+    // The floor, and on it the tile object: gid 2 flipped horizontally, drawn
+    // 32 × 16 from its bottom-left corner (32, 32): its tile's bottom half,
+    // scaled, is y 24..32 over x 32..64.
+    assert_eq!(
+        solid[1],
+        [
+            (32.0, 24.0),
+            (64.0, 24.0),
+            (64.0, 48.0),
+            (0.0, 48.0),
+            (0.0, 32.0),
+            (32.0, 32.0)
+        ]
+    );
+    assert_eq!(solid.len(), 2);
+    // Unknown object layers are named with those there are.
+    let e = read_tmx(
+        Path::new("m.tmx"),
+        OBJECTS_TMX.as_bytes(),
+        &mut NoResources,
+        &ReadOptions::default().with_objects(["Nope"]),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("no object layer named 'Nope' (there are: 'Collisions')"),
+        "{e}"
+    );
+}
+
+#[test]
+fn tiled_json_object_layers_read_as_the_xml_ones() {
+    let tmj = r#"{"type":"map","orientation":"orthogonal","width":4,"height":3,"tilewidth":16,"tileheight":16,"infinite":false,
+      "tilesets":[{"firstgid":1,"name":"t","tilewidth":16,"tileheight":16,"tilecount":4,"columns":4,
+        "tiles":[{"id":1,"objectgroup":{"type":"objectgroup","objects":[{"id":1,"x":0,"y":8,"width":16,"height":8}]}}]}],
+      "layers":[{"type":"tilelayer","name":"art","width":4,"height":3,"data":[1,1,1,1,0,0,0,0,1,1,1,1]},
+        {"type":"objectgroup","name":"Collisions","objects":[
+          {"id":1,"x":0,"y":32,"width":64,"height":16},
+          {"id":2,"type":"OneWay","x":8,"y":16,"polygon":[{"x":0,"y":0},{"x":8,"y":-8},{"x":16,"y":0}]},
+          {"id":4,"gid":2147483650,"x":32,"y":32,"width":32,"height":16},
+          {"id":5,"x":1,"y":1,"point":true},
+          {"id":6,"x":48,"y":0,"width":16,"height":8,"rotation":90}]}]}"#;
+    let opts = ReadOptions::default().with_classes([
+        "oneway=class:OneWay".parse().unwrap(),
+        "solid=any".parse().unwrap(),
+    ]);
+    let json = tilepoly_formats::input::read_tmj(
+        Path::new("m.tmj"),
+        tmj.as_bytes(),
+        &mut NoResources,
+        &opts,
+    )
+    .unwrap();
+    let xml = read_tmx(
+        Path::new("m.tmx"),
+        OBJECTS_TMX.as_bytes(),
+        &mut NoResources,
+        &opts,
+    )
+    .unwrap();
+    assert_eq!(pixel_rings(&json.maps[0]), pixel_rings(&xml.maps[0]));
+}

@@ -414,6 +414,8 @@ pub struct ShapedGrid {
     index: HashMap<TileShape, u32>,
     /// (y, x, shape) of every partial cell; sorted when traced.
     cells: Vec<(u32, u32, u32)>,
+    /// Shapes placed on the map's lattice itself (object layers).
+    free: Vec<TileShape>,
 }
 
 impl ShapedGrid {
@@ -428,6 +430,7 @@ impl ShapedGrid {
             shapes: Vec::new(),
             index: HashMap::new(),
             cells: Vec::new(),
+            free: Vec::new(),
         })
     }
 
@@ -457,9 +460,33 @@ impl ShapedGrid {
         Ok(())
     }
 
-    /// Number of (cell, partial shape) entries.
+    /// Adds a shape placed on the map itself: rings in sub-tile units from
+    /// the map's top-left corner (a Tiled object layer's rectangle or
+    /// polygon), anywhere within ±2^30 units (it may reach past the map).
+    pub fn add_free(&mut self, rings: Vec<Vec<Point>>) -> Result<(), ShapeError> {
+        let lim = 1 << 30;
+        if let Some(&p) = rings
+            .iter()
+            .flatten()
+            .find(|p| p.x <= -lim || p.x >= lim || p.y <= -lim || p.y >= lim)
+        {
+            return Err(ShapeError::TooFar(p));
+        }
+        let shape = TileShape::normalised(rings);
+        if !shape.is_empty() {
+            self.free.push(shape);
+        }
+        Ok(())
+    }
+
+    /// Number of partial shapes: (cell, shape) entries and shapes placed on the map.
     pub fn num_shaped(&self) -> usize {
-        self.cells.len()
+        self.cells.len() + self.free.len()
+    }
+
+    /// The shapes placed on the map itself ([`ShapedGrid::add_free`]).
+    pub fn free(&self) -> &[TileShape] {
+        &self.free
     }
 
     /// Every partial shape with its cell, in the order added.
@@ -485,7 +512,7 @@ impl Tracer {
     /// As [`shaped_outlines`], reusing this tracer's buffers.
     pub fn shaped_outlines(&mut self, shaped: &ShapedGrid, options: &OutlineOptions) -> Outlines {
         let full = self.outlines(&shaped.grid, options);
-        if shaped.cells.is_empty() {
+        if shaped.num_shaped() == 0 {
             return full;
         }
         union(shaped, &full, options.connectivity).outlines
@@ -530,11 +557,14 @@ pub(crate) fn union(shaped: &ShapedGrid, full: &Outlines, connectivity: Connecti
     let mut touched = vec![false; full.num_polygons()];
     let (w, h) = (grid.width() as i64, grid.height() as i64);
     let u = SUBTILE as i64;
-    for &(y, x, s) in &cells {
-        let Some((lo, hi)) = shaped.shapes[s as usize].bounds() else {
+    let placed = cells
+        .iter()
+        .map(|&(y, x, s)| (x as i64 * u, y as i64 * u, &shaped.shapes[s as usize]))
+        .chain(shaped.free.iter().map(|s| (0, 0, s)));
+    for (ox, oy, shape) in placed.clone() {
+        let Some((lo, hi)) = shape.bounds() else {
             continue;
         };
-        let (ox, oy) = (x as i64 * u, y as i64 * u);
         let cx0 = ((ox + lo.x as i64).div_euclid(u) - 1).max(0);
         let cy0 = ((oy + lo.y as i64).div_euclid(u) - 1).max(0);
         let cx1 = ((ox + hi.x as i64).div_euclid(u)).min(w - 1);
@@ -577,9 +607,9 @@ pub(crate) fn union(shaped: &ShapedGrid, full: &Outlines, connectivity: Connecti
             polys.push((rings.collect(), p as u32));
         }
     }
-    for &(y, x, s) in &cells {
-        let o = up(Point::new(x as i32, y as i32));
-        for ring in shaped.shapes[s as usize].rings() {
+    for (ox, oy, shape) in placed {
+        let o = Point::new(ox as i32, oy as i32);
+        for ring in shape.rings() {
             overlay.add_path_iter(
                 ring.iter().map(|q| IntPoint::new(o.x + q.x, o.y + q.y)),
                 ShapeType::Subject,

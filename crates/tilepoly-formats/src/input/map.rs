@@ -50,6 +50,9 @@ pub struct Class {
     pub shaped: Vec<(u32, u32, u32)>,
     /// The shapes [`Class::shaped`] names.
     pub palette: Vec<TileShape>,
+    /// Shapes placed on the map itself (Tiled object layers): rings in
+    /// sub-tile units ([`tilepoly::SUBTILE`] per tile) from the map's top-left corner.
+    pub free: Vec<Vec<Vec<tilepoly::Point>>>,
 }
 
 impl Class {
@@ -60,12 +63,13 @@ impl Class {
             grid,
             shaped: Vec::new(),
             palette: Vec::new(),
+            free: Vec::new(),
         }
     }
 
     /// Whether any of its cells holds a partial shape.
     pub fn has_shapes(&self) -> bool {
-        !self.shaped.is_empty()
+        !self.shaped.is_empty() || !self.free.is_empty()
     }
 
     /// Its full cells and shapes, for [`tilepoly::build_shaped`].
@@ -73,6 +77,9 @@ impl Class {
         let mut s = ShapedGrid::new(self.grid.clone())?;
         for &(x, y, k) in &self.shaped {
             s.add(x, y, &self.palette[k as usize])?;
+        }
+        for rings in &self.free {
+            s.add_free(rings.clone())?;
         }
         Ok(s)
     }

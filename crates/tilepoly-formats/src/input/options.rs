@@ -42,6 +42,9 @@ pub struct ReadOptions {
     /// collision object may stray inside the curve (its vertices lie on it).
     /// Default: [`ReadOptions::DEFAULT_MAX_DEVIATION`].
     pub max_deviation: f64,
+    /// Tiled object layers to read (`--objects`; `*`: all). Default: none
+    /// named, so those whose name or class looks like collision.
+    pub objects: Vec<String>,
 }
 
 impl Default for ReadOptions {
@@ -53,6 +56,7 @@ impl Default for ReadOptions {
             max_cells: Grid::MAX_CELLS,
             shapes: Vec::new(),
             max_deviation: ReadOptions::DEFAULT_MAX_DEVIATION,
+            objects: Vec::new(),
         }
     }
 }
@@ -94,6 +98,12 @@ impl ReadOptions {
     /// Sets [`ReadOptions::max_deviation`] (pixels, above 0).
     pub fn with_max_deviation(mut self, pixels: f64) -> Self {
         self.max_deviation = pixels;
+        self
+    }
+
+    /// Sets [`ReadOptions::objects`].
+    pub fn with_objects<S: Into<String>>(mut self, layers: impl IntoIterator<Item = S>) -> Self {
+        self.objects = layers.into_iter().map(Into::into).collect();
         self
     }
 

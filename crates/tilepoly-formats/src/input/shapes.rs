@@ -62,6 +62,9 @@ pub(crate) struct Shaped {
     index: HashMap<TileShape, u32>,
     /// Shape by key (a value, or a raw gid with its flags); `None`: full.
     cache: HashMap<u64, Option<u32>>,
+    /// Shapes placed on the map (object layers): class, rings in sub-tile
+    /// units from the map's top-left corner.
+    free: Vec<(u32, Vec<Vec<tilepoly::Point>>)>,
 }
 
 impl Shaped {
@@ -110,12 +113,17 @@ impl Shaped {
         }
     }
 
+    /// Adds a shape placed on the map to class `k`.
+    pub fn place(&mut self, k: usize, rings: Vec<Vec<tilepoly::Point>>) {
+        self.free.push((k as u32, rings));
+    }
+
     /// The classes with their shapes: a cell a class owns is full if a full
     /// tile of that class covers it, and holds the shapes of its shaped tiles.
     pub fn finish(self, classes: &mut [Class]) -> Result<(), ReadError> {
-        let Some(full) = self.full else {
+        if self.full.is_none() && self.free.is_empty() {
             return Ok(());
-        };
+        }
         if let Some(c) = classes.first() {
             let (w, h) = (c.grid.width(), c.grid.height());
             if w > MAX_SHAPED_SIDE || h > MAX_SHAPED_SIDE {
@@ -124,6 +132,12 @@ impl Shaped {
                 )));
             }
         }
+        for (k, rings) in self.free {
+            classes[k as usize].free.push(rings);
+        }
+        let Some(full) = self.full else {
+            return Ok(());
+        };
         let mut shaped: Vec<Vec<(u32, u32, u32)>> = vec![Vec::new(); classes.len()];
         for &(k, x, y, id) in &self.cells {
             if classes[k as usize].grid.get(x, y) {

@@ -109,8 +109,35 @@ pub(crate) struct TileMap {
     pub tilesets: Vec<TilesetInfo>,
     /// Tile layers at any group depth, in document order.
     pub layers: Vec<TileLayer>,
-    /// Object layers at any group depth: name, class and how many objects.
-    pub object_layers: Vec<(String, String, usize)>,
+    /// Object layers at any group depth, in document order.
+    pub object_layers: Vec<ObjectLayer>,
+}
+
+/// An object layer: name, class, objects.
+#[derive(Debug, Default)]
+pub(crate) struct ObjectLayer {
+    pub name: String,
+    pub class: String,
+    pub objects: Vec<MapObject>,
+}
+
+/// An object of an object layer, as collision needs it.
+#[derive(Clone, Debug)]
+pub(crate) struct MapObject {
+    /// Its own shape, in map pixels (the offsets of its layer and groups added).
+    pub obj: shapes::Obj,
+    /// A tile object's gid, flags masked (0: not a tile object, or a tile of
+    /// a template's own tileset, then in `tile`).
+    pub gid: u32,
+    /// A tile object's flips: horizontal, vertical, diagonal.
+    pub flips: (bool, bool, bool),
+    /// Whether it is a tile object.
+    pub is_tile: bool,
+    /// The tile of a tile object when the reader resolved it (`.tmx`).
+    pub tile: Option<TileInfo>,
+    /// Its class (Tiled's object "Class", formerly "Type") and properties.
+    pub class: String,
+    pub properties: Vec<(String, String)>,
 }
 
 /// One tileset: its first gid, its size and what its tiles say.
@@ -127,6 +154,8 @@ pub(crate) struct TilesetInfo {
     pub unknown_size: bool,
     /// Tiles with data, by local id.
     pub tiles: HashMap<u32, TileInfo>,
+    /// The size of its tiles in pixels (an image collection's tiles have their own).
+    pub tile_size: (f64, f64),
 }
 
 /// What a tileset says of one tile.
@@ -269,12 +298,50 @@ impl TileMap {
         }
     }
 
+    /// The object layers `options.objects` names (`*`: all); without any,
+    /// those named like collision that hold objects, except the ones
+    /// tilepoly's Tiled write-back added.
+    fn select_objects(
+        &self,
+        options: &ReadOptions,
+        notes: &mut Vec<String>,
+    ) -> Result<Vec<&ObjectLayer>, ReadError> {
+        let all: Vec<&ObjectLayer> = self.object_layers.iter().collect();
+        if options.objects.is_empty() {
+            let found: Vec<&ObjectLayer> = all
+                .into_iter()
+                // Not the layers tilepoly's own write-back adds (`tilepoly CLASS`).
+                .filter(|l| {
+                    !l.objects.is_empty()
+                        && !l.name.starts_with("tilepoly ")
+                        && (looks_like_collision(&l.name) || looks_like_collision(&l.class))
+                })
+                .collect();
+            if !found.is_empty() {
+                notes.push(format!(
+                    "read object layer{} {} (named like collision; choose with --objects)",
+                    if found.len() == 1 { "" } else { "s" },
+                    quoted(found.iter().map(|l| l.name.as_str()))
+                ));
+            }
+            return Ok(found);
+        }
+        select_layers(
+            &all,
+            |l| (&l.name, &l.class),
+            &options.objects,
+            "object layer",
+            "",
+        )
+    }
+
     /// The layers that `options` selects; on a first run (no layers, the
     /// default rule) what the map declares as collision, and the options
     /// that says (`None`: `options` as given), with a note saying what was chosen.
     fn select(
         &self,
         options: &ReadOptions,
+        objects: &[&ObjectLayer],
         notes: &mut Vec<String>,
     ) -> Result<(Vec<&TileLayer>, Option<ReadOptions>), ReadError> {
         let all: Vec<&TileLayer> = self.layers.iter().collect();
@@ -282,8 +349,8 @@ impl TileMap {
             String::new()
         } else {
             format!(
-                "object layers {}",
-                quoted(self.object_layers.iter().map(|l| l.0.as_str()))
+                "object layers {} (read with --objects)",
+                quoted(self.object_layers.iter().map(|l| l.name.as_str()))
             )
         };
         let pick = |wanted: &[String]| {
@@ -301,13 +368,14 @@ impl TileMap {
             ));
             return Ok((found, None));
         }
-        if let Some((name, ..)) = self.object_layers.iter().find(|(n, c, count)| {
-            *count > 0 && (looks_like_collision(n) || looks_like_collision(c))
-        }) {
-            return Err(ReadError::Unsupported(format!(
-                "the collision is in object layer '{name}', which tilepoly cannot read yet (it reads tile layers); choose tile layers with --layer from: {}",
+        if !objects.is_empty() {
+            notes.push(format!(
+                "no tile layer is named like collision: read only object layer{} {} (add tile layers with --layer from: {})",
+                if objects.len() == 1 { "" } else { "s" },
+                quoted(objects.iter().map(|l| l.name.as_str())),
                 names(&all)
-            )));
+            ));
+            return Ok((Vec::new(), None));
         }
         let default_rule = options.classes == ReadOptions::default().classes;
         let tiles = || self.tilesets.iter().flat_map(|t| t.tiles.values());
@@ -355,7 +423,8 @@ impl TileMap {
     pub(crate) fn to_loaded(&self, options: &ReadOptions) -> Result<Loaded, ReadError> {
         check_rules(&options.classes, InputFormat::Tiled)?;
         let mut notes = Vec::new();
-        let (layers, guessed) = self.select(options, &mut notes)?;
+        let objects = self.select_objects(options, &mut notes)?;
+        let (layers, guessed) = self.select(options, &objects, &mut notes)?;
         let options = guessed.as_ref().unwrap_or(options);
         // The extent: the map for a finite map, the chunks' bounding box for an infinite one.
         let (x0, y0, x1, y1) = if self.infinite {
@@ -376,13 +445,23 @@ impl TileMap {
                     .iter()
                     .flat_map(|t| t.tiles.values())
                     .map(|t| t.class.as_str())
+                    .chain(
+                        objects
+                            .iter()
+                            .flat_map(|l| &l.objects)
+                            .map(|o| o.class.as_str()),
+                    )
                     .filter(|c| !c.is_empty())
                     .collect();
                 classes.sort_unstable();
                 classes.dedup();
                 if !classes.contains(&want.as_str()) {
                     return Err(ReadError::UnknownName {
-                        what: "tile class",
+                        what: if objects.is_empty() {
+                            "tile class"
+                        } else {
+                            "tile or object class"
+                        },
                         name: want.clone(),
                         available: quoted(classes),
                     });
@@ -407,6 +486,7 @@ impl TileMap {
         let mut shaped = super::Shaped::default();
         // Gids whose collision objects include some without area (warned once).
         let mut ignored: Vec<u32> = Vec::new();
+        let mut ignored_objects = 0usize;
         let shapes = !options.shapes.is_empty();
         let mut last: Option<(u32, Option<usize>)> = None;
         for layer in &layers {
@@ -487,6 +567,80 @@ impl TileMap {
                     Ok(())
                 })?;
             }
+        }
+        // Objects of the selected object layers: shapes placed on the map.
+        let tile = (
+            self.tile_width.max(1) as f64,
+            self.tile_height.max(1) as f64,
+        );
+        for layer in &objects {
+            for o in &layer.objects {
+                let looked = match (&o.tile, o.gid) {
+                    (Some(t), _) => Some(t.clone()),
+                    (None, 0) => None,
+                    (None, gid) => {
+                        let (ts, id) = self.lookup(gid, &layer.name, 0, 0)?;
+                        Some(ts.tiles.get(&id).cloned().unwrap_or_else(|| TileInfo {
+                            size: ts.tile_size,
+                            ..Default::default()
+                        }))
+                    }
+                };
+                let t = looked.as_ref();
+                let props = if o.properties.is_empty() {
+                    t.map_or(&[][..], |t| &t.properties[..])
+                } else {
+                    &o.properties[..]
+                };
+                let cell = Cell::Tile {
+                    gid: o.gid,
+                    properties: props,
+                    // A drawn object is a collision shape; a tile object has its tile's.
+                    has_shapes: !o.is_tile || t.is_some_and(|t| t.has_shapes),
+                    class: if o.class.is_empty() {
+                        t.map_or("", |t| &t.class)
+                    } else {
+                        &o.class
+                    },
+                };
+                let Some(k) = class_of(&options.classes, &cell) else {
+                    continue;
+                };
+                let tile_objects = if o.is_tile {
+                    Some(t.map_or((&[][..], tile), |t| (&t.objects[..], t.size)))
+                } else {
+                    None
+                };
+                let Some(rings) =
+                    shapes::object_rings(&o.obj, tile_objects, o.flips, options.max_deviation)
+                else {
+                    ignored_objects += 1;
+                    continue;
+                };
+                let lattice = rings
+                    .iter()
+                    .map(|r| {
+                        r.iter()
+                            .map(|&(px, py)| {
+                                shapes::to_lattice(px / tile.0 - x0 as f64, py / tile.1 - y0 as f64)
+                            })
+                            .collect::<Option<Vec<_>>>()
+                    })
+                    .collect::<Option<Vec<_>>>()
+                    .ok_or_else(|| {
+                        ReadError::Invalid(format!(
+                            "object layer '{}': an object lies too far from the map",
+                            layer.name
+                        ))
+                    })?;
+                shaped.place(k, lattice);
+            }
+        }
+        if ignored_objects > 0 {
+            warnings.push(format!(
+                "{ignored_objects} object{} without area (points, polylines, text; templates in Tiled JSON are not read) ignored in the object layers",
+                if ignored_objects == 1 { "" } else { "s" }
+            ));
         }
         ignored.sort_unstable();
         ignored.dedup();

@@ -152,6 +152,53 @@ impl Obj {
     }
 }
 
+/// The outline of an object of an object layer in map pixels: its own
+/// shape; for a tile object (drawn with its bottom-left corner at the
+/// object's position, scaled to the object's size, flipped, then rotated
+/// about that corner) its tile's collision objects, or the tile's rectangle
+/// if it has none. `None` for an object without area.
+pub(crate) fn object_rings(
+    o: &Obj,
+    tile: Option<(&[Obj], (f64, f64))>,
+    flips: (bool, bool, bool),
+    max_deviation: f64,
+) -> Option<Vec<Vec<(f64, f64)>>> {
+    let Some((objects, (tw, th))) = tile else {
+        return o.ring(max_deviation).map(|r| vec![r]);
+    };
+    let (w, h) = match o.shape {
+        ObjShape::Rect { width, height } if width > 0.0 && height > 0.0 => (width, height),
+        _ => (tw, th),
+    };
+    let (h_, v_, d_) = flips;
+    let (ftw, fth) = if d_ { (th, tw) } else { (tw, th) };
+    let (sx, sy) = (
+        w / ftw.max(f64::MIN_POSITIVE),
+        h / fth.max(f64::MIN_POSITIVE),
+    );
+    let (s, c) = o.rotation.to_radians().sin_cos();
+    // A point in the flipped tile's pixels → map pixels.
+    let place = |(x, y): (f64, f64)| {
+        let (x, y) = if d_ { (y, x) } else { (x, y) };
+        let x = if h_ { ftw - x } else { x };
+        let y = if v_ { fth - y } else { y };
+        let (x, y) = (x * sx, y * sy - h);
+        (o.x + x * c - y * s, o.y + x * s + y * c)
+    };
+    let rings: Vec<Vec<(f64, f64)>> = if objects.is_empty() {
+        vec![[(0.0, 0.0), (ftw, 0.0), (ftw, fth), (0.0, fth)]
+            .map(place)
+            .to_vec()]
+    } else {
+        objects
+            .iter()
+            .filter_map(|t| t.ring(max_deviation))
+            .map(|r| r.into_iter().map(place).collect())
+            .collect()
+    };
+    (!rings.is_empty()).then_some(rings)
+}
+
 /// Segments of a full circle of radius `r` whose chords stay within `d` of it.
 fn segments(r: f64, d: f64) -> usize {
     // NaN sizes fall through to the minimum too.

@@ -54,7 +54,11 @@ struct JLayer {
     #[serde(default)]
     layers: Vec<JLayer>,
     #[serde(default)]
-    objects: Vec<serde::de::IgnoredAny>,
+    objects: Vec<serde_json::Value>,
+    #[serde(default)]
+    offsetx: f64,
+    #[serde(default)]
+    offsety: f64,
 }
 
 /// A layer's or chunk's `data`, kept as JSON text until the layer is read:
@@ -190,7 +194,14 @@ pub fn read_tmj(
     let mut object_layers = Vec::new();
     let mut budget = Budget::default();
     let mut out = (&mut layers, &mut object_layers);
-    flatten(map.layers, map.infinite, options, &mut budget, &mut out)?;
+    flatten(
+        map.layers,
+        (0.0, 0.0),
+        map.infinite,
+        options,
+        &mut budget,
+        &mut out,
+    )?;
     TileMap {
         width: map.width,
         height: map.height,
@@ -204,22 +215,68 @@ pub fn read_tmj(
     .to_loaded(options)
 }
 
-/// The object layers found: name, class, object count.
-type ObjectLayers = Vec<(String, String, usize)>;
+/// The object layers found.
+type ObjectLayers = Vec<super::ObjectLayer>;
+
+/// A Tiled JSON object of an object layer; a tile object's tile is looked
+/// up by its gid later.
+fn map_object(v: &serde_json::Value, offset: (f64, f64)) -> super::MapObject {
+    let mut obj = super::shapes::Obj::of_json(v);
+    obj.x += offset.0;
+    obj.y += offset.1;
+    let raw = v
+        .get("gid")
+        .and_then(serde_json::Value::as_u64)
+        .unwrap_or(0) as u32;
+    let bit = |b: u32| raw & b != 0;
+    let text = |k: &str| v.get(k).and_then(serde_json::Value::as_str).unwrap_or("");
+    let class = if text("class").is_empty() {
+        text("type")
+    } else {
+        text("class")
+    };
+    let properties = v
+        .get("properties")
+        .and_then(serde_json::Value::as_array)
+        .map(|ps| {
+            ps.iter()
+                .filter_map(|p| {
+                    let name = p.get("name")?.as_str()?.to_string();
+                    value_text(p.get("value")?).map(|t| (name, t))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    super::MapObject {
+        obj,
+        gid: raw & !super::data::FLAGS,
+        flips: (bit(1 << 31), bit(1 << 30), bit(1 << 29)),
+        is_tile: raw & !super::data::FLAGS != 0,
+        tile: None,
+        class: class.to_string(),
+        properties,
+    }
+}
 
 /// Tile layers at any group depth, in document order, their data kept for
 /// decoding; and the object layers.
 fn flatten(
     layers: Vec<JLayer>,
+    offset: (f64, f64),
     infinite: bool,
     options: &ReadOptions,
     budget: &mut Budget,
     out: &mut (&mut Vec<TileLayer>, &mut ObjectLayers),
 ) -> Result<(), ReadError> {
     for l in layers {
+        let offset = (offset.0 + l.offsetx, offset.1 + l.offsety);
         match l.kind.as_str() {
-            "group" => flatten(l.layers, infinite, options, budget, out)?,
-            "objectgroup" => out.1.push((l.name, l.class, l.objects.len())),
+            "group" => flatten(l.layers, offset, infinite, options, budget, out)?,
+            "objectgroup" => out.1.push(super::ObjectLayer {
+                objects: l.objects.iter().map(|o| map_object(o, offset)).collect(),
+                name: l.name,
+                class: l.class,
+            }),
             "tilelayer" => {
                 // Sizes are checked (and counted in `budget`) before this.
                 let cells = |data: JData| -> Result<Cells, ReadError> {
@@ -332,6 +389,7 @@ impl JTilesetBody {
             firstgid,
             name: self.name,
             tilecount: self.tilecount,
+            tile_size: (tile_size.0 as f64, tile_size.1 as f64),
             collection: self.image.is_none(),
             unknown_size: false,
             tiles: self

@@ -123,7 +123,15 @@ pub fn read_tmx(
     // The crate's tile layers, in document order, matched with the scan's.
     let mut crate_layers = Vec::new();
     let mut object_layers = Vec::new();
-    collect(map.layers(), &mut crate_layers, &mut object_layers);
+    let firstgids: &[u32] = &scan.firstgids;
+    collect(
+        map.layers(),
+        (0.0, 0.0),
+        firstgids,
+        &map,
+        &mut crate_layers,
+        &mut object_layers,
+    );
     if crate_layers.len() != scan.layers.len() {
         return Err(ReadError::Syntax(format!(
             "{} tile layers found, {} read",
@@ -160,19 +168,111 @@ pub fn read_tmx(
 
 /// Tile layers at any depth, in document order: name and class; and the
 /// object layers, with their object counts.
+/// Offsets (pixels) of the groups around a layer add up.
 fn collect<'m>(
     layers: impl Iterator<Item = tiled::Layer<'m>>,
+    offset: (f64, f64),
+    firstgids: &[u32],
+    map: &tiled::Map,
     out: &mut Vec<(String, String)>,
-    objects: &mut Vec<(String, String, usize)>,
+    objects: &mut Vec<super::ObjectLayer>,
 ) {
     for layer in layers {
         let (name, class) = (layer.name.clone(), layer.user_type.clone());
+        let offset = (
+            offset.0 + layer.offset_x as f64,
+            offset.1 + layer.offset_y as f64,
+        );
         match layer.layer_type() {
             tiled::LayerType::Tiles(_) => out.push((name, class)),
-            tiled::LayerType::Objects(o) => objects.push((name, class, o.object_data().len())),
-            tiled::LayerType::Group(g) => collect(g.layers(), out, objects),
+            tiled::LayerType::Objects(o) => objects.push(super::ObjectLayer {
+                name,
+                class,
+                objects: o
+                    .object_data()
+                    .iter()
+                    .map(|d| map_object(d, offset, firstgids, map))
+                    .collect(),
+            }),
+            tiled::LayerType::Group(g) => collect(g.layers(), offset, firstgids, map, out, objects),
             _ => {}
         }
+    }
+}
+
+/// One object of an object layer, its tile resolved (a template's own
+/// tileset included).
+fn map_object(
+    d: &tiled::ObjectData,
+    offset: (f64, f64),
+    firstgids: &[u32],
+    map: &tiled::Map,
+) -> super::MapObject {
+    let mut obj = super::shapes::Obj::of_tiled(d);
+    obj.x += offset.0;
+    obj.y += offset.1;
+    let properties = d
+        .properties
+        .iter()
+        .filter_map(|(k, v)| property_text(v).map(|v| (k.clone(), v)))
+        .collect();
+    let (mut gid, mut flips, mut tile, mut is_tile) = (0, (false, false, false), None, false);
+    if let Some(t) = d.tile_data() {
+        is_tile = true;
+        flips = (t.flip_h, t.flip_v, t.flip_d);
+        let ts = match t.tileset_location() {
+            tiled::TilesetLocation::Map(i) => {
+                gid = firstgids.get(*i).map_or(0, |f| f + t.id());
+                map.tilesets().get(*i).cloned()
+            }
+            tiled::TilesetLocation::Template(ts) => Some(ts.clone()),
+        };
+        tile = ts.as_deref().map(|ts| match ts.get_tile(t.id()) {
+            Some(tl) => tile_info(&tl, ts),
+            None => TileInfo {
+                size: (ts.tile_width as f64, ts.tile_height as f64),
+                ..Default::default()
+            },
+        });
+    }
+    super::MapObject {
+        obj,
+        gid,
+        flips,
+        is_tile,
+        tile,
+        class: d.user_type.clone(),
+        properties,
+    }
+}
+
+/// What a tileset says of one of its tiles.
+fn tile_info(tile: &tiled::TileData, ts: &tiled::Tileset) -> TileInfo {
+    let properties = tile
+        .properties
+        .iter()
+        .filter_map(|(k, v)| property_text(v).map(|v| (k.clone(), v)))
+        .collect();
+    let objects: Vec<super::shapes::Obj> = tile
+        .collision
+        .as_ref()
+        .map(|c| {
+            c.object_data()
+                .iter()
+                .map(super::shapes::Obj::of_tiled)
+                .collect()
+        })
+        .unwrap_or_default();
+    let size = match &tile.image {
+        Some(i) => (i.width as f64, i.height as f64),
+        None => (ts.tile_width as f64, ts.tile_height as f64),
+    };
+    TileInfo {
+        properties,
+        has_shapes: !objects.is_empty(),
+        class: tile.user_type.clone(),
+        objects,
+        size,
     }
 }
 
@@ -195,45 +295,12 @@ pub(crate) fn tileset_info(ts: &tiled::Tileset, firstgid: u32, unknown_size: boo
         firstgid,
         name: ts.name.clone(),
         tilecount: ts.tilecount,
+        tile_size: (ts.tile_width as f64, ts.tile_height as f64),
         collection: ts.image.is_none(),
         unknown_size,
         tiles: ts
             .tiles()
-            .map(|(id, tile)| {
-                let properties = tile
-                    .properties
-                    .iter()
-                    .filter_map(|(k, v)| property_text(v).map(|v| (k.clone(), v)))
-                    .collect();
-                let has_shapes = tile
-                    .collision
-                    .as_ref()
-                    .is_some_and(|c| !c.object_data().is_empty());
-                let objects = tile
-                    .collision
-                    .as_ref()
-                    .map(|c| {
-                        c.object_data()
-                            .iter()
-                            .map(super::shapes::Obj::of_tiled)
-                            .collect()
-                    })
-                    .unwrap_or_default();
-                let size = match &tile.image {
-                    Some(i) => (i.width as f64, i.height as f64),
-                    None => (ts.tile_width as f64, ts.tile_height as f64),
-                };
-                (
-                    id,
-                    TileInfo {
-                        properties,
-                        has_shapes,
-                        class: tile.user_type.clone(),
-                        objects,
-                        size,
-                    },
-                )
-            })
+            .map(|(id, tile)| (id, tile_info(&tile, ts)))
             .collect(),
     }
 }
