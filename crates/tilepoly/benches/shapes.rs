@@ -35,6 +35,32 @@ fn sloped(grid: &Grid, share: f64, seed: u64) -> ShapedGrid {
     m
 }
 
+/// `grid` with `share` of its surface tiles (solid, empty above) turned
+/// into 45° floor slopes.
+fn surface(grid: &Grid, share: f64, seed: u64) -> ShapedGrid {
+    let mut rng = Rng::new(seed);
+    let mut full = grid.clone();
+    let mut picked = Vec::new();
+    for y in 1..grid.height() {
+        for x in 0..grid.width() {
+            if grid.get(x, y) && !grid.get(x, y - 1) && rng.chance(share) {
+                full.set(x, y, false).unwrap();
+                let c = if rng.chance(0.5) {
+                    tilepoly::Corner::BottomLeft
+                } else {
+                    tilepoly::Corner::BottomRight
+                };
+                picked.push((x, y, BuiltinShape::Slope45(c)));
+            }
+        }
+    }
+    let mut m = ShapedGrid::new(full).unwrap();
+    for (x, y, b) in picked {
+        m.add(x, y, &b.shape()).unwrap();
+    }
+    m
+}
+
 fn bench(c: &mut Criterion) {
     let grid = testkit::platformer(1024, 1024, 7);
     let plain = ShapedGrid::new(grid.clone()).unwrap();
@@ -56,6 +82,29 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("slopes_10pct/shaped_outlines", |b| {
         b.iter(|| black_box(tracer.shaped_outlines(&shaped, &opts)))
+    });
+    g.bench_function("slopes_10pct/general_union", |b| {
+        b.iter(|| black_box(tilepoly::internals::shaped_outlines_general(&shaped, &opts)))
+    });
+    g.finish();
+    // Caves: one large connected terrain, a few slopes on its surface.
+    let caves = testkit::caves(1024, 1024, 3);
+    let sparse = surface(&caves, 0.02, 5);
+    eprintln!(
+        "caves 1024²: {} solid tiles, {} with a partial shape",
+        caves.count_solid(),
+        sparse.num_shaped()
+    );
+    let mut g = c.benchmark_group("shapes/caves_1024");
+    g.sample_size(10);
+    g.bench_function("full_tiles/outlines", |b| {
+        b.iter(|| black_box(tracer.outlines(&caves, &opts)))
+    });
+    g.bench_function("surface_slopes/shaped_outlines", |b| {
+        b.iter(|| black_box(tracer.shaped_outlines(&sparse, &opts)))
+    });
+    g.bench_function("surface_slopes/general_union", |b| {
+        b.iter(|| black_box(tilepoly::internals::shaped_outlines_general(&sparse, &opts)))
     });
     g.finish();
 }

@@ -478,4 +478,17 @@ pub mod internals {
     }
 
     pub use crate::pieces::triangulate::HM_MAX_VERTICES;
+
+    /// [`crate::shaped_outlines`] through i_overlay over every touched
+    /// polygon and shape, never cell by cell (the differential reference).
+    pub fn shaped_outlines_general(
+        shaped: &crate::ShapedGrid,
+        options: &OutlineOptions,
+    ) -> Outlines {
+        let full = crate::outlines(shaped.grid(), options);
+        if shaped.num_shaped() == 0 {
+            return full;
+        }
+        crate::shapes::union_by(shaped, &full, options.connectivity, true).outlines
+    }
 }

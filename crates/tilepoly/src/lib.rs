@@ -3,6 +3,7 @@
 
 mod bridge;
 mod build;
+mod cellunion;
 mod geom;
 mod grid;
 mod live;

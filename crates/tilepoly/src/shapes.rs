@@ -543,10 +543,20 @@ fn int(p: Point) -> IntPoint {
     IntPoint::new(p.x, p.y)
 }
 
-/// One polygon: outer ring, then holes.
-type Poly = Vec<Vec<Point>>;
+use crate::cellunion::Poly;
 
 pub(crate) fn union(shaped: &ShapedGrid, full: &Outlines, connectivity: Connectivity) -> Union {
+    union_by(shaped, full, connectivity, false)
+}
+
+/// [`union`], through i_overlay over everything if `general` (the
+/// differential test's reference), else cell by cell where it can be.
+pub(crate) fn union_by(
+    shaped: &ShapedGrid,
+    full: &Outlines,
+    connectivity: Connectivity,
+    general: bool,
+) -> Union {
     let grid = &shaped.grid;
     let mut cells = shaped.cells.clone();
     cells.sort_unstable();
@@ -561,9 +571,19 @@ pub(crate) fn union(shaped: &ShapedGrid, full: &Outlines, connectivity: Connecti
         .iter()
         .map(|&(y, x, s)| (x as i64 * u, y as i64 * u, &shaped.shapes[s as usize]))
         .chain(shaped.free.iter().map(|s| (0, 0, s)));
-    for (ox, oy, shape) in placed.clone() {
+    for (i, (ox, oy, shape)) in placed.clone().enumerate() {
         let Some((lo, hi)) = shape.bounds() else {
             continue;
+        };
+        // Also the cells beside a shaped cell's own (the cell-by-cell union
+        // relinks every traced side a shaped cell lies on).
+        let (lo, hi) = if i >= cells.len() {
+            (lo, hi) // placed on the map
+        } else {
+            (
+                Point::new(lo.x.min(0), lo.y.min(0)),
+                Point::new(hi.x.max(SUBTILE), hi.y.max(SUBTILE)),
+            )
         };
         let cx0 = ((ox + lo.x as i64).div_euclid(u) - 1).max(0);
         let cy0 = ((oy + lo.y as i64).div_euclid(u) - 1).max(0);
@@ -587,6 +607,28 @@ pub(crate) fn union(shaped: &ShapedGrid, full: &Outlines, connectivity: Connecti
         }
     }
     let mut polys: Vec<(Poly, u32)> = Vec::new();
+    if let Some(local) = cell_contained(shaped, &cells).filter(|_| !general) {
+        for (p, poly) in full.polygons().enumerate() {
+            if !touched[p] {
+                let rings = poly.rings().map(|r| r.iter().map(|&q| up(q)).collect());
+                polys.push((rings.collect(), p as u32));
+            }
+        }
+        let placed: Vec<(u32, u32, &[Vec<Point>])> = cells
+            .iter()
+            .filter(|&&(y, x, _)| !grid.get(x, y))
+            .map(|&(y, x, s)| (x, y, local[s as usize].as_slice()))
+            .collect();
+        for poly in crate::cellunion::union(grid, full, &touched, &placed, SUBTILE) {
+            polys.push((poly, SHAPED));
+        }
+        let (outlines, origin) = assemble(polys, full.source);
+        return Union {
+            outlines,
+            origin,
+            whole,
+        };
+    }
     let mut overlay = Overlay::new_custom(
         cells.len() * 4 + 64,
         // Collinear points kept, then removed below except where rings of
@@ -641,6 +683,45 @@ pub(crate) fn union(shaped: &ShapedGrid, full: &Outlines, connectivity: Connecti
         origin,
         whole,
     }
+}
+
+/// When every partial shape lies in its own cell's closed square and no cell
+/// holds two different ones: each palette shape's rings, cleaned (unioned
+/// by i_overlay once per shape), for the cell-by-cell union of
+/// [`crate::cellunion`]; else `None` (the general union).
+fn cell_contained(shaped: &ShapedGrid, cells: &[(u32, u32, u32)]) -> Option<Vec<Poly>> {
+    if !shaped.free.is_empty()
+        || cells
+            .windows(2)
+            .any(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1))
+    {
+        return None;
+    }
+    let inside = |p: &Point| (0..=SUBTILE).contains(&p.x) && (0..=SUBTILE).contains(&p.y);
+    let mut out = Vec::with_capacity(shaped.shapes.len());
+    for shape in &shaped.shapes {
+        if !shape.rings().iter().flatten().all(inside) {
+            return None;
+        }
+        let mut overlay = Overlay::new_custom(8, IntOverlayOptions::ogc(), Solver::default());
+        for ring in shape.rings() {
+            overlay.add_path_iter(ring.iter().map(|&q| int(q)), ShapeType::Subject);
+        }
+        let mut rings = Vec::new();
+        for poly in overlay.overlay(OverlayRule::Subject, FillRule::NonZero) {
+            for (k, contour) in poly.into_iter().enumerate() {
+                let mut ring: Vec<Point> =
+                    contour.into_iter().map(|q| Point::new(q.x, q.y)).collect();
+                let a = crate::signed_area2(&ring);
+                if (k == 0) != (a > 0) {
+                    ring.reverse();
+                }
+                rings.push(ring);
+            }
+        }
+        out.push(rings);
+    }
+    Some(out)
 }
 
 /// The ring without its collinear points, except those `keep` says (where

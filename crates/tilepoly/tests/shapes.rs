@@ -465,6 +465,9 @@ proptest! {
         if m.num_shaped() > 0 {
             prop_assert_eq!(check(w, &shapes, &out), Ok(()));
         }
+        // Cell by cell and through i_overlay over everything: the same rings.
+        let general = tilepoly::internals::shaped_outlines_general(&m, &four().with_connectivity(conn));
+        prop_assert_eq!(&out, &general);
         let opts = BuildOptions::default().with_connectivity(conn);
         for mode in [Mode::Triangles, Mode::Convex, Mode::Rects, Mode::Slabs] {
             let g = build_shaped(&m, &opts.with_mode(mode));
