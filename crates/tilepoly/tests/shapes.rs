@@ -525,3 +525,102 @@ fn bridged_keeps_the_pinches_of_8_connected_whole_cells() {
     let ring = b.ring(1).unwrap();
     assert_eq!(signed_area2(ring), 2 * 4 * (U as i128) * (U as i128));
 }
+
+#[test]
+fn every_shape_meets_a_full_tile_on_each_side_and_every_other_shape() {
+    // A shape and a full tile beside it are one polygon exactly when the
+    // shape lies along their shared side for some length, else two; the
+    // area is always the sum. The same for two shapes side by side.
+    let u = SUBTILE;
+    // How much of side `s` (0 left, 1 right, 2 top, 3 bottom) a shape covers.
+    let along = |t: &TileShape, s: usize| -> i64 {
+        let mut len = 0;
+        for r in t.rings() {
+            for i in 0..r.len() {
+                let (a, b) = (r[i], r[(i + 1) % r.len()]);
+                let on = match s {
+                    0 => a.x == 0 && b.x == 0,
+                    1 => a.x == u && b.x == u,
+                    2 => a.y == 0 && b.y == 0,
+                    _ => a.y == u && b.y == u,
+                };
+                if on {
+                    len += ((b.x - a.x).abs() + (b.y - a.y).abs()) as i64;
+                }
+            }
+        }
+        len
+    };
+    let partial: Vec<BuiltinShape> = BuiltinShape::ALL
+        .into_iter()
+        .filter(|b| *b != B::Full)
+        .collect();
+    // (neighbour offset, the shape's side facing it, the neighbour's side facing back)
+    let beside = [
+        ((-1i32, 0i32), 0usize, 1usize),
+        ((1, 0), 1, 0),
+        ((0, -1), 2, 3),
+        ((0, 1), 3, 2),
+    ];
+    for &a in &partial {
+        let sa = a.shape();
+        for &((dx, dy), side, back) in &beside {
+            for other in std::iter::once(B::Full).chain(partial.iter().copied()) {
+                let so = other.shape();
+                let mut m = ShapedGrid::new(Grid::new(3, 3).unwrap()).unwrap();
+                m.add(1, 1, &sa).unwrap();
+                m.add((1 + dx) as u32, (1 + dy) as u32, &so).unwrap();
+                for conn in [Connectivity::Four, Connectivity::Eight] {
+                    let out = shaped_outlines(&m, &four().with_connectivity(conn));
+                    let area: i128 = out.rings().map(signed_area2).sum();
+                    assert_eq!(area, sa.area2() + so.area2(), "{a} beside {other}");
+                    // They share a stretch of side where both cover it.
+                    let lo_a = along(&sa, side);
+                    let lo_b = along(&so, back);
+                    let overlap = shared(&sa, side, &so, back);
+                    let want = if lo_a > 0 && lo_b > 0 && overlap > 0 {
+                        1
+                    } else {
+                        2
+                    };
+                    assert_eq!(
+                        out.num_polygons(),
+                        want,
+                        "{a} at ({dx}, {dy}) of {other}, {conn:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The length of side `s` of shape `a` that side `t` of shape `b` also covers.
+fn shared(a: &TileShape, s: usize, b: &TileShape, t: usize) -> i64 {
+    let u = SUBTILE;
+    let spans = |sh: &TileShape, s: usize| -> Vec<(i32, i32)> {
+        let mut v = Vec::new();
+        for r in sh.rings() {
+            for i in 0..r.len() {
+                let (p, q) = (r[i], r[(i + 1) % r.len()]);
+                let span = match s {
+                    0 if p.x == 0 && q.x == 0 => Some((p.y, q.y)),
+                    1 if p.x == u && q.x == u => Some((p.y, q.y)),
+                    2 if p.y == 0 && q.y == 0 => Some((p.x, q.x)),
+                    3 if p.y == u && q.y == u => Some((p.x, q.x)),
+                    _ => None,
+                };
+                if let Some((m, n)) = span {
+                    v.push((m.min(n), m.max(n)));
+                }
+            }
+        }
+        v
+    };
+    let mut len = 0i64;
+    for (a0, a1) in spans(a, s) {
+        for (b0, b1) in spans(b, t) {
+            len += (a1.min(b1) - a0.max(b0)).max(0) as i64;
+        }
+    }
+    len
+}
