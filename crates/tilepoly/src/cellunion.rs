@@ -119,7 +119,11 @@ pub(crate) fn union(
             *count.entry(q).or_default() += 1;
         }
         count.retain(|_, c| *c > 1);
-        out.push(poly.into_iter().map(|r| straighten(r, &count)).collect());
+        out.push(
+            poly.into_iter()
+                .map(|r| crate::shapes::corners(r, |p| count.contains_key(&p)))
+                .collect(),
+        );
     }
     out
 }
@@ -346,7 +350,7 @@ fn sides_sign_of_full(s: usize) -> i32 {
 }
 
 /// Orders directions `a` and `b` by their clockwise angle from `r` in (0, 2π].
-fn cw_cmp(r: (i64, i64), a: (i64, i64), b: (i64, i64)) -> std::cmp::Ordering {
+pub(crate) fn cw_cmp(r: (i64, i64), a: (i64, i64), b: (i64, i64)) -> std::cmp::Ordering {
     let cross =
         |p: (i64, i64), q: (i64, i64)| p.0 as i128 * q.1 as i128 - p.1 as i128 * q.0 as i128;
     let dot = |p: (i64, i64), q: (i64, i64)| p.0 as i128 * q.0 as i128 + p.1 as i128 * q.1 as i128;
@@ -455,38 +459,6 @@ fn split(ring: Vec<Point>, multi: &HashMap<Point, ()>, out: &mut Vec<Vec<Point>>
     }
     if !stack.is_empty() {
         out.push(stack);
-    }
-}
-
-/// `ring` without its straight-through points, except those of `multi`
-/// (where rings of one polygon can touch, a vertex of both).
-fn straighten<V>(ring: Vec<Point>, multi: &HashMap<Point, V>) -> Vec<Point> {
-    let straight = |a: Point, b: Point, c: Point| {
-        let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
-        let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
-        ux * vy == uy * vx && ux * vx + uy * vy > 0
-    };
-    let mut out = ring;
-    loop {
-        let n = out.len();
-        if n < 3 {
-            return out;
-        }
-        let drop: Vec<bool> = (0..n)
-            .map(|i| {
-                straight(out[(i + n - 1) % n], out[i], out[(i + 1) % n])
-                    && !multi.contains_key(&out[i])
-            })
-            .collect();
-        if !drop.iter().any(|&d| d) {
-            return out;
-        }
-        out = out
-            .iter()
-            .zip(&drop)
-            .filter(|(_, &d)| !d)
-            .map(|(&p, _)| p)
-            .collect();
     }
 }
 

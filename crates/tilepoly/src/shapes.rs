@@ -726,7 +726,7 @@ fn cell_contained(shaped: &ShapedGrid, cells: &[(u32, u32, u32)]) -> Option<Vec<
 
 /// The ring without its collinear points, except those `keep` says (where
 /// it touches another ring of its polygon, or itself).
-fn corners(ring: Vec<Point>, keep: impl Fn(Point) -> bool) -> Vec<Point> {
+pub(crate) fn corners(ring: Vec<Point>, keep: impl Fn(Point) -> bool) -> Vec<Point> {
     let straight = |a: Point, b: Point, c: Point| {
         let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
         let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
@@ -926,14 +926,10 @@ pub(crate) fn bridge_general(u: &Union, plain: &crate::Bridged) -> crate::Bridge
         let mut steps = 0;
         while (u, v) != (start, second) || steps == 0 {
             ring_out.push(v);
-            let back = (u.x as i128 - v.x as i128, u.y as i128 - v.y as i128);
+            let d = |p: Point| (p.x as i64 - v.x as i64, p.y as i64 - v.y as i64);
             let w = next_of(v)
                 .into_iter()
-                .min_by(|&a, &b| {
-                    let da = (a.x as i128 - v.x as i128, a.y as i128 - v.y as i128);
-                    let db = (b.x as i128 - v.x as i128, b.y as i128 - v.y as i128);
-                    cw_cmp(back, da, db)
-                })
+                .min_by(|&a, &b| crate::cellunion::cw_cmp(d(u), d(a), d(b)))
                 .expect("every vertex has an outgoing edge");
             (u, v) = (v, w);
             steps += 1;
@@ -950,27 +946,4 @@ pub(crate) fn bridge_general(u: &Union, plain: &crate::Bridged) -> crate::Bridge
         holes,
         source: outlines.source,
     }
-}
-
-/// Orders directions `a` and `b` by their clockwise angle from `r`, in
-/// (0, 2π] (the direction of `r` itself last), in the numbers' own frame
-/// (positive signed area counterclockwise).
-fn cw_cmp(r: (i128, i128), a: (i128, i128), b: (i128, i128)) -> std::cmp::Ordering {
-    let cross = |p: (i128, i128), q: (i128, i128)| p.0 * q.1 - p.1 * q.0;
-    let dot = |p: (i128, i128), q: (i128, i128)| p.0 * q.0 + p.1 * q.1;
-    let bucket = |d| match cross(r, d).signum() {
-        -1 => 0,
-        1 => 2,
-        _ if dot(r, d) < 0 => 1,
-        _ => 3,
-    };
-    let (ba, bb) = (bucket(a), bucket(b));
-    ba.cmp(&bb).then_with(|| {
-        if ba == 0 || ba == 2 {
-            // a first if b lies clockwise of a.
-            cross(a, b).signum().cmp(&0)
-        } else {
-            std::cmp::Ordering::Equal
-        }
-    })
 }
