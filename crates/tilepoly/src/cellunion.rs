@@ -375,9 +375,18 @@ pub(crate) fn cw_cmp(r: (i64, i64), a: (i64, i64), b: (i64, i64)) -> std::cmp::O
 /// out (the only ones where rings can meet).
 fn link(items: &[Item]) -> (Vec<Vec<Point>>, HashMap<Point, ()>) {
     let first = |i: u32| items[i as usize][0];
-    let mut order: Vec<u32> = (0..items.len() as u32).collect();
-    order.sort_unstable_by_key(|&i| (first(i).yx(), items[i as usize][1].yx()));
-    let start_of = |p: Point| order.partition_point(|&i| first(i).yx() < p.yx());
+    // (y, x) packed in one word, order kept: the sign bits flipped.
+    let key = |p: Point| ((p.y as u32 ^ 1 << 31) as u64) << 32 | (p.x as u32 ^ 1 << 31) as u64;
+    let mut sorted: Vec<(u64, u64, u32)> = items
+        .iter()
+        .enumerate()
+        .map(|(i, it)| (key(it[0]), key(it[1]), i as u32))
+        .collect();
+    sorted.sort_unstable();
+    let order: Vec<u32> = sorted.iter().map(|t| t.2).collect();
+    let keys: Vec<u64> = sorted.iter().map(|t| t.0).collect();
+    drop(sorted);
+    let start_of = |p: Point| keys.partition_point(|&k| k < key(p));
     let mut multi: HashMap<Point, ()> = HashMap::new();
     for w in order.windows(2) {
         if first(w[0]) == first(w[1]) {
@@ -404,7 +413,9 @@ fn link(items: &[Item]) -> (Vec<Vec<Point>>, HashMap<Point, ()>) {
             // Every way on counts, used or not: the rule pairs each way in
             // with one way out (solid and empty wedges alternate around a
             // point), so the ring closes where it picks its first item.
-            for &j in order[s..].iter().take_while(|&&j| first(j) == v) {
+            let kv = key(v);
+            let run = keys[s..].iter().take_while(|&&k| k == kv).count();
+            for &j in &order[s..s + run] {
                 let j = j as usize;
                 best = match best {
                     Some(b) if !cw_cmp(back, dir(v, items[j][1]), dir(v, items[b][1])).is_lt() => {
