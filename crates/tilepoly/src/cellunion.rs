@@ -5,17 +5,20 @@
 //! built-in shapes do, and most Tiled tile collision objects), shapes of
 //! different cells, and a shape and a full cell, never overlap: their
 //! interiors are disjoint and they can meet only along cell sides. So the
-//! boundary of the union is every edge of the touched full polygons and of
-//! the shapes, less the parts of cell sides where two of them meet with
-//! opposite directions — a one-dimensional cancellation on each side line,
-//! exact in integers. The remaining edges are linked into rings (at a point
-//! with several ways on, the first clockwise from the way in, so solid that
-//! meets at a point stays apart), a ring that passes a point twice is split
-//! there (a hole meeting its outer ring at a point), positive rings are outer
-//! rings and each hole goes to the smallest outer ring around it. Each
+//! union's boundary is the edges of the touched traced polygons and of the
+//! shapes, less the parts of cell sides where two of them meet with opposite
+//! directions — a one-dimensional cancellation on each side, exact in
+//! integers, done per shaped cell against what lies across each of its sides.
+//! A traced ring is cut only where a shaped cell lies along it, at pinches
+//! and at a shaped cell's corners (where rings can meet); its stretches in
+//! between are kept whole (chains). The pieces are linked into rings (at a
+//! point with several ways on, the first clockwise from the way in, so solid
+//! that meets at a point stays apart), a ring that passes a point twice is
+//! split there (a hole meeting its outer ring at a point), positive rings are
+//! outer rings and each hole goes to the smallest outer ring around it. Each
 //! distinct shape is first cleaned once by i_overlay (its own rings unioned),
-//! so the result is what the general path (i_overlay over everything) gives,
-//! at the cost of a sort of the edges (`tests/shapes.rs` compares the two).
+//! so the result is what the general path (i_overlay over everything) gives
+//! (`tests/shapes.rs` compares the two, ring for ring).
 
 use crate::geom::Point;
 use crate::Outlines;
