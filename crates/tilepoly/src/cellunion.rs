@@ -256,22 +256,22 @@ fn side_edges(
         }
         (sides, free)
     };
-    let find = |x: i64, y: i64| -> Option<&[Vec<Point>]> {
+    // Each cell's sides once: a shaped neighbour's are read from here.
+    let split: Vec<_> = cells.iter().map(|c| sides_of(c.2)).collect();
+    let find = |x: i64, y: i64| -> Option<usize> {
         if x < 0 || y < 0 || x >= w || y >= h || !shaped.get(x as u32, y as u32) {
             return None;
         }
         cells
             .binary_search_by(|c| (c.1, c.0).cmp(&(y as u32, x as u32)))
             .ok()
-            .map(|i| cells[i].2)
     };
-    for &(x, y, rings) in cells {
+    for (&(x, y, _), (sides, free)) in cells.iter().zip(&split) {
         let o = Point::new(
             (x as i32) << unit.trailing_zeros(),
             (y as i32) << unit.trailing_zeros(),
         );
-        let (sides, free) = sides_of(rings);
-        for (a, b) in free {
+        for &(a, b) in free {
             items.push(vec![
                 Point::new(o.x + a.x, o.y + a.y),
                 Point::new(o.x + b.x, o.y + b.y),
@@ -294,15 +294,14 @@ fn side_edges(
             let inside = nx >= 0 && ny >= 0 && nx < w && ny < h;
             if inside && grid_full.get(nx as u32, ny as u32) {
                 // The full cell's side runs the other way along the whole side.
-                let sg = if sides_sign_of_full(s) > 0 { 1 } else { -1 };
+                let sg = sides_sign_of_full(s);
                 ev.push((0, sg));
                 ev.push((u, -sg));
-            } else if let Some(nr) = find(nx, ny) {
+            } else if let Some(n) = find(nx, ny) {
                 if s == 0 || s == 2 {
                     continue; // the neighbour's right or bottom side: done there
                 }
-                let (ns, _) = sides_of(nr);
-                for &(lo, hi, sg) in &ns[their] {
+                for &(lo, hi, sg) in &split[n].0[their] {
                     ev.push((lo, sg));
                     ev.push((hi, -sg));
                 }
