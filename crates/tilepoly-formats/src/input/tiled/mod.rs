@@ -575,18 +575,26 @@ impl TileMap {
         );
         for layer in &objects {
             for o in &layer.objects {
-                let looked = match (&o.tile, o.gid) {
-                    (Some(t), _) => Some(t.clone()),
+                // The tile: resolved by the reader, or by its gid here (a tile
+                // the tileset says nothing of: just its size).
+                let bare;
+                let t: Option<&TileInfo> = match (&o.tile, o.gid) {
+                    (Some(t), _) => Some(t),
                     (None, 0) => None,
                     (None, gid) => {
                         let (ts, id) = self.lookup(gid, &layer.name, 0, 0)?;
-                        Some(ts.tiles.get(&id).cloned().unwrap_or_else(|| TileInfo {
-                            size: ts.tile_size,
-                            ..Default::default()
-                        }))
+                        match ts.tiles.get(&id) {
+                            Some(t) => Some(t),
+                            None => {
+                                bare = TileInfo {
+                                    size: ts.tile_size,
+                                    ..Default::default()
+                                };
+                                Some(&bare)
+                            }
+                        }
                     }
                 };
-                let t = looked.as_ref();
                 let props = if o.properties.is_empty() {
                     t.map_or(&[][..], |t| &t.properties[..])
                 } else {
