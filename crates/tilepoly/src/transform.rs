@@ -116,9 +116,10 @@ impl Transform {
     }
 
     /// Sets [`Transform::unit_bits`] to that of a geometry with `unit`
-    /// lattice points per tile side (a power of two: `Outlines::unit`).
+    /// lattice points per tile side (a power of two, as `Outlines::unit` is;
+    /// another number is taken as the power of two below it, 0 as 1).
     pub fn with_unit_of(mut self, unit: u32) -> Self {
-        self.unit_bits = unit.trailing_zeros() as u8;
+        self.unit_bits = unit.max(1).ilog2() as u8;
         self
     }
 
