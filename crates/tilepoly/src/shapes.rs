@@ -59,6 +59,8 @@ pub enum ShapeError {
     TooFar(Point),
     /// A shape name that is not one of [`BuiltinShape::ALL`].
     UnknownShape(String),
+    /// An index into a palette of shapes that holds no such shape.
+    NoSuchShape(u32),
 }
 
 impl fmt::Display for ShapeError {
@@ -75,6 +77,7 @@ impl fmt::Display for ShapeError {
                 p.x as f64 / SUBTILE as f64,
                 p.y as f64 / SUBTILE as f64
             ),
+            ShapeError::NoSuchShape(k) => write!(f, "there is no shape {k} in the palette"),
             ShapeError::UnknownShape(s) => write!(
                 f,
                 "'{s}' is not a shape (expected one of {})",

@@ -76,7 +76,11 @@ impl Class {
     pub fn to_shaped(&self) -> Result<ShapedGrid, ShapeError> {
         let mut s = ShapedGrid::new(self.grid.clone())?;
         for &(x, y, k) in &self.shaped {
-            s.add(x, y, &self.palette[k as usize])?;
+            let shape = self
+                .palette
+                .get(k as usize)
+                .ok_or(ShapeError::NoSuchShape(k))?;
+            s.add(x, y, shape)?;
         }
         for rings in &self.free {
             s.add_free(rings.clone())?;
