@@ -19,263 +19,437 @@
 //! distinct shape is first cleaned once by i_overlay (its own rings unioned),
 //! so the result is what the general path (i_overlay over everything) gives
 //! (`tests/shapes.rs` compares the two, ring for ring).
+//!
+//! Everything is kept in flat buffers (points, offsets), nothing allocated
+//! per edge or per ring: a shaped map's cost is the tracer's plus about the
+//! traced vertices and the shaped cells once more (`benches/shapes.rs`).
 
 use crate::geom::Point;
-use crate::Outlines;
+use crate::{Grid, Outlines};
 use std::collections::HashMap;
 
 /// One polygon: outer ring, then holes.
 pub(crate) type Poly = Vec<Vec<Point>>;
 
-/// A piece of boundary to link: its points in order (two for an edge, more
-/// for a chain of a traced ring between two cell sides that changed).
-type Item = Vec<Point>;
+/// A shaped cell: column, row, index of its shape in the palette.
+pub(crate) type Cell = (u32, u32, u32);
 
-/// The union of the touched polygons of `full` (on the unit lattice) and
-/// the shapes `cells` places (each `(x, y, rings)`, sorted by (y, x), rings
-/// relative to the cell's top-left corner on the sub-tile lattice, within
-/// its closed square, already cleaned; no cell of them is full), as polygons
-/// on the sub-tile lattice (`unit` points per tile).
+/// Rings in flat buffers, grouped into polygons (outer ring first).
+#[derive(Default)]
+pub(crate) struct Polys {
+    /// Every ring's points, ring after ring.
+    pub points: Vec<Point>,
+    /// Ring `r` is `points[ring_starts[r]..ring_starts[r + 1]]`.
+    pub ring_starts: Vec<u32>,
+    /// Polygon `p`'s rings: `poly_rings[poly_starts[p]..poly_starts[p + 1]]`.
+    pub poly_rings: Vec<u32>,
+    /// Offsets into `poly_rings`.
+    pub poly_starts: Vec<u32>,
+}
+
+impl Polys {
+    fn new() -> Polys {
+        Polys {
+            ring_starts: vec![0],
+            poly_starts: vec![0],
+            ..Polys::default()
+        }
+    }
+
+    pub(crate) fn num_polygons(&self) -> usize {
+        self.poly_starts.len() - 1
+    }
+
+    pub(crate) fn ring(&self, r: u32) -> &[Point] {
+        &self.points
+            [self.ring_starts[r as usize] as usize..self.ring_starts[r as usize + 1] as usize]
+    }
+
+    /// Polygon `p`'s ring indices, outer ring first.
+    pub(crate) fn rings_of(&self, p: usize) -> &[u32] {
+        &self.poly_rings[self.poly_starts[p] as usize..self.poly_starts[p + 1] as usize]
+    }
+
+    /// Polygon `p` as owned rings.
+    pub(crate) fn to_poly(&self, p: usize) -> Poly {
+        self.rings_of(p)
+            .iter()
+            .map(|&r| self.ring(r).to_vec())
+            .collect()
+    }
+}
+
+/// What [`union`] gives.
+pub(crate) struct CellUnion {
+    /// The polygons made anew, on the sub-tile lattice: every one a shape
+    /// took part in (and, when `touched` was given, every touched one).
+    pub made: Polys,
+    /// The polygons of the traced outlines that stay as they are (on the unit lattice).
+    pub kept: Vec<u32>,
+}
+
+/// A shape's edges on each side of its cell (0 left, 1 right, 2 top, 3
+/// bottom) as `(lo, hi, sign)` along the side (+1 toward +x or +y), and its
+/// edges off the sides.
+struct Sides {
+    sides: [Vec<(i32, i32, i32)>; 4],
+    free: Vec<(Point, Point)>,
+}
+
+fn sides_of(rings: &[Vec<Point>], u: i32) -> Sides {
+    let mut sides: [Vec<(i32, i32, i32)>; 4] = Default::default();
+    let mut free = Vec::new();
+    for r in rings {
+        let n = r.len();
+        for i in 0..n {
+            let (a, b) = (r[i], r[(i + 1) % n]);
+            let side = if a.x == b.x && (a.x == 0 || a.x == u) {
+                Some(((a.x == u) as usize, a.y, b.y))
+            } else if a.y == b.y && (a.y == 0 || a.y == u) {
+                Some((2 + (a.y == u) as usize, a.x, b.x))
+            } else {
+                None
+            };
+            match side {
+                Some((s, p, q)) if p < q => sides[s].push((p, q, 1)),
+                Some((s, p, q)) => sides[s].push((q, p, -1)),
+                None => free.push((a, b)),
+            }
+        }
+    }
+    Sides { sides, free }
+}
+
+/// Pieces of boundary to link, in flat buffers: item `i` is
+/// `points[starts[i]..starts[i + 1]]` (two points for an edge, more for a
+/// chain of a traced ring between two places where it had to be cut).
+struct Items {
+    points: Vec<Point>,
+    starts: Vec<u32>,
+}
+
+impl Items {
+    fn len(&self) -> usize {
+        self.starts.len() - 1
+    }
+
+    fn get(&self, i: usize) -> &[Point] {
+        &self.points[self.starts[i] as usize..self.starts[i + 1] as usize]
+    }
+
+    /// Ends the item begun at the last `starts` entry.
+    fn finish(&mut self) {
+        self.starts.push(self.points.len() as u32);
+    }
+}
+
+/// A piece of a traced ring: from, to, and what it is.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Piece {
+    /// Along a side of a shaped cell: taken out (the side cancellation
+    /// decides what of it stays).
+    Local,
+    /// Kept, its end a point where the chain must break (a corner of a
+    /// shaped cell or a pinch).
+    Break,
+    /// Kept, the chain goes on.
+    Through,
+}
+
+/// The grids a traced ring is cut against.
+struct Ctx<'a> {
+    /// The shaped cells.
+    shaped: &'a Grid,
+    /// Lattice points that are a corner of a shaped cell.
+    corners: &'a Grid,
+    /// Those, and the pinches of the full cells (two diagonal full cells,
+    /// the other two not): traced rings meet there (two rings with
+    /// 4-connectivity, one ring twice with 8), paired by the tracer's rule;
+    /// chains are cut there so that the linking pairs them as everywhere
+    /// else (solid that meets at a point apart).
+    breaks: &'a Grid,
+    /// log2 of the sub-tile lattice unit.
+    k: u32,
+}
+
+impl Ctx<'_> {
+    fn up(&self, p: Point) -> Point {
+        Point::new(p.x << self.k, p.y << self.k)
+    }
+}
+
+/// What [`scan`] found on a ring.
+struct Found {
+    /// A side of a shaped cell runs along it, or one of its vertices is a
+    /// shaped cell's corner: a shape may take part in its polygon.
+    contact: bool,
+    /// It has to be cut (contact, or a pinch).
+    cut: bool,
+}
+
+/// A traced ring (unit lattice) as pieces in ring order: its edges, each
+/// split at every unit side of a shaped cell it runs along (those sides are
+/// `Local`). Its edges run along cell sides with the solid on their left,
+/// so the cell on their right is the one to look at.
+fn scan(
+    ring: &[Point],
+    ctx: &Ctx,
+    pieces: &mut Vec<(Point, Point, Piece)>,
+    bits: &mut Vec<u32>,
+) -> Found {
+    pieces.clear();
+    let n = ring.len();
+    let (w, h) = (ctx.shaped.width() as i32, ctx.shaped.height() as i32);
+    let mut found = Found {
+        contact: false,
+        cut: false,
+    };
+    // Ring points lie on the grid's lattice: (0..=w, 0..=h).
+    let brk = |p: Point, found: &mut Found| {
+        let (x, y) = (p.x as u32, p.y as u32);
+        if !ctx.breaks.get(x, y) {
+            false
+        } else {
+            if ctx.corners.get(x, y) {
+                found.contact = true;
+            } else {
+                found.cut = true;
+            }
+            true
+        }
+    };
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        // The shaped cells on the right, in the order the edge passes them,
+        // and the unit step along each: (from, to).
+        bits.clear();
+        let step: (i32, i32) = ((b.x - a.x).signum(), (b.y - a.y).signum());
+        match step {
+            (1, 0) if a.y >= 1 => {
+                ctx.shaped
+                    .set_in_row(a.y as u32 - 1, a.x as u32, b.x as u32, bits)
+            }
+            (-1, 0) if a.y < h => {
+                ctx.shaped
+                    .set_in_row(a.y as u32, b.x as u32, a.x as u32, bits);
+                bits.reverse();
+            }
+            (0, 1) if a.x < w => bits.extend(
+                (a.y..b.y)
+                    .filter(|&y| ctx.shaped.get(a.x as u32, y as u32))
+                    .map(|y| y as u32),
+            ),
+            (0, -1) if a.x >= 1 => bits.extend(
+                (b.y..a.y)
+                    .rev()
+                    .filter(|&y| ctx.shaped.get(a.x as u32 - 1, y as u32))
+                    .map(|y| y as u32),
+            ),
+            _ => {}
+        }
+        let mut from = a;
+        for &c in bits.iter() {
+            let c = c as i32;
+            let (here, next) = match step {
+                (1, 0) => (Point::new(c, a.y), Point::new(c + 1, a.y)),
+                (-1, 0) => (Point::new(c + 1, a.y), Point::new(c, a.y)),
+                (0, 1) => (Point::new(a.x, c), Point::new(a.x, c + 1)),
+                _ => (Point::new(a.x, c + 1), Point::new(a.x, c)),
+            };
+            if here != from {
+                pieces.push((from, here, Piece::Break));
+            }
+            pieces.push((here, next, Piece::Local));
+            from = next;
+        }
+        if !bits.is_empty() {
+            found.contact = true;
+        }
+        if from != b {
+            let kind = if brk(b, &mut found) {
+                Piece::Break
+            } else {
+                Piece::Through
+            };
+            pieces.push((from, b, kind));
+        }
+    }
+    found.cut |= found.contact;
+    found
+}
+
+/// The pieces of a ring `scan` cut as chains (each from a cut to the next,
+/// in ring order), appended to `items` on the sub-tile lattice.
+fn chains(pieces: &[(Point, Point, Piece)], ctx: &Ctx, items: &mut Items) {
+    let m = pieces.len();
+    // Start just after a local piece or at a break, so that every chain is whole.
+    let s = match pieces.iter().position(|p| p.2 == Piece::Local) {
+        Some(i) => i + 1,
+        None => (0..m)
+            .find(|&i| pieces[(i + m - 1) % m].2 == Piece::Break)
+            .expect("a ring that is cut has a break"),
+    };
+    let mut open = false;
+    for j in 0..m {
+        let (a, b, kind) = pieces[(s + j) % m];
+        match kind {
+            Piece::Local => {
+                if open {
+                    items.finish();
+                }
+                open = false;
+            }
+            _ => {
+                if !open {
+                    items.points.push(ctx.up(a));
+                    open = true;
+                }
+                items.points.push(ctx.up(b));
+                if kind == Piece::Break {
+                    items.finish();
+                    open = false;
+                }
+            }
+        }
+    }
+    if open {
+        items.finish();
+    }
+}
+
+/// The union of the traced polygons of `full` (on the unit lattice, traced
+/// from `grid`) with the shapes `cells` places (sorted by (y, x); `palette`
+/// holds each shape's rings relative to the cell's top-left corner on the
+/// sub-tile lattice of `unit` points per tile, within its closed square,
+/// already cleaned; no cell of them is full in `grid`).
 ///
-/// Only what meets a shaped cell along a side is relinked: a traced ring is
-/// cut where a side of a shaped cell runs along it, its stretches between
-/// those cuts kept whole (chains); a polygon no shaped cell meets along a
-/// side is kept as it is. So the work is about the traced vertices copied
-/// once plus the shapes and the sides around them.
+/// Only what meets a shaped cell is relinked: a traced ring is cut where a
+/// side of a shaped cell runs along it, its stretches between those cuts
+/// kept whole (chains); a polygon no shaped cell meets is kept as it is. With
+/// `touched`, exactly the polygons it names are made anew (whether a shape
+/// meets them or not: what the piece modes need) and the others kept;
+/// without, every polygon is looked at and those a shape meets made anew.
 pub(crate) fn union(
-    grid: &crate::Grid,
+    grid: &Grid,
     full: &Outlines,
-    touched: &[bool],
-    cells: &[(u32, u32, &[Vec<Point>])],
+    touched: Option<&[bool]>,
+    cells: &[Cell],
+    palette: &[Poly],
     unit: i32,
-) -> Vec<Poly> {
+) -> CellUnion {
     let (w, h) = (full.width(), full.height());
-    let mut shaped = crate::Grid::new(w, h).expect("the traced grid's size");
+    let mut shaped = Grid::new(w, h).expect("the traced grid's size");
     for &(x, y, _) in cells {
         let _ = shaped.set(x, y, true);
     }
-    let k = unit.trailing_zeros();
-    let up = |p: Point| Point::new(p.x << k, p.y << k);
-    let is_shaped = |x: i64, y: i64| {
-        x >= 0 && y >= 0 && x < w as i64 && y < h as i64 && shaped.get(x as u32, y as u32)
+    let (corners, breaks) = Grid::corner_marks(&shaped, grid);
+    let ctx = Ctx {
+        shaped: &shaped,
+        corners: &corners,
+        breaks: &breaks,
+        k: unit.trailing_zeros(),
     };
-    // A pinch: two diagonal full cells, the other two not. Traced rings meet
-    // there (two rings with 4-connectivity, one ring twice with 8), paired
-    // by the tracer's rule; chains are cut there so that the linking pairs
-    // them as everywhere else (solid that meets at a point apart).
-    let full_at = |x: i64, y: i64| {
-        x >= 0 && y >= 0 && x < w as i64 && y < h as i64 && grid.get(x as u32, y as u32)
+    let mut items = Items {
+        points: Vec::new(),
+        starts: vec![0],
     };
-    let is_pinch = |p: Point| {
-        let (x, y) = (p.x as i64, p.y as i64);
-        let (a, b, c, d) = (
-            full_at(x - 1, y - 1),
-            full_at(x, y - 1),
-            full_at(x - 1, y),
-            full_at(x, y),
-        );
-        (a && d && !b && !c) || (b && c && !a && !d)
-    };
-    let mut out: Vec<Poly> = Vec::new();
-    let mut items: Vec<Item> = Vec::new();
-    let mut fixed: Vec<Vec<Point>> = Vec::new();
+    // Rings of made polygons that no shape meets: kept whole.
+    let mut fixed = Polys::new();
+    let mut made = Polys::new();
+    let mut kept = Vec::new();
+    let mut pieces = Vec::new();
+    let mut bits = Vec::new();
+    // Per ring of the polygon at hand: whether it is cut, and its pieces.
+    let mut ring_pieces: Vec<(Point, Point, Piece)> = Vec::new();
+    let mut ring_ends: Vec<(bool, usize)> = Vec::new();
     for (p, poly) in full.polygons().enumerate() {
-        if !touched[p] {
+        if touched.is_some_and(|t| !t[p]) {
+            kept.push(p as u32);
             continue;
         }
-        // Per ring: its stretches between the unit sides a shaped cell lies on.
-        let mut ring_chains: Vec<Option<Vec<Item>>> = Vec::new();
-        let mut any = false;
+        ring_pieces.clear();
+        ring_ends.clear();
+        let mut contact = false;
         for ring in poly.rings() {
-            let chains = cut(ring, &is_shaped, &is_pinch);
-            any |= chains.is_some();
-            ring_chains.push(chains);
+            let f = scan(ring, &ctx, &mut pieces, &mut bits);
+            contact |= f.contact;
+            ring_pieces.extend_from_slice(&pieces);
+            ring_ends.push((f.cut, ring_pieces.len()));
         }
-        if !any {
-            out.push(
-                poly.rings()
-                    .map(|r| r.iter().map(|&q| up(q)).collect())
-                    .collect(),
-            );
+        if !contact && touched.is_none() {
+            kept.push(p as u32);
             continue;
         }
-        for (ring, chains) in poly.rings().zip(ring_chains) {
-            match chains {
-                // A ring no shaped cell runs along: kept whole.
-                None => fixed.push(ring.iter().map(|&q| up(q)).collect()),
-                Some(chains) => {
-                    items.extend(chains.into_iter().map(|c| c.into_iter().map(up).collect()))
-                }
+        if !ring_ends.iter().any(|e| e.0) {
+            // Named by `touched`, met by nothing: made as it is.
+            for ring in poly.rings() {
+                made.points.extend(ring.iter().map(|&q| ctx.up(q)));
+                made.ring_starts.push(made.points.len() as u32);
+                made.poly_rings.push(made.ring_starts.len() as u32 - 2);
             }
+            made.poly_starts.push(made.poly_rings.len() as u32);
+            continue;
+        }
+        let mut from = 0;
+        for (ring, &(cut, end)) in poly.rings().zip(&ring_ends) {
+            if cut {
+                chains(&ring_pieces[from..end], &ctx, &mut items);
+            } else {
+                fixed.points.extend(ring.iter().map(|&q| ctx.up(q)));
+                fixed.ring_starts.push(fixed.points.len() as u32);
+            }
+            from = end;
         }
     }
-    side_edges(cells, unit, &shaped, grid, &mut items);
-    let (rings, multi) = link(&items);
-    let mut new_rings = Vec::with_capacity(rings.len());
-    for r in rings {
-        split(r, &multi, &mut new_rings);
-    }
-    for poly in assign(new_rings.into_iter().chain(fixed).collect()) {
-        // Straight points stay only where two of its rings touch.
-        let mut count: HashMap<Point, u32> = HashMap::new();
-        for &q in poly.iter().flatten().filter(|q| multi.contains_key(q)) {
-            *count.entry(q).or_default() += 1;
-        }
-        count.retain(|_, c| *c > 1);
-        out.push(
-            poly.into_iter()
-                .map(|r| crate::shapes::corners(r, |p| count.contains_key(&p)))
-                .collect(),
-        );
-    }
-    out
-}
-
-/// A traced ring (unit lattice) cut at every unit side of a shaped cell it
-/// runs along: the stretches between, in ring order, each from a cut to the
-/// next (`None` if it runs along none). Its edges run along cell sides with
-/// the solid on their left, so the cell on their right is the one to look at.
-fn cut(
-    ring: &[Point],
-    is_shaped: &impl Fn(i64, i64) -> bool,
-    is_pinch: &impl Fn(Point) -> bool,
-) -> Option<Vec<Vec<Point>>> {
-    let n = ring.len();
-    // Pieces in ring order: (from, to, local).
-    let mut pieces: Vec<(Point, Point, bool)> = Vec::new();
-    let mut any = false;
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[(i + 1) % n]);
-        let (dx, dy) = ((b.x - a.x).signum(), (b.y - a.y).signum());
-        let len = (b.x - a.x).abs().max((b.y - a.y).abs());
-        // The cell on the right of the unit step from (x, y) in direction (dx, dy).
-        let right = |x: i32, y: i32| -> (i64, i64) {
-            match (dx, dy) {
-                (1, 0) => (x as i64, y as i64 - 1),
-                (-1, 0) => (x as i64 - 1, y as i64),
-                (0, 1) => (x as i64, y as i64),
-                _ => (x as i64 - 1, y as i64 - 1),
-            }
-        };
-        let mut from = a;
-        let mut t = 0;
-        while t < len {
-            let (x, y) = (a.x + dx * t, a.y + dy * t);
-            let (cx, cy) = right(x, y);
-            if is_shaped(cx, cy) {
-                any = true;
-                let here = Point::new(x, y);
-                if here != from {
-                    pieces.push((from, here, false));
-                }
-                let next = Point::new(x + dx, y + dy);
-                pieces.push((here, next, true));
-                from = next;
-            }
-            t += 1;
-        }
-        if from != b {
-            pieces.push((from, b, false));
-        }
-    }
-    // A chain also breaks at a corner of a shaped cell: a shape may touch
-    // the ring there, and the linking must see that point.
-    let corner = |p: Point| {
-        let (x, y) = (p.x as i64, p.y as i64);
-        is_shaped(x - 1, y - 1) || is_shaped(x, y - 1) || is_shaped(x - 1, y) || is_shaped(x, y)
-    };
-    let pinch = |p: Point| corner(p) || is_pinch(p);
-    if !any && !ring.iter().any(|&p| pinch(p)) {
-        return None;
-    }
-    // Start just after a local piece or at a pinch, so that every chain is whole.
-    let m = pieces.len();
-    let s = match pieces.iter().position(|p| p.2) {
-        Some(i) => i + 1,
-        None => pieces.iter().position(|p| pinch(p.0)).expect("a pinch"),
-    };
-    let mut chains = Vec::new();
-    let mut cur: Vec<Point> = Vec::new();
-    for j in 0..m {
-        let (a, b, local) = pieces[(s + j) % m];
-        if local {
-            if cur.len() >= 2 {
-                chains.push(std::mem::take(&mut cur));
-            }
-            cur.clear();
-        } else {
-            if cur.is_empty() {
-                cur.push(a);
-            }
-            cur.push(b);
-            if pinch(b) {
-                chains.push(std::mem::take(&mut cur));
-            }
-        }
-    }
-    if cur.len() >= 2 {
-        chains.push(cur);
-    }
-    Some(chains)
+    side_edges(cells, palette, unit, &shaped, grid, &mut items);
+    let mut rings = Rings::default();
+    rings.starts.push(0);
+    link(&items, &mut rings);
+    assign(&rings, &fixed, &mut made);
+    CellUnion { made, kept }
 }
 
 /// The shapes' edges, their sides cancelled against what lies across: a full
-/// cell (whose traced side `cut` took out), another shape (each shared side
+/// cell (whose traced side `scan` took out), another shape (each shared side
 /// once), or nothing. Appended to `items` as two-point items.
 fn side_edges(
-    cells: &[(u32, u32, &[Vec<Point>])],
+    cells: &[Cell],
+    palette: &[Poly],
     unit: i32,
-    shaped: &crate::Grid,
-    grid_full: &crate::Grid,
-    items: &mut Vec<Item>,
+    shaped: &Grid,
+    grid_full: &Grid,
+    items: &mut Items,
 ) {
     let u = unit;
     let (w, h) = (shaped.width() as i64, shaped.height() as i64);
-    // A shape's edges on side `s` of its cell (0 left, 1 right, 2 top, 3
-    // bottom) as (lo, hi, sign) along the side (+1 toward +x or +y).
-    let sides_of = |rings: &[Vec<Point>]| {
-        let mut sides: [Vec<(i32, i32, i32)>; 4] = Default::default();
-        let mut free = Vec::new();
-        for r in rings {
-            let n = r.len();
-            for i in 0..n {
-                let (a, b) = (r[i], r[(i + 1) % n]);
-                let side = if a.x == b.x && (a.x == 0 || a.x == u) {
-                    Some(((a.x == u) as usize, a.y, b.y))
-                } else if a.y == b.y && (a.y == 0 || a.y == u) {
-                    Some((2 + (a.y == u) as usize, a.x, b.x))
-                } else {
-                    None
-                };
-                match side {
-                    Some((s, p, q)) if p < q => sides[s].push((p, q, 1)),
-                    Some((s, p, q)) => sides[s].push((q, p, -1)),
-                    None => free.push((a, b)),
-                }
-            }
-        }
-        (sides, free)
-    };
-    // Each cell's sides once: a shaped neighbour's are read from here.
-    let split: Vec<_> = cells.iter().map(|c| sides_of(c.2)).collect();
+    // Each shape's sides once.
+    let split: Vec<Sides> = palette.iter().map(|rings| sides_of(rings, u)).collect();
     let find = |x: i64, y: i64| -> Option<usize> {
-        if x < 0 || y < 0 || x >= w || y >= h || !shaped.get(x as u32, y as u32) {
+        if !shaped.get_i(x, y) {
             return None;
         }
         cells
             .binary_search_by(|c| (c.1, c.0).cmp(&(y as u32, x as u32)))
             .ok()
     };
-    for (&(x, y, _), (sides, free)) in cells.iter().zip(&split) {
+    let mut ev: Vec<(i32, i32)> = Vec::new();
+    let edge = |p: Point, q: Point, items: &mut Items| {
+        items.points.push(p);
+        items.points.push(q);
+        items.finish();
+    };
+    for &(x, y, s) in cells {
+        let Sides { sides, free } = &split[s as usize];
         let o = Point::new(
             (x as i32) << unit.trailing_zeros(),
             (y as i32) << unit.trailing_zeros(),
         );
         for &(a, b) in free {
-            items.push(vec![
+            edge(
                 Point::new(o.x + a.x, o.y + a.y),
                 Point::new(o.x + b.x, o.y + b.y),
-            ]);
+                items,
+            );
         }
         let (xi, yi) = (x as i64, y as i64);
         // The neighbour across each side, and its side there.
@@ -286,7 +460,7 @@ fn side_edges(
             (xi, yi + 1, 2),
         ];
         for (s, &(nx, ny, their)) in across.iter().enumerate() {
-            let mut ev: Vec<(i32, i32)> = Vec::new();
+            ev.clear();
             for &(lo, hi, sg) in &sides[s] {
                 ev.push((lo, sg));
                 ev.push((hi, -sg));
@@ -301,7 +475,7 @@ fn side_edges(
                 if s == 0 || s == 2 {
                     continue; // the neighbour's right or bottom side: done there
                 }
-                for &(lo, hi, sg) in &split[n].0[their] {
+                for &(lo, hi, sg) in &split[cells[n].2 as usize].sides[their] {
                     ev.push((lo, sg));
                     ev.push((hi, -sg));
                 }
@@ -323,12 +497,11 @@ fn side_edges(
                         2 => Point::new(o.x + v, o.y),
                         _ => Point::new(o.x + v, o.y + u),
                     };
-                    let (p, q) = if net > 0 {
-                        (pt(at), pt(next))
+                    if net > 0 {
+                        edge(pt(at), pt(next), items);
                     } else {
-                        (pt(next), pt(at))
-                    };
-                    items.push(vec![p, q]);
+                        edge(pt(next), pt(at), items);
+                    }
                 }
             }
         }
@@ -372,122 +545,228 @@ pub(crate) fn cw_cmp(r: (i64, i64), a: (i64, i64), b: (i64, i64)) -> std::cmp::O
     })
 }
 
+/// Rings in a flat buffer, each point marked if several items start there
+/// (the only points where rings can meet, or a ring meet itself).
+#[derive(Default)]
+struct Rings {
+    points: Vec<Point>,
+    multi: Vec<bool>,
+    starts: Vec<u32>,
+}
+
+impl Rings {
+    fn len(&self) -> usize {
+        self.starts.len() - 1
+    }
+
+    fn range(&self, r: usize) -> std::ops::Range<usize> {
+        self.starts[r] as usize..self.starts[r + 1] as usize
+    }
+}
+
+/// (y, x) packed in one word, order kept: the sign bits flipped.
+pub(crate) fn yx_key(p: Point) -> u64 {
+    ((p.y as u32 ^ 1 << 31) as u64) << 32 | (p.x as u32 ^ 1 << 31) as u64
+}
+
 /// The items linked into rings (each once; at a point with several ways on,
-/// the first clockwise from the way in), and the points with several ways
-/// out (the only ones where rings can meet).
-fn link(items: &[Item]) -> (Vec<Vec<Point>>, HashMap<Point, ()>) {
-    let first = |i: u32| items[i as usize][0];
-    // (y, x) packed in one word, order kept: the sign bits flipped.
-    let key = |p: Point| ((p.y as u32 ^ 1 << 31) as u64) << 32 | (p.x as u32 ^ 1 << 31) as u64;
-    let mut sorted: Vec<(u64, u64, u32)> = items
-        .iter()
-        .enumerate()
-        .map(|(i, it)| (key(it[0]), key(it[1]), i as u32))
-        .collect();
-    sorted.sort_unstable();
-    let order: Vec<u32> = sorted.iter().map(|t| t.2).collect();
-    let keys: Vec<u64> = sorted.iter().map(|t| t.0).collect();
-    drop(sorted);
-    let start_of = |p: Point| keys.partition_point(|&k| k < key(p));
-    let mut multi: HashMap<Point, ()> = HashMap::new();
-    for w in order.windows(2) {
-        if first(w[0]) == first(w[1]) {
-            multi.insert(first(w[0]), ());
+/// the first clockwise from the way in), each ring then split where it
+/// passes a point twice (each loop its own ring), appended to `out`.
+fn link(items: &Items, out: &mut Rings) {
+    let n = items.len();
+    let first = |i: usize| items.points[items.starts[i] as usize];
+    let second = |i: usize| items.points[items.starts[i] as usize + 1];
+    // The items starting at each point: an open-addressing table from the
+    // point to the first of them (and how many), the rest listed through `next`.
+    let bits = (2 * n.max(1)).next_power_of_two().trailing_zeros();
+    let mask = (1usize << bits) - 1;
+    let slot_of = |k: u64| {
+        // splitmix64's finaliser: lattice points have many zero low bits.
+        let mut z = k;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> (64 - bits)) as usize
+    };
+    const NONE: u32 = u32::MAX;
+    #[derive(Clone, Copy)]
+    struct Slot {
+        key: u64,
+        head: u32,
+        count: u32,
+    }
+    let mut table = vec![
+        Slot {
+            key: 0,
+            head: NONE,
+            count: 0
+        };
+        mask + 1
+    ];
+    let find = |table: &[Slot], k: u64| {
+        let mut h = slot_of(k);
+        while table[h].head != NONE && table[h].key != k {
+            h = (h + 1) & mask;
         }
+        h
+    };
+    let mut next = vec![NONE; n];
+    for (i, nx) in next.iter_mut().enumerate() {
+        let k = yx_key(first(i));
+        let h = find(&table, k);
+        let s = &mut table[h];
+        s.key = k;
+        *nx = s.head;
+        s.head = i as u32;
+        s.count += 1;
     }
     let dir = |a: Point, b: Point| ((b.x - a.x) as i64, (b.y - a.y) as i64);
-    let mut used = vec![false; items.len()];
-    let mut rings = Vec::new();
-    for &start in &order {
-        if used[start as usize] {
+    let mut used = vec![false; n];
+    let mut ring = Rings::default();
+    ring.starts.push(0);
+    for start in 0..n {
+        if used[start] {
             continue;
         }
-        let mut ring: Vec<Point> = Vec::new();
-        let mut e = start as usize;
+        ring.points.clear();
+        ring.multi.clear();
+        let mut e = start;
+        // Whether several items start where item e does.
+        let mut m = table[find(&table, yx_key(first(e)))].count > 1;
+        let mut any_multi = 0;
         loop {
             used[e] = true;
-            let it = &items[e];
-            ring.extend_from_slice(&it[..it.len() - 1]);
+            let it = items.get(e);
+            ring.points.extend_from_slice(&it[..it.len() - 1]);
+            ring.multi.push(m);
+            ring.multi.extend(std::iter::repeat_n(false, it.len() - 2));
+            any_multi += m as usize;
             let (u, v) = (it[it.len() - 2], it[it.len() - 1]);
-            let back = dir(v, u);
-            let s = start_of(v);
-            let mut best: Option<usize> = None;
-            // Every way on counts, used or not: the rule pairs each way in
-            // with one way out (solid and empty wedges alternate around a
-            // point), so the ring closes where it picks its first item.
-            let kv = key(v);
-            let run = keys[s..].iter().take_while(|&&k| k == kv).count();
-            for &j in &order[s..s + run] {
-                let j = j as usize;
-                best = match best {
-                    Some(b) if !cw_cmp(back, dir(v, items[j][1]), dir(v, items[b][1])).is_lt() => {
-                        Some(b)
+            let slot = table[find(&table, yx_key(v))];
+            let mut j = slot.head;
+            let mut best = j as usize;
+            m = slot.count > 1;
+            if m {
+                // Every way on counts, used or not: the rule pairs each way
+                // in with one way out (solid and empty wedges alternate
+                // around a point), so the ring closes where it picks its
+                // first item. (Two ways on in one direction do not occur;
+                // were they to, the smaller (next point, item) would be taken.)
+                let back = dir(v, u);
+                j = next[best];
+                while j != NONE {
+                    let c = j as usize;
+                    let o = cw_cmp(back, dir(v, second(c)), dir(v, second(best)))
+                        .then_with(|| (yx_key(second(c)), c).cmp(&(yx_key(second(best)), best)));
+                    if o.is_lt() {
+                        best = c;
                     }
-                    _ => Some(j),
-                };
-            }
-            match best {
-                Some(j) if j == start as usize => break,
-                Some(j) if !used[j] => e = j,
-                _ => {
-                    debug_assert!(
-                        false,
-                        "a boundary's pieces pair up at every point: at {v:?}"
-                    );
-                    break;
+                    j = next[c];
                 }
             }
+            if best == start {
+                break;
+            }
+            if best != NONE as usize && !used[best] {
+                e = best;
+            } else {
+                debug_assert!(
+                    false,
+                    "a boundary's pieces pair up at every point: at {v:?}"
+                );
+                break;
+            }
         }
-        rings.push(ring);
+        if any_multi < 2 {
+            out.points.extend_from_slice(&ring.points);
+            out.multi.extend_from_slice(&ring.multi);
+            out.starts.push(out.points.len() as u32);
+        } else {
+            split(&ring.points, &ring.multi, out);
+        }
     }
-    (rings, multi)
 }
 
-/// `ring` cut where it passes a point twice: each loop its own ring. Only
-/// points of `multi` (several ways out) can repeat.
-fn split(ring: Vec<Point>, multi: &HashMap<Point, ()>, out: &mut Vec<Vec<Point>>) {
-    let mut twice: HashMap<Point, ()> = HashMap::new();
-    for p in ring.iter().filter(|p| multi.contains_key(p)) {
-        twice.insert(*p, ());
-    }
+/// A ring cut where it passes a point twice: each loop its own ring,
+/// appended to `out`. Only points marked `multi` can repeat.
+fn split(ring: &[Point], multi: &[bool], out: &mut Rings) {
+    let mut watched: Vec<Point> = ring
+        .iter()
+        .zip(multi)
+        .filter(|(_, &m)| m)
+        .map(|(&p, _)| p)
+        .collect();
+    watched.sort_unstable_by_key(|&p| yx_key(p));
+    let twice: Vec<Point> = watched
+        .windows(2)
+        .filter(|w| w[0] == w[1])
+        .map(|w| w[0])
+        .collect();
+    let push = |pts: &[(Point, bool)], out: &mut Rings| {
+        out.points.extend(pts.iter().map(|t| t.0));
+        out.multi.extend(pts.iter().map(|t| t.1));
+        out.starts.push(out.points.len() as u32);
+    };
     if twice.is_empty() {
-        out.push(ring);
+        out.points.extend_from_slice(ring);
+        out.multi.extend_from_slice(multi);
+        out.starts.push(out.points.len() as u32);
         return;
     }
-    let mut stack: Vec<Point> = Vec::with_capacity(ring.len());
-    let mut at: HashMap<Point, usize> = HashMap::new();
-    for p in ring {
-        let watched = twice.contains_key(&p);
-        if let Some(&i) = at.get(&p).filter(|_| watched) {
-            let lp: Vec<Point> = stack.drain(i..).collect();
-            for q in &lp {
-                at.remove(q);
+    let mut stack: Vec<(Point, bool)> = Vec::with_capacity(ring.len());
+    // Where each watched point on the stack is (a few per ring).
+    let mut at: Vec<(Point, usize)> = Vec::new();
+    for (&p, &m) in ring.iter().zip(multi) {
+        let watch = m
+            && twice
+                .binary_search_by_key(&yx_key(p), |&q| yx_key(q))
+                .is_ok();
+        if watch {
+            if let Some(&(_, i)) = at.iter().find(|e| e.0 == p) {
+                push(&stack[i..], out);
+                stack.truncate(i);
+                at.retain(|e| e.1 < i);
             }
-            out.push(lp);
+            at.push((p, stack.len()));
         }
-        if watched {
-            at.insert(p, stack.len());
-        }
-        stack.push(p);
+        stack.push((p, m));
     }
     if !stack.is_empty() {
-        out.push(stack);
+        push(&stack, out);
     }
 }
 
-/// Rings into polygons: positive rings are outer rings, each hole (negative)
-/// goes to the outer ring of least area around it.
-fn assign(rings: Vec<Vec<Point>>) -> Vec<Poly> {
+/// Rings into polygons, appended to `out`: positive rings are outer rings,
+/// each hole (negative) goes to the outer ring of least area around it.
+/// `fixed` are rings kept whole (no point of them is marked). Collinear
+/// points are dropped except where two rings of one polygon touch (a
+/// vertex of both, as the tracer's pinches are).
+fn assign(rings: &Rings, fixed: &Polys, out: &mut Polys) {
+    let nl = rings.len();
+    let total = nl + fixed.ring_starts.len() - 1;
+    let pts = |r: usize| -> &[Point] {
+        if r < nl {
+            &rings.points[rings.range(r)]
+        } else {
+            fixed.ring((r - nl) as u32)
+        }
+    };
+    let marked = |r: usize| -> &[bool] {
+        if r < nl {
+            &rings.multi[rings.range(r)]
+        } else {
+            &[]
+        }
+    };
     let (mut outers, mut holes) = (Vec::new(), Vec::new());
-    for r in rings {
-        let a = crate::signed_area2(&r);
+    for r in 0..total {
+        let a = crate::signed_area2(pts(r));
         match a.signum() {
             1 => outers.push((a, r)),
             -1 => holes.push(r),
             _ => {}
         }
     }
-    let boxes: Vec<(Point, Point)> = outers.iter().map(|(_, r)| bounds(r)).collect();
+    let boxes: Vec<(Point, Point)> = outers.iter().map(|&(_, r)| bounds(pts(r))).collect();
     // Outer rings by the buckets (64 × 64 lattice-aligned squares of
     // `BUCKET` units) their boxes cover; a hole asks the bucket of its first vertex.
     const BUCKET: i64 = 1 << 22;
@@ -507,9 +786,11 @@ fn assign(rings: Vec<Vec<Point>>) -> Vec<Poly> {
         }
     }
     let mut index: Vec<Option<Rows>> = (0..outers.len()).map(|_| None).collect();
-    let mut owner: Vec<Vec<Vec<Point>>> = vec![Vec::new(); outers.len()];
-    for h in holes {
-        let (lo, hi) = bounds(&h);
+    // Each hole's outer ring, as (outer, hole) pairs.
+    let mut owner: Vec<(u32, u32)> = Vec::with_capacity(holes.len());
+    for &hr in &holes {
+        let h = pts(hr);
+        let (lo, hi) = bounds(h);
         let mut best: Option<(i128, usize)> = None;
         for &i in buckets.get(&key(h[0])).map_or(&[][..], Vec::as_slice) {
             let i = i as usize;
@@ -521,27 +802,86 @@ fn assign(rings: Vec<Vec<Point>>) -> Vec<Poly> {
             if best.is_some_and(|(ba, _)| ba <= a) {
                 continue;
             }
-            let rows = index[i].get_or_insert_with(|| Rows::new(&outers[i].1));
-            if rows.contains_ring(&outers[i].1, &h) {
+            let ring = pts(outers[i].1);
+            let rows = index[i].get_or_insert_with(|| Rows::new(ring));
+            if rows.contains_ring(ring, h) {
                 best = Some((a, i));
             }
         }
         if let Some((_, i)) = best {
-            owner[i].push(h);
+            owner.push((i as u32, hr as u32));
         } else {
             debug_assert!(false, "every hole lies in an outer ring");
         }
     }
-    outers
-        .into_iter()
-        .zip(owner)
-        .map(|((_, r), hs)| {
-            let mut poly = Vec::with_capacity(1 + hs.len());
-            poly.push(r);
-            poly.extend(hs);
-            poly
-        })
-        .collect()
+    owner.sort_unstable();
+    let mut o = 0;
+    let mut touch: Vec<u64> = Vec::new();
+    for (i, &(_, r)) in outers.iter().enumerate() {
+        let from = o;
+        while o < owner.len() && owner[o].0 as usize == i {
+            o += 1;
+        }
+        let members = std::iter::once(r).chain(owner[from..o].iter().map(|t| t.1 as usize));
+        // Marked points that occur more than once in the polygon.
+        touch.clear();
+        for m in members.clone() {
+            touch.extend(
+                pts(m)
+                    .iter()
+                    .zip(marked(m))
+                    .filter(|(_, &k)| k)
+                    .map(|(&p, _)| yx_key(p)),
+            );
+        }
+        touch.sort_unstable();
+        let (mut w, mut j) = (0, 0);
+        while j < touch.len() {
+            let mut e = j;
+            while e < touch.len() && touch[e] == touch[j] {
+                e += 1;
+            }
+            if e - j > 1 {
+                touch[w] = touch[j];
+                w += 1;
+            }
+            j = e;
+        }
+        touch.truncate(w);
+        for m in members {
+            corners(
+                pts(m),
+                |p| touch.binary_search(&yx_key(p)).is_ok(),
+                &mut out.points,
+            );
+            out.ring_starts.push(out.points.len() as u32);
+            out.poly_rings.push(out.ring_starts.len() as u32 - 2);
+        }
+        out.poly_starts.push(out.poly_rings.len() as u32);
+    }
+}
+
+/// The ring without its collinear points, except those `keep` says (where
+/// it touches another ring of its polygon, or itself), appended to `out`.
+/// Dropping a straight point leaves its neighbours as straight as they were,
+/// so one pass finds them all.
+pub(crate) fn corners(ring: &[Point], keep: impl Fn(Point) -> bool, out: &mut Vec<Point>) {
+    let n = ring.len();
+    if n < 3 {
+        out.extend_from_slice(ring);
+        return;
+    }
+    let straight = |a: Point, b: Point, c: Point| {
+        let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
+        let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
+        ux * vy == uy * vx && ux * vx + uy * vy > 0
+    };
+    for i in 0..n {
+        let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+        if !straight(a, b, c) || keep(b) {
+            out.push(b);
+        }
+    }
 }
 
 fn bounds(r: &[Point]) -> (Point, Point) {

@@ -517,6 +517,68 @@ impl Grid {
         run_start_in(self.row(y), x, self.get(x, y))
     }
 
+    /// Marks on the lattice points of `shaped`'s grid ((w + 1) × (h + 1)
+    /// bits, point (x, y) at column x, row y): first, the corners of
+    /// `shaped`'s solid cells; second, those or the pinches of `full` (two
+    /// diagonal solid cells around the point, the other two empty). Word by
+    /// word, for the cell-by-cell union of shapes. Both grids are one size.
+    pub(crate) fn corner_marks(shaped: &Grid, full: &Grid) -> (Grid, Grid) {
+        let (w, h) = (shaped.width, shaped.height);
+        let mut corners = Grid::new(w + 1, h + 1).expect("a shaped grid is small");
+        let mut breaks = corners.clone();
+        let wo = corners.words_per_row;
+        let load = |g: &Grid, y: i64, into: &mut Vec<u64>| {
+            into.clear();
+            into.resize(wo, 0);
+            if y >= 0 && y < g.height as i64 {
+                let row = g.row(y as u32);
+                into[..row.len()].copy_from_slice(row);
+            }
+        };
+        let (mut su, mut sd, mut fu, mut fd) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        // The row moved one column right (cell x − 1 at bit x).
+        let sh = |r: &[u64], k: usize| (r[k] << 1) | if k > 0 { r[k - 1] >> 63 } else { 0 };
+        for y in 0..=h {
+            let yi = y as i64;
+            load(shaped, yi - 1, &mut su);
+            load(shaped, yi, &mut sd);
+            load(full, yi - 1, &mut fu);
+            load(full, yi, &mut fd);
+            for k in 0..wo {
+                let c = su[k] | sd[k] | sh(&su, k) | sh(&sd, k);
+                let (a, b, cc, d) = (sh(&fu, k), fu[k], sh(&fd, k), fd[k]);
+                let pinch = (a & d & !b & !cc) | (b & cc & !a & !d);
+                corners.row_mut(y)[k] = c;
+                breaks.row_mut(y)[k] = c | pinch;
+            }
+        }
+        (corners, breaks)
+    }
+
+    /// Appends to `out` the columns of the solid cells of row `y` (which must
+    /// be a row) in `[x0, x1)`, ascending, a word at a time.
+    pub(crate) fn set_in_row(&self, y: u32, x0: u32, x1: u32, out: &mut Vec<u32>) {
+        let x1 = x1.min(self.width);
+        if x0 >= x1 {
+            return;
+        }
+        let row = self.row(y);
+        let (k0, k1) = ((x0 / 64) as usize, ((x1 - 1) / 64) as usize);
+        for (k, &word) in row.iter().enumerate().take(k1 + 1).skip(k0) {
+            let mut bits = word;
+            if k == k0 {
+                bits &= u64::MAX << (x0 % 64);
+            }
+            if k == k1 && x1 % 64 != 0 {
+                bits &= u64::MAX >> (64 - x1 % 64);
+            }
+            while bits != 0 {
+                out.push(k as u32 * 64 + bits.trailing_zeros());
+                bits &= bits - 1;
+            }
+        }
+    }
+
     /// Last column of the run of cells equal to cell `x` in row `y`.
     pub(crate) fn run_end(&self, y: u32, x: u32) -> u32 {
         let flip = if self.get(x, y) { u64::MAX } else { 0 };

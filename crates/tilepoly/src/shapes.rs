@@ -518,6 +518,16 @@ impl Tracer {
         if shaped.num_shaped() == 0 {
             return full;
         }
+        let mut cells = shaped.cells.clone();
+        cells.sort_unstable();
+        cells.dedup();
+        if let Some(local) = cell_contained(shaped, &cells) {
+            // Only the outlines: no polygon labels, the polygons a shape
+            // meets found along their rings.
+            let placed = partial_cells(&shaped.grid, &cells);
+            let cu = crate::cellunion::union(&shaped.grid, &full, None, &placed, &local, SUBTILE);
+            return assemble_flat(&full, &cu);
+        }
         union(shaped, &full, options.connectivity).outlines
     }
 }
@@ -617,13 +627,10 @@ pub(crate) fn union_by(
                 polys.push((rings.collect(), p as u32));
             }
         }
-        let placed: Vec<(u32, u32, &[Vec<Point>])> = cells
-            .iter()
-            .filter(|&&(y, x, _)| !grid.get(x, y))
-            .map(|&(y, x, s)| (x, y, local[s as usize].as_slice()))
-            .collect();
-        for poly in crate::cellunion::union(grid, full, &touched, &placed, SUBTILE) {
-            polys.push((poly, SHAPED));
+        let placed = partial_cells(grid, &cells);
+        let cu = crate::cellunion::union(grid, full, Some(&touched), &placed, &local, SUBTILE);
+        for p in 0..cu.made.num_polygons() {
+            polys.push((cu.made.to_poly(p), SHAPED));
         }
         let (outlines, origin) = assemble(polys, full.source);
         return Union {
@@ -670,7 +677,9 @@ pub(crate) fn union_by(
         }
         for (k, contour) in shape.into_iter().enumerate() {
             let ring: Vec<Point> = contour.into_iter().map(|q| Point::new(q.x, q.y)).collect();
-            let mut ring = corners(ring, |p| seen[&p] > 1);
+            let mut kept = Vec::with_capacity(ring.len());
+            crate::cellunion::corners(&ring, |p| seen[&p] > 1, &mut kept);
+            let mut ring = kept;
             // Outer rings positive, holes negative (docs/coordinates.md).
             let a = crate::signed_area2(&ring);
             if (k == 0) != (a > 0) {
@@ -685,6 +694,164 @@ pub(crate) fn union_by(
         outlines,
         origin,
         whole,
+    }
+}
+
+/// The shaped cells that are not full, as (x, y, shape) in (y, x) order
+/// (`cells` is (y, x, shape), sorted).
+fn partial_cells(grid: &Grid, cells: &[(u32, u32, u32)]) -> Vec<crate::cellunion::Cell> {
+    cells
+        .iter()
+        .filter(|&&(y, x, _)| !grid.get(x, y))
+        .map(|&(y, x, s)| (x, y, s))
+        .collect()
+}
+
+/// The outlines of a cell-by-cell union in canonical order (as
+/// [`assemble`], without owned rings): the kept polygons of `full` (already
+/// in canonical order) scaled to the sub-tile lattice, merged with the made
+/// ones, sorted.
+fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines {
+    use crate::cellunion::yx_key;
+    use std::cmp::Ordering;
+    let k = SUBTILE_BITS;
+    let up = |p: Point| Point::new(p.x << k, p.y << k);
+    let made = &cu.made;
+    let starts = &made.ring_starts;
+    let nm = starts.len() - 1;
+    // The made rings from their smallest vertex.
+    let mut rot: Vec<Point> = Vec::with_capacity(made.points.len());
+    for r in 0..nm {
+        let pts = &made.points[starts[r] as usize..starts[r + 1] as usize];
+        let m = (0..pts.len()).min_by_key(|&j| pts[j].yx()).unwrap_or(0);
+        rot.extend_from_slice(&pts[m..]);
+        rot.extend_from_slice(&pts[..m]);
+    }
+    let mring = |r: u32| &rot[starts[r as usize] as usize..starts[r as usize + 1] as usize];
+    let mkey: Vec<u64> = (0..nm as u32).map(|r| yx_key(mring(r)[0])).collect();
+    let oring = |r: u32| full.flat.ring(r as usize);
+    let okey = |r: u32| yx_key(up(oring(r)[0]));
+    let yx = |p: &Point| p.yx();
+    // Made rings against each other, and an old ring against a made one.
+    let by_made = |a: u32, b: u32| {
+        mkey[a as usize]
+            .cmp(&mkey[b as usize])
+            .then_with(|| mring(a).iter().map(yx).cmp(mring(b).iter().map(yx)))
+    };
+    let old_made = |a: u32, b: u32| {
+        okey(a).cmp(&mkey[b as usize]).then_with(|| {
+            oring(a)
+                .iter()
+                .map(|&p| up(p).yx())
+                .cmp(mring(b).iter().map(yx))
+        })
+    };
+    // Each made polygon's rings, outer ring first, holes sorted.
+    let mut mrings: Vec<u32> = made.poly_rings.clone();
+    let np_made = made.num_polygons();
+    for p in 0..np_made {
+        let (a, b) = (
+            made.poly_starts[p] as usize,
+            made.poly_starts[p + 1] as usize,
+        );
+        mrings[a + 1..b].sort_unstable_by(|&x, &y| by_made(x, y));
+    }
+    let outer = |p: u32| mrings[made.poly_starts[p as usize] as usize];
+    let mut morder: Vec<u32> = (0..np_made as u32).collect();
+    morder.sort_unstable_by(|&a, &b| by_made(outer(a), outer(b)).then(a.cmp(&b)));
+    // Output polygons: kept (in `full`'s order) and made, merged; and each
+    // one's first slot among all rings (polygon by polygon).
+    #[derive(Clone, Copy)]
+    enum P {
+        Old(u32),
+        New(u32),
+    }
+    let old_outer = |p: u32| full.polygon_rings[full.polygon_starts[p as usize] as usize];
+    let mut polys: Vec<P> = Vec::with_capacity(cu.kept.len() + np_made);
+    let (mut i, mut j) = (0, 0);
+    while i < cu.kept.len() || j < morder.len() {
+        let take_old = j == morder.len()
+            || (i < cu.kept.len()
+                && old_made(old_outer(cu.kept[i]), outer(morder[j])) != Ordering::Greater);
+        if take_old {
+            polys.push(P::Old(cu.kept[i]));
+            i += 1;
+        } else {
+            polys.push(P::New(morder[j]));
+            j += 1;
+        }
+    }
+    // Slots: where each ring goes in `polygon_rings`.
+    let mut old_slot = vec![u32::MAX; full.num_rings()];
+    let mut new_slot = vec![u32::MAX; nm];
+    let mut polygon_starts = Vec::with_capacity(polys.len() + 1);
+    let mut n = 0u32;
+    for &p in &polys {
+        polygon_starts.push(n);
+        let rings = match p {
+            P::Old(p) => {
+                let (a, b) = (
+                    full.polygon_starts[p as usize] as usize,
+                    full.polygon_starts[p as usize + 1] as usize,
+                );
+                for &r in &full.polygon_rings[a..b] {
+                    old_slot[r as usize] = n;
+                    n += 1;
+                }
+                continue;
+            }
+            P::New(p) => {
+                &mrings[made.poly_starts[p as usize] as usize
+                    ..made.poly_starts[p as usize + 1] as usize]
+            }
+        };
+        for &r in rings {
+            new_slot[r as usize] = n;
+            n += 1;
+        }
+    }
+    polygon_starts.push(n);
+    // All rings by first vertex (ties by the whole ring): the old ones in
+    // `full`'s order, the made ones sorted, merged.
+    let old_rings: Vec<u32> = (0..full.num_rings() as u32)
+        .filter(|&r| old_slot[r as usize] != u32::MAX)
+        .collect();
+    let mut new_rings: Vec<u32> = (0..nm as u32)
+        .filter(|&r| new_slot[r as usize] != u32::MAX)
+        .collect();
+    new_rings.sort_unstable_by(|&a, &b| by_made(a, b).then(a.cmp(&b)));
+    let mut flat = FlatRings {
+        points: Vec::with_capacity(rot.len() + full.flat.points.len()),
+        ring_starts: Vec::with_capacity(n as usize + 1),
+    };
+    flat.ring_starts.push(0);
+    let mut polygon_rings = vec![0u32; n as usize];
+    let (mut i, mut j) = (0, 0);
+    let mut at = 0u32;
+    while i < old_rings.len() || j < new_rings.len() {
+        let take_old = j == new_rings.len()
+            || (i < old_rings.len() && old_made(old_rings[i], new_rings[j]) != Ordering::Greater);
+        if take_old {
+            let r = old_rings[i];
+            flat.push_ring(oring(r).iter().map(|&p| up(p)));
+            polygon_rings[old_slot[r as usize] as usize] = at;
+            i += 1;
+        } else {
+            let r = new_rings[j];
+            flat.push_ring(mring(r).iter().copied());
+            polygon_rings[new_slot[r as usize] as usize] = at;
+            j += 1;
+        }
+        at += 1;
+    }
+    Outlines {
+        flat,
+        polygon_rings,
+        polygon_starts,
+        source: Source {
+            shift: SUBTILE_BITS as u8,
+            ..full.source
+        },
     }
 }
 
@@ -725,40 +892,6 @@ fn cell_contained(shaped: &ShapedGrid, cells: &[(u32, u32, u32)]) -> Option<Vec<
         out.push(rings);
     }
     Some(out)
-}
-
-/// The ring without its collinear points, except those `keep` says (where
-/// it touches another ring of its polygon, or itself).
-pub(crate) fn corners(ring: Vec<Point>, keep: impl Fn(Point) -> bool) -> Vec<Point> {
-    let straight = |a: Point, b: Point, c: Point| {
-        let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
-        let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
-        ux * vy == uy * vx && ux * vx + uy * vy > 0
-    };
-    let mut out = ring;
-    // Until no point is dropped: removing one never makes a kept corner straight,
-    // but a ring's wrap-around is simplest to handle by repeating.
-    loop {
-        let n = out.len();
-        if n < 3 {
-            return out;
-        }
-        let drop: Vec<bool> = (0..n)
-            .map(|i| {
-                let (a, b, c) = (out[(i + n - 1) % n], out[i], out[(i + 1) % n]);
-                straight(a, b, c) && !keep(b)
-            })
-            .collect();
-        if !drop.iter().any(|&d| d) {
-            return out;
-        }
-        out = out
-            .iter()
-            .zip(&drop)
-            .filter(|(_, &d)| !d)
-            .map(|(&p, _)| p)
-            .collect();
-    }
 }
 
 /// Outlines of these polygons in canonical order: each ring from its
