@@ -94,15 +94,33 @@ pub(crate) struct CellUnion {
 struct Sides {
     sides: [Vec<(i32, i32, i32)>; 4],
     free: Vec<(Point, Point)>,
+    /// Which of the cell's corners are a vertex of the shape ([`corner_bit`]).
+    corners: u8,
+    /// Per side, where along it (strictly between its ends) the shape has a
+    /// vertex: a traced or neighbouring side through there is cut there,
+    /// since rings may meet there (a shape touching a full cell's side at a point).
+    touch: [Vec<i32>; 4],
 }
 
 fn sides_of(rings: &[Vec<Point>], u: i32) -> Sides {
     let mut sides: [Vec<(i32, i32, i32)>; 4] = Default::default();
     let mut free = Vec::new();
+    let mut corners = 0;
+    let mut touch: [Vec<i32>; 4] = Default::default();
+    for p in rings.iter().flatten() {
+        let (on_x, on_y) = (p.x == 0 || p.x == u, p.y == 0 || p.y == u);
+        if on_x && on_y {
+            corners |= corner_bit(((p.x == u) as u32, (p.y == u) as u32));
+        } else if on_x {
+            touch[(p.x == u) as usize].push(p.y);
+        } else if on_y {
+            touch[2 + (p.y == u) as usize].push(p.x);
+        }
+    }
     for r in rings {
         let n = r.len();
         for i in 0..n {
-            let (a, b) = (r[i], r[(i + 1) % n]);
+            let (a, b) = (r[i], r[if i + 1 == n { 0 } else { i + 1 }]);
             let side = if a.x == b.x && (a.x == 0 || a.x == u) {
                 Some(((a.x == u) as usize, a.y, b.y))
             } else if a.y == b.y && (a.y == 0 || a.y == u) {
@@ -117,7 +135,25 @@ fn sides_of(rings: &[Vec<Point>], u: i32) -> Sides {
             }
         }
     }
-    Sides { sides, free }
+    Sides {
+        sides,
+        free,
+        corners,
+        touch,
+    }
+}
+
+impl Sides {
+    /// The cell's corners, as (dx, dy), that are a vertex of the shape.
+    fn vertex_corners(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
+        [(0, 0), (1, 0), (0, 1), (1, 1)]
+            .into_iter()
+            .filter(|&c| self.corners & corner_bit(c) != 0)
+    }
+}
+
+fn corner_bit((dx, dy): (u32, u32)) -> u8 {
+    1 << (dx + 2 * dy)
 }
 
 /// Pieces of boundary to link, in flat buffers: item `i` is
@@ -160,13 +196,19 @@ enum Piece {
 struct Ctx<'a> {
     /// The shaped cells.
     shaped: &'a Grid,
-    /// Lattice points that are a corner of a shaped cell.
+    /// Per side (0 left, 1 right, 2 top, 3 bottom), the shaped cells whose
+    /// shape has edges along that side: only there does a traced side of a
+    /// full cell across change (the others stay in their chains).
+    sided: &'a [Grid; 4],
+    /// Lattice points that are a corner of a shaped cell: a ring through one
+    /// belongs to a polygon a shape may touch.
     corners: &'a Grid,
-    /// Those, and the pinches of the full cells (two diagonal full cells,
-    /// the other two not): traced rings meet there (two rings with
-    /// 4-connectivity, one ring twice with 8), paired by the tracer's rule;
-    /// chains are cut there so that the linking pairs them as everywhere
-    /// else (solid that meets at a point apart).
+    /// Lattice points where a chain must break: a shape's vertex at a cell
+    /// corner (where rings can meet), or a pinch of the full cells (two
+    /// diagonal full cells, the other two not): traced rings meet there
+    /// (two rings with 4-connectivity, one ring twice with 8), paired by
+    /// the tracer's rule; chains are cut there so that the linking pairs
+    /// them as everywhere else (solid that meets at a point apart).
     breaks: &'a Grid,
     /// log2 of the sub-tile lattice unit.
     k: u32,
@@ -207,19 +249,13 @@ fn scan(
     // Ring points lie on the grid's lattice: (0..=w, 0..=h).
     let brk = |p: Point, found: &mut Found| {
         let (x, y) = (p.x as u32, p.y as u32);
-        if !ctx.breaks.get(x, y) {
-            false
-        } else {
-            if ctx.corners.get(x, y) {
-                found.contact = true;
-            } else {
-                found.cut = true;
-            }
-            true
-        }
+        found.contact |= ctx.corners.get(x, y);
+        let b = ctx.breaks.get(x, y);
+        found.cut |= b;
+        b
     };
     for i in 0..n {
-        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        let (a, b) = (ring[i], ring[if i + 1 == n { 0 } else { i + 1 }]);
         // The shaped cells on the right, in the order the edge passes them,
         // and the unit step along each: (from, to).
         bits.clear();
@@ -247,8 +283,21 @@ fn scan(
             ),
             _ => {}
         }
+        // The side of the shaped cell the edge runs along.
+        let side = match step {
+            (1, 0) => 3,
+            (-1, 0) => 2,
+            (0, 1) => 0,
+            _ => 1,
+        };
         let mut from = a;
         for &c in bits.iter() {
+            let local = match step {
+                (1, 0) => ctx.sided[side].get(c, a.y as u32 - 1),
+                (-1, 0) => ctx.sided[side].get(c, a.y as u32),
+                (0, 1) => ctx.sided[side].get(a.x as u32, c),
+                _ => ctx.sided[side].get(a.x as u32 - 1, c),
+            };
             let c = c as i32;
             let (here, next) = match step {
                 (1, 0) => (Point::new(c, a.y), Point::new(c + 1, a.y)),
@@ -256,6 +305,18 @@ fn scan(
                 (0, 1) => (Point::new(a.x, c), Point::new(a.x, c + 1)),
                 _ => (Point::new(a.x, c + 1), Point::new(a.x, c)),
             };
+            if !local {
+                // The side stays, but the shape may touch it at a corner.
+                for q in [here, next] {
+                    if q != from && q != b && ctx.breaks.get(q.x as u32, q.y as u32) {
+                        pieces.push((from, q, Piece::Break));
+                        from = q;
+                        found.cut = true;
+                    }
+                }
+                continue;
+            }
+            found.cut = true;
             if here != from {
                 pieces.push((from, here, Piece::Break));
             }
@@ -274,7 +335,6 @@ fn scan(
             pieces.push((from, b, kind));
         }
     }
-    found.cut |= found.contact;
     found
 }
 
@@ -291,7 +351,7 @@ fn chains(pieces: &[(Point, Point, Piece)], ctx: &Ctx, items: &mut Items) {
     };
     let mut open = false;
     for j in 0..m {
-        let (a, b, kind) = pieces[(s + j) % m];
+        let (a, b, kind) = pieces[if s + j >= m { s + j - m } else { s + j }];
         match kind {
             Piece::Local => {
                 if open {
@@ -342,9 +402,24 @@ pub(crate) fn union(
     for &(x, y, _) in cells {
         let _ = shaped.set(x, y, true);
     }
-    let (corners, breaks) = Grid::corner_marks(&shaped, grid);
+    let split: Vec<Sides> = palette.iter().map(|rings| sides_of(rings, unit)).collect();
+    let (corners, mut breaks) = Grid::corner_marks(&shaped, grid);
+    let mut sided: [Grid; 4] =
+        std::array::from_fn(|_| Grid::new(w, h).expect("the traced grid's size"));
+    for &(x, y, s) in cells {
+        let sides = &split[s as usize];
+        for (side, grid) in sided.iter_mut().enumerate() {
+            if !sides.sides[side].is_empty() || !sides.touch[side].is_empty() {
+                let _ = grid.set(x, y, true);
+            }
+        }
+        for (dx, dy) in sides.vertex_corners() {
+            let _ = breaks.set(x + dx, y + dy, true);
+        }
+    }
     let ctx = Ctx {
         shaped: &shaped,
+        sided: &sided,
         corners: &corners,
         breaks: &breaks,
         k: unit.trailing_zeros(),
@@ -401,7 +476,7 @@ pub(crate) fn union(
             from = end;
         }
     }
-    side_edges(cells, palette, unit, &shaped, grid, &mut items);
+    side_edges(cells, &split, unit, &shaped, grid, &mut items);
     let mut rings = Rings::default();
     rings.starts.push(0);
     link(&items, &mut rings);
@@ -414,7 +489,7 @@ pub(crate) fn union(
 /// once), or nothing. Appended to `items` as two-point items.
 fn side_edges(
     cells: &[Cell],
-    palette: &[Poly],
+    split: &[Sides],
     unit: i32,
     shaped: &Grid,
     grid_full: &Grid,
@@ -422,8 +497,6 @@ fn side_edges(
 ) {
     let u = unit;
     let (w, h) = (shaped.width() as i64, shaped.height() as i64);
-    // Each shape's sides once.
-    let split: Vec<Sides> = palette.iter().map(|rings| sides_of(rings, u)).collect();
     let find = |x: i64, y: i64| -> Option<usize> {
         if !shaped.get_i(x, y) {
             return None;
@@ -439,7 +512,9 @@ fn side_edges(
         items.finish();
     };
     for &(x, y, s) in cells {
-        let Sides { sides, free } = &split[s as usize];
+        let Sides {
+            sides, free, touch, ..
+        } = &split[s as usize];
         let o = Point::new(
             (x as i32) << unit.trailing_zeros(),
             (y as i32) << unit.trailing_zeros(),
@@ -465,8 +540,12 @@ fn side_edges(
                 ev.push((lo, sg));
                 ev.push((hi, -sg));
             }
+            ev.extend(touch[s].iter().map(|&t| (t, 0)));
             let inside = nx >= 0 && ny >= 0 && nx < w && ny < h;
             if inside && grid_full.get(nx as u32, ny as u32) {
+                if sides[s].is_empty() && touch[s].is_empty() {
+                    continue; // the full cell's traced side stays in its chain
+                }
                 // The full cell's side runs the other way along the whole side.
                 let sg = sides_sign_of_full(s);
                 ev.push((0, sg));
@@ -475,10 +554,12 @@ fn side_edges(
                 if s == 0 || s == 2 {
                     continue; // the neighbour's right or bottom side: done there
                 }
-                for &(lo, hi, sg) in &split[cells[n].2 as usize].sides[their] {
+                let theirs = &split[cells[n].2 as usize];
+                for &(lo, hi, sg) in &theirs.sides[their] {
                     ev.push((lo, sg));
                     ev.push((hi, -sg));
                 }
+                ev.extend(theirs.touch[their].iter().map(|&t| (t, 0)));
             }
             ev.sort_unstable();
             let mut net = 0;
@@ -623,6 +704,7 @@ fn link(items: &Items, out: &mut Rings) {
     let mut used = vec![false; n];
     let mut ring = Rings::default();
     ring.starts.push(0);
+    let mut keys: Vec<u64> = Vec::new();
     for start in 0..n {
         if used[start] {
             continue;
@@ -676,13 +758,25 @@ fn link(items: &Items, out: &mut Rings) {
                 break;
             }
         }
-        if any_multi < 2 {
-            out.points.extend_from_slice(&ring.points);
-            out.multi.extend_from_slice(&ring.multi);
-            out.starts.push(out.points.len() as u32);
-        } else {
-            split(&ring.points, &ring.multi, out);
+        if any_multi >= 2 {
+            // Whether a marked point repeats.
+            keys.clear();
+            keys.extend(
+                ring.points
+                    .iter()
+                    .zip(&ring.multi)
+                    .filter(|t| *t.1)
+                    .map(|t| yx_key(*t.0)),
+            );
+            keys.sort_unstable();
+            if keys.windows(2).any(|w| w[0] == w[1]) {
+                split(&ring.points, &ring.multi, out);
+                continue;
+            }
         }
+        out.points.extend_from_slice(&ring.points);
+        out.multi.extend_from_slice(&ring.multi);
+        out.starts.push(out.points.len() as u32);
     }
 }
 
@@ -876,11 +970,13 @@ pub(crate) fn corners(ring: &[Point], keep: impl Fn(Point) -> bool, out: &mut Ve
         let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
         ux * vy == uy * vx && ux * vx + uy * vy > 0
     };
+    let mut a = ring[n - 1];
     for i in 0..n {
-        let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+        let (b, c) = (ring[i], ring[if i + 1 == n { 0 } else { i + 1 }]);
         if !straight(a, b, c) || keep(b) {
             out.push(b);
         }
+        a = b;
     }
 }
 
@@ -910,7 +1006,7 @@ impl Rows {
         let mut buckets = vec![Vec::new(); nb as usize + 1];
         let n = r.len();
         for i in 0..n {
-            let (a, b) = (r[i], r[(i + 1) % n]);
+            let (a, b) = (r[i], r[if i + 1 == n { 0 } else { i + 1 }]);
             let (y0, y1) = (a.y.min(b.y) as i64, a.y.max(b.y) as i64);
             let (b0, b1) = ((y0 - lo.y as i64) / band, (y1 - lo.y as i64) / band);
             for bk in b0..=b1 {
@@ -933,7 +1029,8 @@ impl Rows {
         let n = ring.len();
         let mut wind = 0;
         for &i in list {
-            let (a, b) = (ring[i as usize], ring[(i as usize + 1) % n]);
+            let j = i as usize + 1;
+            let (a, b) = (ring[i as usize], ring[if j == n { 0 } else { j }]);
             let (ax, ay, bx, by) = (
                 2 * a.x as i64,
                 2 * a.y as i64,
@@ -964,7 +1061,7 @@ impl Rows {
     fn contains_ring(&self, ring: &[Point], hole: &[Point]) -> bool {
         let n = hole.len();
         for i in 0..n {
-            let (a, b) = (hole[i], hole[(i + 1) % n]);
+            let (a, b) = (hole[i], hole[if i + 1 == n { 0 } else { i + 1 }]);
             let (px, py) = (a.x as i64 + b.x as i64, a.y as i64 + b.y as i64);
             if let Some(inside) = self.locate(ring, px, py) {
                 return inside;

@@ -53,11 +53,14 @@ impl From<(i32, i32)> for Point {
 /// assert_eq!(signed_area2(&square), 8);
 /// ```
 pub fn signed_area2(ring: &[Point]) -> i128 {
-    let n = ring.len();
+    let Some(&last) = ring.last() else {
+        return 0;
+    };
     let mut sum = 0i128;
-    for i in 0..n {
-        let (p, q) = (ring[i], ring[(i + 1) % n]);
+    let mut p = last;
+    for &q in ring {
         sum += p.x as i128 * q.y as i128 - q.x as i128 * p.y as i128;
+        p = q;
     }
     sum
 }

@@ -519,13 +519,13 @@ impl Grid {
 
     /// Marks on the lattice points of `shaped`'s grid ((w + 1) × (h + 1)
     /// bits, point (x, y) at column x, row y): first, the corners of
-    /// `shaped`'s solid cells; second, those or the pinches of `full` (two
-    /// diagonal solid cells around the point, the other two empty). Word by
-    /// word, for the cell-by-cell union of shapes. Both grids are one size.
+    /// `shaped`'s solid cells; second, the pinches of `full` (two diagonal
+    /// solid cells around the point, the other two empty). Word by word,
+    /// for the cell-by-cell union of shapes. Both grids are one size.
     pub(crate) fn corner_marks(shaped: &Grid, full: &Grid) -> (Grid, Grid) {
         let (w, h) = (shaped.width, shaped.height);
         let mut corners = Grid::new(w + 1, h + 1).expect("a shaped grid is small");
-        let mut breaks = corners.clone();
+        let mut pinches = corners.clone();
         let wo = corners.words_per_row;
         let load = |g: &Grid, y: i64, into: &mut Vec<u64>| {
             into.clear();
@@ -549,10 +549,10 @@ impl Grid {
                 let (a, b, cc, d) = (sh(&fu, k), fu[k], sh(&fd, k), fd[k]);
                 let pinch = (a & d & !b & !cc) | (b & cc & !a & !d);
                 corners.row_mut(y)[k] = c;
-                breaks.row_mut(y)[k] = c | pinch;
+                pinches.row_mut(y)[k] = pinch;
             }
         }
-        (corners, breaks)
+        (corners, pinches)
     }
 
     /// Appends to `out` the columns of the solid cells of row `y` (which must

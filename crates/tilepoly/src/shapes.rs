@@ -873,21 +873,41 @@ fn cell_contained(shaped: &ShapedGrid, cells: &[(u32, u32, u32)]) -> Option<Vec<
         if !shape.rings().iter().flatten().all(inside) {
             return None;
         }
-        let mut overlay = Overlay::new_custom(8, IntOverlayOptions::ogc(), Solver::default());
+        // Collinear points kept where its rings touch (a vertex of one on
+        // an edge of another), so that the union can meet them there.
+        let mut overlay = Overlay::new_custom(
+            8,
+            IntOverlayOptions {
+                preserve_output_collinear: true,
+                ..IntOverlayOptions::ogc()
+            },
+            Solver::default(),
+        );
         for ring in shape.rings() {
             overlay.add_path_iter(ring.iter().map(|&q| int(q)), ShapeType::Subject);
         }
-        let mut rings = Vec::new();
+        let mut raw: Vec<(bool, Vec<Point>)> = Vec::new();
         for poly in overlay.overlay(OverlayRule::Subject, FillRule::NonZero) {
             for (k, contour) in poly.into_iter().enumerate() {
-                let mut ring: Vec<Point> =
-                    contour.into_iter().map(|q| Point::new(q.x, q.y)).collect();
-                let a = crate::signed_area2(&ring);
-                if (k == 0) != (a > 0) {
-                    ring.reverse();
-                }
-                rings.push(ring);
+                raw.push((
+                    k == 0,
+                    contour.into_iter().map(|q| Point::new(q.x, q.y)).collect(),
+                ));
             }
+        }
+        let mut seen: HashMap<Point, u32> = HashMap::new();
+        for q in raw.iter().flat_map(|r| &r.1) {
+            *seen.entry(*q).or_default() += 1;
+        }
+        let mut rings = Vec::new();
+        for (outer, ring) in raw {
+            let mut kept = Vec::with_capacity(ring.len());
+            crate::cellunion::corners(&ring, |p| seen[&p] > 1, &mut kept);
+            let a = crate::signed_area2(&kept);
+            if outer != (a > 0) {
+                kept.reverse();
+            }
+            rings.push(kept);
         }
         out.push(rings);
     }

@@ -624,3 +624,61 @@ fn shared(a: &TileShape, s: usize, b: &TileShape, t: usize) -> i64 {
     }
     len
 }
+
+/// A map of random triangles (one or two per cell), each within its own
+/// cell, with corners on a quarter-tile grid (so they touch cell sides and
+/// corners, and each other, at points and along stretches), a quarter of
+/// the cells full.
+fn random_triangles(w: u32, h: u32, cells: &[u8]) -> (ShapedGrid, Vec<Option<TileShape>>) {
+    let mut m = ShapedGrid::new(Grid::new(w, h).unwrap()).unwrap();
+    let mut shapes = Vec::new();
+    let q = SUBTILE / 4;
+    for (i, c) in cells.chunks(7).enumerate().take((w * h) as usize) {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        let pt = |b: u8| Point::new((b % 5) as i32 * q, (b / 5 % 5) as i32 * q);
+        let tri = |c: &[u8]| {
+            let (a, b, d) = (pt(c[0]), pt(c[1]), pt(c[2]));
+            let cross =
+                (b.x - a.x) as i64 * (d.y - a.y) as i64 - (b.y - a.y) as i64 * (d.x - a.x) as i64;
+            (cross != 0).then(|| vec![a, b, d])
+        };
+        let s = match c[0] % 4 {
+            0 => None,
+            1 => Some(TileShape::full()),
+            // One triangle, or two (overlapping, touching or apart: a tile
+            // with two collision objects).
+            k => {
+                let rings: Vec<Vec<Point>> = [tri(&c[1..4]), tri(&c[4..7]).filter(|_| k == 3)]
+                    .into_iter()
+                    .flatten()
+                    .collect();
+                (!rings.is_empty()).then(|| TileShape::new(rings).unwrap())
+            }
+        };
+        if let Some(s) = &s {
+            m.add(x, y, s).unwrap();
+        }
+        shapes.push(s);
+    }
+    (m, shapes)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    /// Shapes other than the built-ins (a Tiled tile's collision polygon):
+    /// vertices in the middle of a cell's side, touching a full cell's side
+    /// at a point, meeting a neighbour's shape at a point.
+    #[test]
+    fn random_triangles_union_exactly(w in 1u32..11, h in 1u32..11, seed in proptest::collection::vec(any::<u8>(), 700), eight in any::<bool>()) {
+        let (m, shapes) = random_triangles(w, h, &seed);
+        let conn = if eight { Connectivity::Eight } else { Connectivity::Four };
+        let out = shaped_outlines(&m, &four().with_connectivity(conn));
+        // (The area check sums the rings: only without overlapping pairs.)
+        if m.num_shaped() > 0 && shapes.iter().flatten().all(|s| s.rings().len() == 1) {
+            prop_assert_eq!(check(w, &shapes, &out), Ok(()));
+        }
+        let general = tilepoly::internals::shaped_outlines_general(&m, &four().with_connectivity(conn));
+        prop_assert_eq!(&out, &general);
+    }
+}
