@@ -628,8 +628,13 @@ fn shared(a: &TileShape, s: usize, b: &TileShape, t: usize) -> i64 {
 /// A map of random triangles (one or two per cell), each within its own
 /// cell, with corners on a quarter-tile grid (so they touch cell sides and
 /// corners, and each other, at points and along stretches), a quarter of
-/// the cells full.
-fn random_triangles(w: u32, h: u32, cells: &[u8]) -> (ShapedGrid, Vec<Option<TileShape>>) {
+/// the cells full; two in a cell only with `pairs`.
+fn random_triangles(
+    w: u32,
+    h: u32,
+    cells: &[u8],
+    pairs: bool,
+) -> (ShapedGrid, Vec<Option<TileShape>>) {
     let mut m = ShapedGrid::new(Grid::new(w, h).unwrap()).unwrap();
     let mut shapes = Vec::new();
     let q = SUBTILE / 4;
@@ -648,10 +653,11 @@ fn random_triangles(w: u32, h: u32, cells: &[u8]) -> (ShapedGrid, Vec<Option<Til
             // One triangle, or two (overlapping, touching or apart: a tile
             // with two collision objects).
             k => {
-                let rings: Vec<Vec<Point>> = [tri(&c[1..4]), tri(&c[4..7]).filter(|_| k == 3)]
-                    .into_iter()
-                    .flatten()
-                    .collect();
+                let rings: Vec<Vec<Point>> =
+                    [tri(&c[1..4]), tri(&c[4..7]).filter(|_| pairs && k == 3)]
+                        .into_iter()
+                        .flatten()
+                        .collect();
                 (!rings.is_empty()).then(|| TileShape::new(rings).unwrap())
             }
         };
@@ -664,21 +670,34 @@ fn random_triangles(w: u32, h: u32, cells: &[u8]) -> (ShapedGrid, Vec<Option<Til
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(500))]
+    #![proptest_config(ProptestConfig::with_cases(400))]
 
     /// Shapes other than the built-ins (a Tiled tile's collision polygon):
     /// vertices in the middle of a cell's side, touching a full cell's side
-    /// at a point, meeting a neighbour's shape at a point.
+    /// at a point, meeting a neighbour's shape at a point; the same rings as
+    /// the i_overlay union, and every mode through the checks.
     #[test]
-    fn random_triangles_union_exactly(w in 1u32..11, h in 1u32..11, seed in proptest::collection::vec(any::<u8>(), 700), eight in any::<bool>()) {
-        let (m, shapes) = random_triangles(w, h, &seed);
+    fn random_triangles_union_exactly(w in 1u32..11, h in 1u32..11, seed in proptest::collection::vec(any::<u8>(), 700), eight in any::<bool>(), pairs in any::<bool>()) {
+        let (m, shapes) = random_triangles(w, h, &seed, pairs);
         let conn = if eight { Connectivity::Eight } else { Connectivity::Four };
         let out = shaped_outlines(&m, &four().with_connectivity(conn));
-        // (The area check sums the rings: only without overlapping pairs.)
-        if m.num_shaped() > 0 && shapes.iter().flatten().all(|s| s.rings().len() == 1) {
-            prop_assert_eq!(check(w, &shapes, &out), Ok(()));
-        }
         let general = tilepoly::internals::shaped_outlines_general(&m, &four().with_connectivity(conn));
         prop_assert_eq!(&out, &general);
+        // (The area checks sum the rings: only without overlapping pairs.)
+        if m.num_shaped() == 0 || shapes.iter().flatten().any(|s| s.rings().len() > 1) {
+            return Ok(());
+        }
+        prop_assert_eq!(check(w, &shapes, &out), Ok(()));
+        let opts = BuildOptions::default().with_connectivity(conn);
+        for mode in [Mode::Triangles, Mode::Convex, Mode::Rects, Mode::Slabs] {
+            let g = build_shaped(&m, &opts.with_mode(mode));
+            prop_assert_eq!(check_pieces(w, &shapes, &g, opts.max_vertices), Ok(()));
+        }
+        let Geometry::Bridged(b) = build_shaped(&m, &opts.with_mode(Mode::Bridged)) else { unreachable!() };
+        prop_assert_eq!(b.num_rings(), out.num_polygons());
+        for (ring, poly) in b.rings().zip(out.polygons()) {
+            prop_assert_eq!(signed_area2(ring), poly.rings().map(signed_area2).sum::<i128>());
+            prop_assert_eq!(ring[0], poly.outer()[0]);
+        }
     }
 }
