@@ -291,3 +291,133 @@ fn tiled_json_object_layers_read_as_the_xml_ones() {
     .unwrap();
     assert_eq!(pixel_rings(&json.maps[0]), pixel_rings(&xml.maps[0]));
 }
+
+/// Object templates: `.tx` (XML) in both map forms, `.tj` (JSON) in a JSON
+/// map; a template's tile object takes its tile from the template's tileset.
+fn template_files() -> std::collections::HashMap<std::path::PathBuf, Vec<u8>> {
+    let files = [
+        (
+            "t/ramp.tx",
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<template>
+ <object name="ramp"><properties><property name="kind" value="ramp"/></properties><polygon points="0,0 16,0 16,-16"/></object>
+</template>"#,
+        ),
+        (
+            "t/crate.tx",
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<template>
+ <tileset firstgid="1" source="../props.tsx"/>
+ <object name="crate" gid="1" width="16" height="16"/>
+</template>"#,
+        ),
+        (
+            "props.tsx",
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<tileset version="1.10" name="props" tilewidth="16" tileheight="16" tilecount="1" columns="1">
+ <image source="props.png" width="16" height="16"/>
+ <tile id="0"><objectgroup><object id="1" x="0" y="8" width="16" height="8"/></objectgroup></tile>
+</tileset>"#,
+        ),
+        (
+            "t/box.tj",
+            r#"{"type":"template","object":{"name":"box","width":32,"height":16,"rotation":0,"visible":true,
+              "properties":[{"name":"kind","type":"string","value":"box"}]}}"#,
+        ),
+    ];
+    files
+        .into_iter()
+        .map(|(k, v)| (std::path::PathBuf::from(k), v.as_bytes().to_vec()))
+        .collect()
+}
+
+#[test]
+fn object_templates_are_read_in_both_map_forms() {
+    let tmx = r#"<?xml version="1.0" encoding="UTF-8"?>
+<map version="1.10" orientation="orthogonal" renderorder="right-down" width="4" height="4" tilewidth="16" tileheight="16" infinite="0">
+ <objectgroup id="1" name="Collisions">
+  <object id="1" template="t/ramp.tx" x="0" y="48"/>
+  <object id="2" template="t/crate.tx" x="16" y="32"/>
+ </objectgroup>
+</map>"#;
+    let tmj = r#"{"type":"map","orientation":"orthogonal","width":4,"height":4,"tilewidth":16,"tileheight":16,"infinite":false,
+      "tilesets":[],
+      "layers":[{"type":"objectgroup","name":"Collisions","objects":[
+        {"id":1,"template":"t/ramp.tx","x":0,"y":48},
+        {"id":2,"template":"t/crate.tx","x":16,"y":32},
+        {"id":3,"template":"t/box.tj","x":32,"y":0,"width":16,
+         "properties":[{"name":"kind","type":"string","value":"small box"}]}]}]}"#;
+    let opts = ReadOptions::default().with_classes([
+        "ramps=property:kind=ramp".parse().unwrap(),
+        "boxes=property:kind=small box".parse().unwrap(),
+        "solid=any".parse().unwrap(),
+    ]);
+    let xml = read_tmx(
+        Path::new("m.tmx"),
+        tmx.as_bytes(),
+        &mut template_files(),
+        &opts,
+    )
+    .unwrap();
+    let json = tilepoly_formats::input::read_tmj(
+        Path::new("m.tmj"),
+        tmj.as_bytes(),
+        &mut template_files(),
+        &opts,
+    )
+    .unwrap();
+    let (x, j) = (pixel_rings(&xml.maps[0]), pixel_rings(&json.maps[0]));
+    // The ramp (its template's property picks its class): the triangle from (0, 48).
+    let ramp = vec![vec![(16.0, 32.0), (16.0, 48.0), (0.0, 48.0)]];
+    assert_eq!(x[0], ("ramps".to_string(), ramp.clone()));
+    assert_eq!(j[0], ("ramps".to_string(), ramp));
+    // The box: its template's 32 × 16 rectangle, 16 wide as the instance
+    // says, its property overridden by the instance's.
+    assert_eq!(
+        j[1],
+        (
+            "boxes".to_string(),
+            vec![vec![(32.0, 0.0), (48.0, 0.0), (48.0, 16.0), (32.0, 16.0)]]
+        )
+    );
+    // The crate: a tile object of the template's own tileset, drawn from
+    // its bottom-left corner (16, 32); its tile's collision is the bottom half.
+    let crate_ = vec![vec![(16.0, 24.0), (32.0, 24.0), (32.0, 32.0), (16.0, 32.0)]];
+    assert_eq!(x[2], ("solid".to_string(), crate_.clone()));
+    assert_eq!(j[2], ("solid".to_string(), crate_));
+}
+
+#[test]
+fn a_missing_or_broken_template_is_an_error_naming_it() {
+    let tmj = |template: &str| {
+        format!(
+            r#"{{"type":"map","orientation":"orthogonal","width":2,"height":2,"tilewidth":16,"tileheight":16,
+          "tilesets":[],"layers":[{{"type":"objectgroup","name":"Collisions","objects":[
+            {{"id":1,"template":"{template}","x":0,"y":0}}]}}]}}"#
+        )
+    };
+    let mut files = template_files();
+    files.insert(
+        "t/tile.tj".into(),
+        br#"{"type":"template","object":{"gid":3,"width":16,"height":16}}"#.to_vec(),
+    );
+    files.insert(
+        "t/bad.tx".into(),
+        b"<template><object><polygon points=\"0,0 1\"/></object></template>".to_vec(),
+    );
+    for (template, want) in [
+        ("t/nope.tj", "t/nope.tj"),
+        ("t/tile.tj", "a tile object, but no tileset"),
+        ("t/bad.tx", "a point '1' that is not x,y"),
+    ] {
+        let e = tilepoly_formats::input::read_tmj(
+            Path::new("m.tmj"),
+            tmj(template).as_bytes(),
+            &mut files,
+            &ReadOptions::default(),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains(want), "{template}: {e}");
+        assert!(e.to_string().contains(template), "{template}: {e}");
+    }
+}

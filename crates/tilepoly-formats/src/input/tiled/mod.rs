@@ -5,6 +5,7 @@
 
 mod data;
 pub(crate) mod shapes;
+mod template;
 mod tmj;
 mod tmx;
 
@@ -646,7 +647,7 @@ impl TileMap {
         }
         if ignored_objects > 0 {
             warnings.push(format!(
-                "{ignored_objects} object{} without area (points, polylines, text; templates in Tiled JSON are not read) ignored in the object layers",
+                "{ignored_objects} object{} without area (points, polylines, text) ignored in the object layers",
                 if ignored_objects == 1 { "" } else { "s" }
             ));
         }

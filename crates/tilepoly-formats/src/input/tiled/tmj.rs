@@ -194,6 +194,7 @@ pub fn read_tmj(
     let mut object_layers = Vec::new();
     let mut budget = Budget::default();
     let mut out = (&mut layers, &mut object_layers);
+    let mut templates = super::template::Templates::new(dir, resources);
     flatten(
         map.layers,
         (0.0, 0.0),
@@ -201,6 +202,7 @@ pub fn read_tmj(
         options,
         &mut budget,
         &mut out,
+        &mut templates,
     )?;
     TileMap {
         width: map.width,
@@ -218,9 +220,16 @@ pub fn read_tmj(
 /// The object layers found.
 type ObjectLayers = Vec<super::ObjectLayer>;
 
-/// A Tiled JSON object of an object layer; a tile object's tile is looked
-/// up by its gid later.
-fn map_object(v: &serde_json::Value, offset: (f64, f64)) -> super::MapObject {
+/// A Tiled JSON object of an object layer (a template instance with its
+/// template's fields); a tile object's tile is looked up by its gid later
+/// (a template's own tile is found now).
+fn map_object(
+    v: &serde_json::Value,
+    offset: (f64, f64),
+    templates: &mut super::template::Templates,
+) -> Result<super::MapObject, ReadError> {
+    let resolved = templates.resolve(v)?;
+    let v = &resolved.object;
     let mut obj = super::shapes::Obj::of_json(v);
     obj.x += offset.0;
     obj.y += offset.1;
@@ -247,15 +256,21 @@ fn map_object(v: &serde_json::Value, offset: (f64, f64)) -> super::MapObject {
                 .collect()
         })
         .unwrap_or_default();
-    super::MapObject {
+    let is_tile = raw & !super::data::FLAGS != 0;
+    Ok(super::MapObject {
         obj,
-        gid: raw & !super::data::FLAGS,
+        // A template's tile is its own tileset's, found already.
+        gid: if resolved.tile.is_some() {
+            0
+        } else {
+            raw & !super::data::FLAGS
+        },
         flips: (bit(1 << 31), bit(1 << 30), bit(1 << 29)),
-        is_tile: raw & !super::data::FLAGS != 0,
-        tile: None,
+        is_tile,
+        tile: resolved.tile,
         class: class.to_string(),
         properties,
-    }
+    })
 }
 
 /// Tile layers at any group depth, in document order, their data kept for
@@ -267,13 +282,18 @@ fn flatten(
     options: &ReadOptions,
     budget: &mut Budget,
     out: &mut (&mut Vec<TileLayer>, &mut ObjectLayers),
+    templates: &mut super::template::Templates,
 ) -> Result<(), ReadError> {
     for l in layers {
         let offset = (offset.0 + l.offsetx, offset.1 + l.offsety);
         match l.kind.as_str() {
-            "group" => flatten(l.layers, offset, infinite, options, budget, out)?,
+            "group" => flatten(l.layers, offset, infinite, options, budget, out, templates)?,
             "objectgroup" => out.1.push(super::ObjectLayer {
-                objects: l.objects.iter().map(|o| map_object(o, offset)).collect(),
+                objects: l
+                    .objects
+                    .iter()
+                    .map(|o| map_object(o, offset, templates))
+                    .collect::<Result<_, _>>()?,
                 name: l.name,
                 class: l.class,
             }),
@@ -427,7 +447,7 @@ impl JTilesetBody {
 }
 
 /// An external tileset: JSON (`.tsj`, `.json`) here, XML (`.tsx`) through the `tiled` crate.
-fn external_tileset(
+pub(super) fn external_tileset(
     path: &Path,
     firstgid: u32,
     resources: &mut dyn Resources,
