@@ -14,6 +14,13 @@ collinear points dropped), and simple rings. Not part of CI (it needs
     python3 tools/geos_check.py maps                # the real maps themselves (Tiled, LDtk):
         # each in-scope manifest target through the CLI with its layers and rule,
         # against the cells of its expected grid, shifted by its origin
+    python3 tools/geos_check.py shapes              # tile collision objects (docs/shapes.md):
+        # each in-scope `tile_objects` target of a .tmx map through the CLI with
+        # --solid shapes, against GEOS's union of the collision objects its tiles
+        # declare, parsed here (ElementTree: tilesets, templates, flips, rotation,
+        # ellipses, tiles larger than the grid); the symmetric difference must stay
+        # within the lattice rounding (2^-17 tile per vertex) and, for ellipses,
+        # the --max-deviation (1/16 px) along their perimeter
 """
 import glob
 import json
@@ -102,6 +109,151 @@ def check_pieces(rows, name, conn):
     return problems
 
 
+# --- tile collision objects (the "shapes" mode) ---------------------------
+
+FLIP_H, FLIP_V, FLIP_D = 0x80000000, 0x40000000, 0x20000000
+
+
+def _tileset(el, folder):
+    """(firstgid, tileset element, the folder its paths are relative to)."""
+    import xml.etree.ElementTree as ET
+    if el.get("source"):
+        path = os.path.join(folder, el.get("source"))
+        return int(el.get("firstgid")), ET.parse(path).getroot(), os.path.dirname(path)
+    return int(el.get("firstgid")), el, folder
+
+
+def _object(o, folder):
+    """A collision object as a shapely geometry in tile pixels (None: no area),
+    and the perimeter of it that is an ellipse."""
+    import xml.etree.ElementTree as ET
+    from shapely import affinity
+    from shapely.geometry import Point
+    if o.get("template"):
+        t = ET.parse(os.path.join(folder, o.get("template"))).getroot().find("object")
+        merged = ET.Element("object", dict(t.attrib))
+        merged.attrib.update({k: v for k, v in o.attrib.items() if k != "template"})
+        for c in list(o) if len(list(o)) else list(t):
+            merged.append(c)
+        o = merged
+    x, y = float(o.get("x", 0)), float(o.get("y", 0))
+    w, h = float(o.get("width", 0)), float(o.get("height", 0))
+    curve = 0.0
+    if o.find("polygon") is not None:
+        pts = [tuple(map(float, p.split(","))) for p in o.find("polygon").get("points").split()]
+        g = Polygon([(x + a, y + b) for a, b in pts])
+    elif o.find("ellipse") is not None:
+        g = affinity.scale(Point(0, 0).buffer(1, quad_segs=256), w / 2, h / 2, origin=(0, 0))
+        g = affinity.translate(g, x + w / 2, y + h / 2)
+        curve = g.length
+    elif any(o.find(k) is not None for k in ("point", "polyline", "text")) or w <= 0 or h <= 0:
+        return None, 0.0
+    else:
+        g = box(x, y, x + w, y + h)
+    if float(o.get("rotation", 0)):
+        # y down: a positive angle turns clockwise on screen, about (x, y).
+        g = affinity.rotate(g, float(o.get("rotation")), origin=(x, y))
+    return g.buffer(0), curve
+
+
+def _layer_gids(layer):
+    import base64
+    import gzip
+    import struct
+    import zlib
+    data = layer.find("data")
+    if data.findall("chunk"):
+        raise ValueError("infinite maps are not handled here")
+    enc, comp = data.get("encoding"), data.get("compression")
+    if enc == "csv":
+        return [int(v) for v in data.text.replace("\n", "").split(",") if v.strip()]
+    if enc == "base64":
+        raw = base64.b64decode(data.text.strip())
+        raw = {"zlib": zlib.decompress, "gzip": gzip.decompress, None: lambda b: b}[comp](raw)
+        return list(struct.unpack("<%dI" % (len(raw) // 4), raw))
+    return [int(t.get("gid", 0)) for t in data.findall("tile")]
+
+
+def declared_shapes(path, layers):
+    """GEOS's union of the collision objects the tiles of `layers` ("*": all)
+    declare, in map pixels, the length of its ellipse arcs, and the tile size."""
+    import xml.etree.ElementTree as ET
+    from shapely import affinity
+    root = ET.parse(path).getroot()
+    folder = os.path.dirname(path)
+    mw, mh, width = int(root.get("tilewidth")), int(root.get("tileheight")), int(root.get("width"))
+    sets = sorted((_tileset(t, folder) for t in root.findall("tileset")), key=lambda t: t[0])
+    placed, curves, cache = [], 0.0, {}
+    for layer in root.iter("layer"):
+        if layers != "*" and layer.get("name") not in layers:
+            continue
+        for i, raw in enumerate(_layer_gids(layer)):
+            gid = raw & ~(FLIP_H | FLIP_V | FLIP_D) & 0xFFFFFFFF
+            if gid == 0:
+                continue
+            first, ts, ts_folder = next(t for t in reversed(sets) if gid >= t[0])
+            key = raw
+            if key not in cache:
+                tile = next((t for t in ts.findall("tile") if int(t.get("id")) == gid - first), None)
+                tw, th = int(ts.get("tilewidth")), int(ts.get("tileheight"))
+                if tile is not None and tile.find("image") is not None:
+                    tw, th = int(tile.find("image").get("width")), int(tile.find("image").get("height"))
+                group = tile.find("objectgroup") if tile is not None else None
+                parts = [_object(o, ts_folder) for o in (group.findall("object") if group is not None else [])]
+                parts = [p for p in parts if p[0] is not None]
+                if not parts:
+                    cache[key] = None
+                else:
+                    g = unary_union([p[0] for p in parts])
+                    bw, bh = tw, th
+                    # Tiled's order: diagonal (x and y swapped), then horizontal, then vertical.
+                    if raw & FLIP_D:
+                        g, bw, bh = affinity.affine_transform(g, [0, 1, 1, 0, 0, 0]), th, tw
+                    if raw & FLIP_H:
+                        g = affinity.affine_transform(g, [-1, 0, 0, 1, bw, 0])
+                    if raw & FLIP_V:
+                        g = affinity.affine_transform(g, [1, 0, 0, -1, 0, bh])
+                    cache[key] = (g, bh, sum(p[1] for p in parts))
+            if cache[key] is None:
+                continue
+            g, bh, curve = cache[key]
+            # Bottom-left anchored at the cell's bottom-left corner.
+            placed.append(affinity.translate(g, (i % width) * mw, (i // width + 1) * mh - bh))
+            curves += curve
+    return unary_union(placed), curves, (mw, mh)
+
+
+def check_shapes(path, layers):
+    """Problems of tilepoly's --solid shapes outlines of `layers` against the declared union."""
+    import tempfile
+    from shapely import affinity
+    from shapely.geometry import shape
+    want, curves, (mw, mh) = declared_shapes(path, layers)
+    problems = []
+    for conn in ("4", "8"):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "g.geojson")
+            args = [BIN, path, "--solid", "shapes", "--connectivity", conn, "-o", out]
+            for l in ["*"] if layers == "*" else layers:
+                args += ["--layer", l]
+            r = subprocess.run(args, capture_output=True, text=True)
+            if r.returncode:
+                return [r.stderr.strip()]
+            fc = json.load(open(out))
+        got = [shape(f["geometry"]) for f in fc["features"]]
+        if not all(g.is_valid for g in got):
+            problems.append(f"{conn}: an invalid polygon")
+        # GeoJSON is in tiles, y down as the map: to pixels.
+        got = affinity.scale(unary_union(got), mw, mh, origin=(0, 0))
+        diff = want.symmetric_difference(got).area
+        bound = want.length * max(mw, mh) / 2**16 + curves / 16
+        print(f"  {conn}-connected: declared {want.area:.2f} px², tilepoly {got.area:.2f}, "
+              f"symmetric difference {diff:.4f} px² (bound {bound:.4f})")
+        if diff > bound:
+            problems.append(f"{conn}: symmetric difference {diff} px² over the bound {bound}")
+    return problems
+
+
 def main():
     mode = sys.argv[1] if len(sys.argv) > 1 else "random"
     bad = total = 0
@@ -135,7 +287,8 @@ def main():
                     "any_nonempty": lambda: "any",
                     "tile_property": lambda: f"property:{r['name']}={str(r['value']).lower()}",
                     "tile_ids": lambda: "gids:" + ",".join(map(str, r["gids"])),
-                    "tile_objects": lambda: "shapes",
+                    # The manifest's grids are whole cells: the old rule.
+                    "tile_objects": lambda: "shapes:whole",
                     "intgrid": lambda: ",".join(map(str, r["values"])),
                 }[r["kind"]]()]
                 if m["format"] == "ldtk":
@@ -145,6 +298,20 @@ def main():
                 grid = os.path.join(ROOT, "testdata/maps", t["grid"])
                 rows = [line for line in open(grid).read().split("\n") if line]
                 problems = check(rows, None, os.path.join(ROOT, "testdata/maps", m["file"]), extra, tuple(t["origin"]))
+                total += 1
+                if problems:
+                    bad += 1
+                    print("MISMATCH", t["id"], problems)
+    elif mode == "shapes":
+        manifest = json.load(open(os.path.join(ROOT, "testdata/maps/manifest.json")))
+        for m in manifest["maps"]:
+            if not m["in_scope"] or m["format"] != "tmx":
+                continue
+            for t in m["targets"]:
+                if t["rule"]["kind"] != "tile_objects":
+                    continue
+                print(t["id"])
+                problems = check_shapes(os.path.join(ROOT, "testdata/maps", m["file"]), t["layers"])
                 total += 1
                 if problems:
                     bad += 1
@@ -170,7 +337,7 @@ def main():
                 bad += 1
                 if bad <= 3:
                     print("MISMATCH", problems, "\n" + text)
-    what = {"maps": "targets", "pieces": "grid × connectivity runs (3 modes each)"}.get(mode, "grids")
+    what = {"maps": "targets", "shapes": "targets", "pieces": "grid × connectivity runs (3 modes each)"}.get(mode, "grids")
     print(f"{total} {what}, {bad} mismatches")
     sys.exit(1 if bad else 0)
 
