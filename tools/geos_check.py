@@ -21,6 +21,10 @@ collinear points dropped), and simple rings. Not part of CI (it needs
         # ellipses, tiles larger than the grid); the symmetric difference must stay
         # within the lattice rounding (2^-17 tile per vertex) and, for ellipses,
         # the --max-deviation (1/16 px) along their perimeter
+    python3 tools/geos_check.py objects             # object layers: each object layer of the
+        # in-scope .tmx maps through --objects LAYER --solid shapes, against GEOS's
+        # union of its drawn objects and tile objects (offsets, rotation, flips,
+        # scaling, capsules, templates), with the same bound
 """
 import glob
 import json
@@ -146,6 +150,13 @@ def _object(o, folder):
         g = affinity.scale(Point(0, 0).buffer(1, quad_segs=256), w / 2, h / 2, origin=(0, 0))
         g = affinity.translate(g, x + w / 2, y + h / 2)
         curve = g.length
+    elif o.find("capsule") is not None:
+        # A rectangle with round ends (along its longer side), inscribed in the box.
+        from shapely.geometry import LineString
+        r = min(w, h) / 2
+        a, b = ((x + r, y + r), (x + w - r, y + r)) if w >= h else ((x + r, y + r), (x + r, y + h - r))
+        g = LineString([a, b]).buffer(r, quad_segs=256) if a != b else Point(a).buffer(r, quad_segs=256)
+        curve = 2 * 3.14159265 * r
     elif any(o.find(k) is not None for k in ("point", "polyline", "text")) or w <= 0 or h <= 0:
         return None, 0.0
     else:
@@ -169,7 +180,10 @@ def _layer_gids(layer):
         return [int(v) for v in data.text.replace("\n", "").split(",") if v.strip()]
     if enc == "base64":
         raw = base64.b64decode(data.text.strip())
-        raw = {"zlib": zlib.decompress, "gzip": gzip.decompress, None: lambda b: b}[comp](raw)
+        codecs = {"zlib": zlib.decompress, "gzip": gzip.decompress, None: lambda b: b}
+        if comp not in codecs:
+            raise ValueError(f"{comp} compression is not handled here")
+        raw = codecs[comp](raw)
         return list(struct.unpack("<%dI" % (len(raw) // 4), raw))
     return [int(t.get("gid", 0)) for t in data.findall("tile")]
 
@@ -254,6 +268,102 @@ def check_shapes(path, layers):
     return problems
 
 
+def declared_objects(path, layer_name, tile_layer):
+    """GEOS's union of what `--objects layer_name --solid shapes` reads: the
+    drawn objects of the object layer (group and layer offsets added) and its
+    tile objects whose tile has collision objects (scaled to the object,
+    flipped, bottom-left at its position, rotated about it); with the
+    collision objects of `tile_layer`'s tiles. Map pixels."""
+    import xml.etree.ElementTree as ET
+    from shapely import affinity
+    root = ET.parse(path).getroot()
+    folder = os.path.dirname(path)
+    sets = sorted((_tileset(t, folder) for t in root.findall("tileset")), key=lambda t: t[0])
+    placed, curves = [], 0.0
+
+    def walk(el, ox, oy):
+        nonlocal curves
+        for child in el:
+            dx, dy = float(child.get("offsetx", 0)), float(child.get("offsety", 0))
+            if child.tag == "group":
+                walk(child, ox + dx, oy + dy)
+            elif child.tag == "objectgroup" and child.get("name") == layer_name:
+                for o in child.findall("object"):
+                    if o.get("template"):
+                        t = ET.parse(os.path.join(folder, o.get("template"))).getroot()
+                        merged = ET.Element("object", dict(t.find("object").attrib))
+                        merged.attrib.update({k: v for k, v in o.attrib.items() if k != "template"})
+                        for c in list(o) if len(list(o)) else list(t.find("object")):
+                            merged.append(c)
+                        if t.find("tileset") is not None and "gid" not in o.attrib:
+                            raise ValueError("template tiles are not handled here")
+                        o = merged
+                    if o.get("gid"):
+                        raw = int(o.get("gid"))
+                        gid = raw & ~(FLIP_H | FLIP_V | FLIP_D) & 0xFFFFFFFF
+                        first, ts, ts_folder = next(t for t in reversed(sets) if gid >= t[0])
+                        tile = next((t for t in ts.findall("tile") if int(t.get("id")) == gid - first), None)
+                        tw, th = int(ts.get("tilewidth")), int(ts.get("tileheight"))
+                        if tile is not None and tile.find("image") is not None:
+                            tw, th = int(tile.find("image").get("width")), int(tile.find("image").get("height"))
+                        group = tile.find("objectgroup") if tile is not None else None
+                        parts = [_object(q, ts_folder) for q in (group.findall("object") if group is not None else [])]
+                        parts = [q for q in parts if q[0] is not None]
+                        if not parts:
+                            continue  # no collision objects: not solid under `shapes`
+                        g = unary_union([q[0] for q in parts])
+                        bw, bh = tw, th
+                        if raw & FLIP_D:
+                            g, bw, bh = affinity.affine_transform(g, [0, 1, 1, 0, 0, 0]), th, tw
+                        if raw & FLIP_H:
+                            g = affinity.affine_transform(g, [-1, 0, 0, 1, bw, 0])
+                        if raw & FLIP_V:
+                            g = affinity.affine_transform(g, [1, 0, 0, -1, 0, bh])
+                        w, h = float(o.get("width", bw)), float(o.get("height", bh))
+                        x, y = float(o.get("x", 0)) + ox + dx, float(o.get("y", 0)) + oy + dy
+                        g = affinity.scale(g, w / bw, h / bh, origin=(0, 0))
+                        g = affinity.translate(g, x, y - h)
+                        if float(o.get("rotation", 0)):
+                            g = affinity.rotate(g, float(o.get("rotation")), origin=(x, y))
+                        placed.append(g)
+                        curves += sum(q[1] for q in parts) * max(w / bw, h / bh)
+                    else:
+                        g, curve = _object(o, folder)
+                        if g is not None:
+                            placed.append(affinity.translate(g, ox + dx, oy + dy))
+                            curves += curve
+
+    walk(root, 0.0, 0.0)
+    tiles, tile_curves, size = declared_shapes(path, [tile_layer])
+    return unary_union(placed + [tiles]), curves + tile_curves, size
+
+
+def check_objects(path, layer_name, tile_layer):
+    """Problems of tilepoly's outlines of an object layer (and a tile layer's
+    collision objects) against the declared union."""
+    import tempfile
+    from shapely import affinity
+    from shapely.geometry import shape
+    want, curves, (mw, mh) = declared_objects(path, layer_name, tile_layer)
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "g.geojson")
+        args = [BIN, path, "--solid", "shapes", "--layer", tile_layer, "--objects", layer_name, "-o", out]
+        r = subprocess.run(args, capture_output=True, text=True)
+        if r.returncode:
+            return [r.stderr.strip()]
+        fc = json.load(open(out))
+    got = [shape(f["geometry"]) for f in fc["features"]]
+    problems = [] if all(g.is_valid for g in got) else ["an invalid polygon"]
+    got = affinity.scale(unary_union(got), mw, mh, origin=(0, 0)) if got else Polygon()
+    diff = want.symmetric_difference(got).area
+    bound = want.length * max(mw, mh) / 2**16 + curves / 16
+    print(f"  declared {want.area:.2f} px², tilepoly {got.area:.2f}, "
+          f"symmetric difference {diff:.4f} px² (bound {bound:.4f})")
+    if diff > bound:
+        problems.append(f"symmetric difference {diff} px² over the bound {bound}")
+    return problems
+
+
 def main():
     mode = sys.argv[1] if len(sys.argv) > 1 else "random"
     bad = total = 0
@@ -316,6 +426,25 @@ def main():
                 if problems:
                     bad += 1
                     print("MISMATCH", t["id"], problems)
+    elif mode == "objects":
+        manifest = json.load(open(os.path.join(ROOT, "testdata/maps/manifest.json")))
+        for m in manifest["maps"]:
+            info = m.get("map", {})
+            if not m["in_scope"] or m["format"] != "tmx" or not info.get("object_layers"):
+                continue
+            if not info.get("tile_layers") or info.get("infinite"):
+                continue
+            for layer in info["object_layers"]:
+                print(m["file"], layer)
+                try:
+                    problems = check_objects(os.path.join(ROOT, "testdata/maps", m["file"]), layer, info["tile_layers"][0])
+                except ValueError as e:
+                    print("  skipped:", e)
+                    continue
+                total += 1
+                if problems:
+                    bad += 1
+                    print("MISMATCH", m["file"], layer, problems)
     elif mode == "real":
         for f in sorted(glob.glob(os.path.join(ROOT, "testdata/maps/grids/**/*.txt"), recursive=True)):
             rows = [line for line in open(f).read().split("\n") if line]
@@ -337,7 +466,7 @@ def main():
                 bad += 1
                 if bad <= 3:
                     print("MISMATCH", problems, "\n" + text)
-    what = {"maps": "targets", "shapes": "targets", "pieces": "grid × connectivity runs (3 modes each)"}.get(mode, "grids")
+    what = {"maps": "targets", "shapes": "targets", "objects": "object layers", "pieces": "grid × connectivity runs (3 modes each)"}.get(mode, "grids")
     print(f"{total} {what}, {bad} mismatches")
     sys.exit(1 if bad else 0)
 
