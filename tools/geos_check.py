@@ -289,19 +289,22 @@ def declared_objects(path, layer_name, tile_layer):
                 walk(child, ox + dx, oy + dy)
             elif child.tag == "objectgroup" and child.get("name") == layer_name:
                 for o in child.findall("object"):
+                    tilesets = sets
                     if o.get("template"):
-                        t = ET.parse(os.path.join(folder, o.get("template"))).getroot()
+                        tpath = os.path.join(folder, o.get("template"))
+                        t = ET.parse(tpath).getroot()
                         merged = ET.Element("object", dict(t.find("object").attrib))
                         merged.attrib.update({k: v for k, v in o.attrib.items() if k != "template"})
                         for c in list(o) if len(list(o)) else list(t.find("object")):
                             merged.append(c)
                         if t.find("tileset") is not None and "gid" not in o.attrib:
-                            raise ValueError("template tiles are not handled here")
+                            # The template's tile is its own tileset's.
+                            tilesets = [_tileset(t.find("tileset"), os.path.dirname(tpath))]
                         o = merged
                     if o.get("gid"):
                         raw = int(o.get("gid"))
                         gid = raw & ~(FLIP_H | FLIP_V | FLIP_D) & 0xFFFFFFFF
-                        first, ts, ts_folder = next(t for t in reversed(sets) if gid >= t[0])
+                        first, ts, ts_folder = next(t for t in reversed(tilesets) if gid >= t[0])
                         tile = next((t for t in ts.findall("tile") if int(t.get("id")) == gid - first), None)
                         tw, th = int(ts.get("tilewidth")), int(ts.get("tileheight"))
                         if tile is not None and tile.find("image") is not None:
