@@ -4,8 +4,9 @@
 //!   polygon spanning the map, and with chunked chains (default chunk size)
 //!   in that same large polygon; criterion's medians, and a p99 printed from
 //!   every timed toggle;
-//! - `batch/*`: 1,000 random single-cell edits then one `update()`, and a
-//!   full re-trace of the same grid beside it;
+//! - `batch/*`: 1,000 random single-cell edits then one `update()` (each
+//!   batch on the map itself: the edits are undone outside the timing), and
+//!   a full re-trace of the same grid beside it;
 //! - the memory of a live map per cell against a plain `Grid`, printed.
 //!
 //! Run: `cargo bench -p tilepoly --bench live`.
@@ -176,13 +177,29 @@ fn bench(c: &mut Criterion) {
                         chunk_points
                     ));
                 }
+                // Each timed batch starts from the map itself: its edits are
+                // undone (and updated) outside the timing, so that thousands
+                // of batches do not turn the map into noise.
+                let mut undo: Vec<(u32, u32, bool)> = Vec::with_capacity(1000);
                 group.bench_function(BenchmarkId::new(format!("{k}/{name}"), size), |b| {
-                    b.iter(|| {
-                        for _ in 0..1000 {
-                            let (x, y) = (rng.below(size), rng.below(size));
-                            live.set(x, y, rng.chance(0.5)).unwrap();
+                    b.iter_custom(|iters| {
+                        let mut total = Duration::ZERO;
+                        for _ in 0..iters {
+                            undo.clear();
+                            let t = Instant::now();
+                            for _ in 0..1000 {
+                                let (x, y) = (rng.below(size), rng.below(size));
+                                undo.push((x, y, live.grid().get(x, y)));
+                                live.set(x, y, rng.chance(0.5)).unwrap();
+                            }
+                            black_box(live.update());
+                            total += t.elapsed();
+                            for &(x, y, was) in undo.iter().rev() {
+                                live.set(x, y, was).unwrap();
+                            }
+                            black_box(live.update());
                         }
-                        black_box(live.update())
+                        total
                     })
                 });
             }

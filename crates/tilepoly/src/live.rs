@@ -56,8 +56,8 @@ const BUCKET: u32 = 32;
 
 /// The chunk size a [`LiveOptions::default`] has, in cells, chosen with
 /// `benches/live.rs` (`docs/live.md`, "Measured"): 1,000 random edits and one
-/// update on caves 4096² take 2.7 ms in chunks of 8, 4.1 ms in 16, 8.7 ms in
-/// 32 and 18.9 ms in 64 (a full re-trace: 61 ms); 16 keeps a 4096² map at
+/// update on caves 4096² take 1.5 ms in chunks of 8, 2.3 ms in 16, 5.0 ms in
+/// 32 and 13.0 ms in 64 (a full re-trace: 47 ms); 16 keeps a 4096² map at
 /// 65,536 chunk colliders (chunks of 8 would be four times as many) while a
 /// single toggle stays at a few µs.
 pub const DEFAULT_CHUNK_SIZE: u32 = 16;
