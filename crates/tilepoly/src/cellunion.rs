@@ -338,6 +338,36 @@ fn scan(
     found
 }
 
+/// Whether no shaped cell lies along `ring` and none of its vertices is a
+/// shaped cell's corner or a pinch: then [`scan`] would find nothing (most
+/// rings of a large map), and this is a cheaper way to see it.
+fn quiet(ring: &[Point], ctx: &Ctx) -> bool {
+    let (w, h) = (ctx.shaped.width() as i32, ctx.shaped.height() as i32);
+    let n = ring.len();
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[if i + 1 == n { 0 } else { i + 1 }]);
+        let (x, y) = (b.x as u32, b.y as u32);
+        if ctx.corners.get(x, y) || ctx.breaks.get(x, y) {
+            return false;
+        }
+        let busy = match ((b.x - a.x).signum(), (b.y - a.y).signum()) {
+            (1, 0) => {
+                a.y >= 1
+                    && ctx
+                        .shaped
+                        .any_in_row(a.y as u32 - 1, a.x as u32, b.x as u32)
+            }
+            (-1, 0) => a.y < h && ctx.shaped.any_in_row(a.y as u32, b.x as u32, a.x as u32),
+            (0, 1) => a.x < w && (a.y..b.y).any(|y| ctx.shaped.get(a.x as u32, y as u32)),
+            _ => a.x >= 1 && (b.y..a.y).any(|y| ctx.shaped.get(a.x as u32 - 1, y as u32)),
+        };
+        if busy {
+            return false;
+        }
+    }
+    true
+}
+
 /// The pieces of a ring `scan` cut as chains (each from a cut to the next,
 /// in ring order), appended to `items` on the sub-tile lattice.
 fn chains(pieces: &[(Point, Point, Piece)], ctx: &Ctx, items: &mut Items) {
@@ -446,6 +476,10 @@ pub(crate) fn union(
         ring_ends.clear();
         let mut contact = false;
         for ring in poly.rings() {
+            if quiet(ring, &ctx) {
+                ring_ends.push((false, ring_pieces.len()));
+                continue;
+            }
             let f = scan(ring, &ctx, &mut pieces, &mut bits);
             contact |= f.contact;
             ring_pieces.extend_from_slice(&pieces);
@@ -709,8 +743,7 @@ fn link(items: &Items, out: &mut Rings) {
         if used[start] {
             continue;
         }
-        ring.points.clear();
-        ring.multi.clear();
+        let at = out.points.len();
         let mut e = start;
         // Whether several items start where item e does.
         let mut m = table[find(&table, yx_key(first(e)))].count > 1;
@@ -718,9 +751,9 @@ fn link(items: &Items, out: &mut Rings) {
         loop {
             used[e] = true;
             let it = items.get(e);
-            ring.points.extend_from_slice(&it[..it.len() - 1]);
-            ring.multi.push(m);
-            ring.multi.extend(std::iter::repeat_n(false, it.len() - 2));
+            out.points.extend_from_slice(&it[..it.len() - 1]);
+            out.multi.push(m);
+            out.multi.extend(std::iter::repeat_n(false, it.len() - 2));
             any_multi += m as usize;
             let (u, v) = (it[it.len() - 2], it[it.len() - 1]);
             let slot = table[find(&table, yx_key(v))];
@@ -759,23 +792,27 @@ fn link(items: &Items, out: &mut Rings) {
             }
         }
         if any_multi >= 2 {
-            // Whether a marked point repeats.
+            // Whether a marked point repeats: then the ring is split.
             keys.clear();
             keys.extend(
-                ring.points
+                out.points[at..]
                     .iter()
-                    .zip(&ring.multi)
+                    .zip(&out.multi[at..])
                     .filter(|t| *t.1)
                     .map(|t| yx_key(*t.0)),
             );
             keys.sort_unstable();
             if keys.windows(2).any(|w| w[0] == w[1]) {
+                ring.points.clear();
+                ring.points.extend_from_slice(&out.points[at..]);
+                ring.multi.clear();
+                ring.multi.extend_from_slice(&out.multi[at..]);
+                out.points.truncate(at);
+                out.multi.truncate(at);
                 split(&ring.points, &ring.multi, out);
                 continue;
             }
         }
-        out.points.extend_from_slice(&ring.points);
-        out.multi.extend_from_slice(&ring.multi);
         out.starts.push(out.points.len() as u32);
     }
 }
@@ -994,7 +1031,9 @@ fn bounds(r: &[Point]) -> (Point, Point) {
 struct Rows {
     y0: i64,
     band: i64,
-    buckets: Vec<Vec<u32>>,
+    /// Band `k`'s edges: `edges[starts[k]..starts[k + 1]]`.
+    starts: Vec<u32>,
+    edges: Vec<u32>,
 }
 
 impl Rows {
@@ -1003,29 +1042,47 @@ impl Rows {
         let span = (hi.y as i64 - lo.y as i64).max(1);
         let nb = (r.len() / 8).clamp(1, 4096) as i64;
         let band = (span + nb - 1) / nb;
-        let mut buckets = vec![Vec::new(); nb as usize + 1];
         let n = r.len();
-        for i in 0..n {
+        let range = |i: usize| {
             let (a, b) = (r[i], r[if i + 1 == n { 0 } else { i + 1 }]);
             let (y0, y1) = (a.y.min(b.y) as i64, a.y.max(b.y) as i64);
-            let (b0, b1) = ((y0 - lo.y as i64) / band, (y1 - lo.y as i64) / band);
+            ((y0 - lo.y as i64) / band, (y1 - lo.y as i64) / band)
+        };
+        // Counted, then filled: two passes, no list per band.
+        let mut starts = vec![0u32; nb as usize + 2];
+        for i in 0..n {
+            let (b0, b1) = range(i);
             for bk in b0..=b1 {
-                buckets[bk as usize].push(i as u32);
+                starts[bk as usize + 1] += 1;
+            }
+        }
+        for k in 1..starts.len() {
+            starts[k] += starts[k - 1];
+        }
+        let mut fill = starts.clone();
+        let mut edges = vec![0u32; starts[starts.len() - 1] as usize];
+        for i in 0..n {
+            let (b0, b1) = range(i);
+            for bk in b0..=b1 {
+                edges[fill[bk as usize] as usize] = i as u32;
+                fill[bk as usize] += 1;
             }
         }
         Rows {
             y0: lo.y as i64,
             band,
-            buckets,
+            starts,
+            edges,
         }
     }
 
     /// Where `(px, py) / 2` lies against `ring`: `Some(inside)`, `None` on it.
     fn locate(&self, ring: &[Point], px: i64, py: i64) -> Option<bool> {
         let bk = ((py / 2 - self.y0).max(0) / self.band) as usize;
-        let Some(list) = self.buckets.get(bk) else {
+        if bk + 1 >= self.starts.len() {
             return Some(false);
-        };
+        }
+        let list = &self.edges[self.starts[bk] as usize..self.starts[bk + 1] as usize];
         let n = ring.len();
         let mut wind = 0;
         for &i in list {

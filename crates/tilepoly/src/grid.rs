@@ -555,6 +555,27 @@ impl Grid {
         (corners, pinches)
     }
 
+    /// Whether a cell of row `y` (which must be a row) in `[x0, x1)` is solid,
+    /// a word at a time.
+    pub(crate) fn any_in_row(&self, y: u32, x0: u32, x1: u32) -> bool {
+        let x1 = x1.min(self.width);
+        if x0 >= x1 {
+            return false;
+        }
+        let row = self.row(y);
+        let (k0, k1) = ((x0 / 64) as usize, ((x1 - 1) / 64) as usize);
+        (k0..=k1).any(|k| {
+            let mut bits = row[k];
+            if k == k0 {
+                bits &= u64::MAX << (x0 % 64);
+            }
+            if k == k1 && x1 % 64 != 0 {
+                bits &= u64::MAX >> (64 - x1 % 64);
+            }
+            bits != 0
+        })
+    }
+
     /// Appends to `out` the columns of the solid cells of row `y` (which must
     /// be a row) in `[x0, x1)`, ascending, a word at a time.
     pub(crate) fn set_in_row(&self, y: u32, x0: u32, x1: u32, out: &mut Vec<u32>) {
