@@ -3,7 +3,8 @@
 //! contenders interleaved rep by rep, medians printed with the ratio table of the README.
 //!
 //! Run: `cargo bench -p tilepoly --bench peers` (add map names to pick some, e.g.
-//! `-- caves solid`; `PEERS_REPS=9` for more reps, default 5).
+//! `-- caves solid`; `PEERS_REPS=9` for more reps, default 5). Each rep runs the
+//! contenders in a rotated order, so that none keeps the slot after another.
 //!
 //! Every contender starts from the same byte grid (one byte per cell, non-zero = solid)
 //! and builds what it needs from it inside the timed region:
@@ -146,30 +147,38 @@ fn main() {
         let mut all = Tracer::new().with_threads(0);
         let grid = Grid::from_bytes(w, h, &bytes).unwrap();
         let vertices = tilepoly_outlines(w, h, &bytes, &mut tracer);
+        // Both tracers warmed once, outside the timing (their scratch grown).
+        assert_eq!(tilepoly_outlines(w, h, &bytes, &mut all), vertices);
         let mut scratch = Vec::new();
         let mut times = vec![Vec::new(); 5];
-        for _ in 0..reps {
-            let t = Instant::now();
-            assert_eq!(
-                black_box(tilepoly_outlines(w, h, &bytes, &mut tracer)),
-                vertices
-            );
-            times[0].push(t.elapsed());
-            let t = Instant::now();
-            black_box(imageproc(w, h, black_box(&bytes)));
-            times[1].push(t.elapsed());
-            let t = Instant::now();
-            black_box(x_overlay(w, h, black_box(&bytes)));
-            times[2].push(t.elapsed());
-            let t = Instant::now();
-            black_box(floor(black_box(&grid), vertices, &mut scratch));
-            times[3].push(t.elapsed());
-            let t = Instant::now();
-            assert_eq!(
-                black_box(tilepoly_outlines(w, h, &bytes, &mut all)),
-                vertices
-            );
-            times[4].push(t.elapsed());
+        // Each rep runs the five in a rotated order: what ran just before a
+        // contender (a large allocation freed, 268 MB written) changes its
+        // time by up to 40 % on the checkerboard, so no one keeps a slot.
+        for rep in 0..reps {
+            for k in 0..5 {
+                let c = (k + rep) % 5;
+                let t = Instant::now();
+                match c {
+                    0 => assert_eq!(
+                        black_box(tilepoly_outlines(w, h, &bytes, &mut tracer)),
+                        vertices
+                    ),
+                    1 => {
+                        black_box(imageproc(w, h, black_box(&bytes)));
+                    }
+                    2 => {
+                        black_box(x_overlay(w, h, black_box(&bytes)));
+                    }
+                    3 => {
+                        black_box(floor(black_box(&grid), vertices, &mut scratch));
+                    }
+                    _ => assert_eq!(
+                        black_box(tilepoly_outlines(w, h, &bytes, &mut all)),
+                        vertices
+                    ),
+                }
+                times[c].push(t.elapsed());
+            }
         }
         let m: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
         let fastest = m[1].min(m[2]);
