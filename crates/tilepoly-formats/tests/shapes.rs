@@ -421,3 +421,41 @@ fn a_missing_or_broken_template_is_an_error_naming_it() {
         assert!(e.to_string().contains(template), "{template}: {e}");
     }
 }
+
+#[test]
+fn a_large_template_named_many_times_is_refused_before_it_is_copied() {
+    // A 100,000-point polygon template and 200 instances: 2 × 10^7 points
+    // to copy from a map of a few kB (refused after 41 copies).
+    let points: Vec<String> = (0..100_000)
+        .map(|i| format!("{{\"x\":{},\"y\":{}}}", i % 7, i % 5))
+        .collect();
+    let mut files = template_files();
+    files.insert(
+        "t/huge.tj".into(),
+        format!(
+            r#"{{"type":"template","object":{{"polygon":[{}]}}}}"#,
+            points.join(",")
+        )
+        .into_bytes(),
+    );
+    let objects: Vec<String> = (0..200)
+        .map(|i| format!(r#"{{"id":{i},"template":"t/huge.tj","x":0,"y":0}}"#))
+        .collect();
+    let tmj = format!(
+        r#"{{"type":"map","orientation":"orthogonal","width":2,"height":2,"tilewidth":16,"tileheight":16,
+          "tilesets":[],"layers":[{{"type":"objectgroup","name":"Collisions","objects":[{}]}}]}}"#,
+        objects.join(",")
+    );
+    let e = tilepoly_formats::input::read_tmj(
+        Path::new("m.tmj"),
+        tmj.as_bytes(),
+        &mut files,
+        &ReadOptions::default(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("t/huge.tj"), "{e}");
+    assert!(
+        e.to_string().contains("more than 4194304 polygon points"),
+        "{e}"
+    );
+}

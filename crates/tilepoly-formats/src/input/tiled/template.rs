@@ -14,7 +14,10 @@ use std::rc::Rc;
 /// A template: its object (Tiled JSON fields) and its tileset, if it has one.
 #[derive(Debug)]
 pub(super) struct Template {
+    /// Its object's fields, its polygon's points left out (they are `polygon`).
     object: Map<String, Value>,
+    /// Its object's polygon, read once: instances share it until they are placed.
+    polygon: Option<Rc<Vec<(f64, f64)>>>,
     tileset: Option<TilesetInfo>,
 }
 
@@ -23,13 +26,22 @@ pub(super) struct Templates<'a> {
     dir: PathBuf,
     resources: &'a mut dyn Resources,
     cache: HashMap<PathBuf, Rc<Template>>,
+    /// Polygon and polyline points copied out of templates so far.
+    expanded: u64,
 }
+
+/// The most polygon points a map's template instances may copy out of their
+/// templates (16 bytes each): each instance is a copy, so a small map could
+/// otherwise name one large template a million times.
+pub(super) const MAX_TEMPLATE_POINTS: u64 = 1 << 22;
 
 /// An instance of a template, resolved: the object, and the tile a tile
 /// object takes from the template's tileset (the instance did not set a
 /// tile of its own).
 pub(super) struct Resolved {
     pub object: Value,
+    /// The template's polygon, when the instance did not draw its own.
+    pub polygon: Option<Rc<Vec<(f64, f64)>>>,
     pub tile: Option<TileInfo>,
 }
 
@@ -41,6 +53,7 @@ impl<'a> Templates<'a> {
             dir: dir.to_path_buf(),
             resources,
             cache: HashMap::new(),
+            expanded: 0,
         }
     }
 
@@ -50,6 +63,7 @@ impl<'a> Templates<'a> {
         let Some(rel) = v.get("template").and_then(Value::as_str) else {
             return Ok(Resolved {
                 object: v.clone(),
+                polygon: None,
                 tile: None,
             });
         };
@@ -62,6 +76,21 @@ impl<'a> Templates<'a> {
                 t
             }
         };
+        let polygon = template
+            .polygon
+            .as_ref()
+            .filter(|_| v.get("polygon").is_none())
+            .map(Rc::clone);
+        self.expanded += polygon.as_ref().map_or(0, |p| p.len() as u64);
+        if self.expanded > MAX_TEMPLATE_POINTS {
+            return Err(ReadError::resource(
+                &path,
+                WHAT,
+                ReadError::Invalid(format!(
+                    "the map's template instances copy more than {MAX_TEMPLATE_POINTS} polygon points out of their templates"
+                )),
+            ));
+        }
         let mut object = template.object.clone();
         let own = v.as_object().cloned().unwrap_or_default();
         for (k, val) in own {
@@ -117,6 +146,7 @@ impl<'a> Templates<'a> {
         };
         Ok(Resolved {
             object: Value::Object(object),
+            polygon,
             tile,
         })
     }
@@ -129,7 +159,7 @@ impl<'a> Templates<'a> {
         let is_xml = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("tx"));
-        let (object, tileset) = if is_xml {
+        let (mut object, tileset) = if is_xml {
             xml_template(&bytes)
                 .map_err(|m| ReadError::resource(path, WHAT, ReadError::Invalid(m)))?
         } else {
@@ -148,7 +178,23 @@ impl<'a> Templates<'a> {
                 )?)
             }
         };
-        Ok(Template { object, tileset })
+        // The polygon's points once, as the object's own reader takes them;
+        // the fields keep an empty one, so that the object stays a polygon.
+        let polygon = object.get("polygon").map(|_| {
+            let shape = super::shapes::Obj::of_json(&Value::Object(object.clone())).shape;
+            match shape {
+                super::shapes::ObjShape::Polygon(points) => Rc::new(points),
+                _ => Rc::new(Vec::new()),
+            }
+        });
+        if polygon.is_some() {
+            object.insert("polygon".into(), Value::Array(Vec::new()));
+        }
+        Ok(Template {
+            object,
+            polygon,
+            tileset,
+        })
     }
 }
 

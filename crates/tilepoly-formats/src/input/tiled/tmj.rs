@@ -231,6 +231,9 @@ fn map_object(
     let resolved = templates.resolve(v)?;
     let v = &resolved.object;
     let mut obj = super::shapes::Obj::of_json(v);
+    if let Some(points) = &resolved.polygon {
+        obj.shape = super::shapes::ObjShape::Polygon(points.as_ref().clone());
+    }
     obj.x += offset.0;
     obj.y += offset.1;
     let raw = v
