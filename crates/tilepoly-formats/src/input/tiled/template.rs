@@ -31,8 +31,9 @@ pub(super) struct Templates<'a> {
 }
 
 /// The most polygon points a map's template instances may copy out of their
-/// templates (16 bytes each): each instance is a copy, so a small map could
-/// otherwise name one large template a million times.
+/// templates (16 bytes each; a template tile's collision objects count too):
+/// each instance is a copy, so a small map could otherwise name one large
+/// template a million times.
 pub(super) const MAX_TEMPLATE_POINTS: u64 = 1 << 22;
 
 /// An instance of a template, resolved: the object, and the tile a tile
@@ -83,13 +84,7 @@ impl<'a> Templates<'a> {
             .map(Rc::clone);
         self.expanded += polygon.as_ref().map_or(0, |p| p.len() as u64);
         if self.expanded > MAX_TEMPLATE_POINTS {
-            return Err(ReadError::resource(
-                &path,
-                WHAT,
-                ReadError::Invalid(format!(
-                    "the map's template instances copy more than {MAX_TEMPLATE_POINTS} polygon points out of their templates"
-                )),
-            ));
+            return Err(self.over(&path));
         }
         let mut object = template.object.clone();
         let own = v.as_object().cloned().unwrap_or_default();
@@ -144,11 +139,35 @@ impl<'a> Templates<'a> {
             }
             _ => None,
         };
+        // The tile's collision objects are copied too: in the budget.
+        let tile_points: u64 = tile
+            .iter()
+            .flat_map(|t| &t.objects)
+            .map(|o| match &o.shape {
+                super::shapes::ObjShape::Polygon(p) => p.len() as u64,
+                _ => 4,
+            })
+            .sum();
+        self.expanded += tile_points;
+        if self.expanded > MAX_TEMPLATE_POINTS {
+            return Err(self.over(&path));
+        }
         Ok(Resolved {
             object: Value::Object(object),
             polygon,
             tile,
         })
+    }
+
+    /// The budget of copied points is spent.
+    fn over(&self, path: &Path) -> ReadError {
+        ReadError::resource(
+            path,
+            WHAT,
+            ReadError::Invalid(format!(
+                "the map's template instances copy more than {MAX_TEMPLATE_POINTS} polygon points out of their templates"
+            )),
+        )
     }
 
     fn read(&mut self, path: &Path) -> Result<Template, ReadError> {
