@@ -133,13 +133,7 @@ def _object(o, folder):
     import xml.etree.ElementTree as ET
     from shapely import affinity
     from shapely.geometry import Point
-    if o.get("template"):
-        t = ET.parse(os.path.join(folder, o.get("template"))).getroot().find("object")
-        merged = ET.Element("object", dict(t.attrib))
-        merged.attrib.update({k: v for k, v in o.attrib.items() if k != "template"})
-        for c in list(o) if len(list(o)) else list(t):
-            merged.append(c)
-        o = merged
+    o, _ = _with_template(o, folder)
     x, y = float(o.get("x", 0)), float(o.get("y", 0))
     w, h = float(o.get("width", 0)), float(o.get("height", 0))
     curve = 0.0
@@ -165,6 +159,52 @@ def _object(o, folder):
         # y down: a positive angle turns clockwise on screen, about (x, y).
         g = affinity.rotate(g, float(o.get("rotation")), origin=(x, y))
     return g.buffer(0), curve
+
+
+def _with_template(o, folder):
+    """An object with its template's attributes and shape under its own, and
+    the template's own tileset if its tile comes from there (else None)."""
+    import xml.etree.ElementTree as ET
+    if not o.get("template"):
+        return o, None
+    path = os.path.join(folder, o.get("template"))
+    t = ET.parse(path).getroot()
+    merged = ET.Element("object", dict(t.find("object").attrib))
+    merged.attrib.update({k: v for k, v in o.attrib.items() if k != "template"})
+    for c in list(o) if len(list(o)) else list(t.find("object")):
+        merged.append(c)
+    own = None
+    if t.find("tileset") is not None and "gid" not in o.attrib:
+        own = _tileset(t.find("tileset"), os.path.dirname(path))
+    return merged, own
+
+
+def _tile_shape(raw, sets):
+    """The union of gid `raw`'s tile's collision objects in its own pixels,
+    flipped as its flags say (Tiled's order: diagonal, horizontal, vertical),
+    the flipped tile's width and height, and its ellipse perimeter; None if
+    the tile has no collision objects."""
+    from shapely import affinity
+    gid = raw & ~(FLIP_H | FLIP_V | FLIP_D) & 0xFFFFFFFF
+    first, ts, ts_folder = next(t for t in reversed(sets) if gid >= t[0])
+    tile = next((t for t in ts.findall("tile") if int(t.get("id")) == gid - first), None)
+    tw, th = int(ts.get("tilewidth")), int(ts.get("tileheight"))
+    if tile is not None and tile.find("image") is not None:
+        tw, th = int(tile.find("image").get("width")), int(tile.find("image").get("height"))
+    group = tile.find("objectgroup") if tile is not None else None
+    parts = [_object(o, ts_folder) for o in (group.findall("object") if group is not None else [])]
+    parts = [p for p in parts if p[0] is not None]
+    if not parts:
+        return None
+    g = unary_union([p[0] for p in parts])
+    bw, bh = tw, th
+    if raw & FLIP_D:
+        g, bw, bh = affinity.affine_transform(g, [0, 1, 1, 0, 0, 0]), th, tw
+    if raw & FLIP_H:
+        g = affinity.affine_transform(g, [-1, 0, 0, 1, bw, 0])
+    if raw & FLIP_V:
+        g = affinity.affine_transform(g, [1, 0, 0, -1, 0, bh])
+    return g, bw, bh, sum(p[1] for p in parts)
 
 
 def _layer_gids(layer):
@@ -205,32 +245,11 @@ def declared_shapes(path, layers):
             gid = raw & ~(FLIP_H | FLIP_V | FLIP_D) & 0xFFFFFFFF
             if gid == 0:
                 continue
-            first, ts, ts_folder = next(t for t in reversed(sets) if gid >= t[0])
-            key = raw
-            if key not in cache:
-                tile = next((t for t in ts.findall("tile") if int(t.get("id")) == gid - first), None)
-                tw, th = int(ts.get("tilewidth")), int(ts.get("tileheight"))
-                if tile is not None and tile.find("image") is not None:
-                    tw, th = int(tile.find("image").get("width")), int(tile.find("image").get("height"))
-                group = tile.find("objectgroup") if tile is not None else None
-                parts = [_object(o, ts_folder) for o in (group.findall("object") if group is not None else [])]
-                parts = [p for p in parts if p[0] is not None]
-                if not parts:
-                    cache[key] = None
-                else:
-                    g = unary_union([p[0] for p in parts])
-                    bw, bh = tw, th
-                    # Tiled's order: diagonal (x and y swapped), then horizontal, then vertical.
-                    if raw & FLIP_D:
-                        g, bw, bh = affinity.affine_transform(g, [0, 1, 1, 0, 0, 0]), th, tw
-                    if raw & FLIP_H:
-                        g = affinity.affine_transform(g, [-1, 0, 0, 1, bw, 0])
-                    if raw & FLIP_V:
-                        g = affinity.affine_transform(g, [1, 0, 0, -1, 0, bh])
-                    cache[key] = (g, bh, sum(p[1] for p in parts))
-            if cache[key] is None:
+            if raw not in cache:
+                cache[raw] = _tile_shape(raw, sets)
+            if cache[raw] is None:
                 continue
-            g, bh, curve = cache[key]
+            g, _, bh, curve = cache[raw]
             # Bottom-left anchored at the cell's bottom-left corner.
             placed.append(affinity.translate(g, (i % width) * mw, (i // width + 1) * mh - bh))
             curves += curve
@@ -289,39 +308,12 @@ def declared_objects(path, layer_name, tile_layer):
                 walk(child, ox + dx, oy + dy)
             elif child.tag == "objectgroup" and child.get("name") == layer_name:
                 for o in child.findall("object"):
-                    tilesets = sets
-                    if o.get("template"):
-                        tpath = os.path.join(folder, o.get("template"))
-                        t = ET.parse(tpath).getroot()
-                        merged = ET.Element("object", dict(t.find("object").attrib))
-                        merged.attrib.update({k: v for k, v in o.attrib.items() if k != "template"})
-                        for c in list(o) if len(list(o)) else list(t.find("object")):
-                            merged.append(c)
-                        if t.find("tileset") is not None and "gid" not in o.attrib:
-                            # The template's tile is its own tileset's.
-                            tilesets = [_tileset(t.find("tileset"), os.path.dirname(tpath))]
-                        o = merged
+                    o, own = _with_template(o, folder)
                     if o.get("gid"):
-                        raw = int(o.get("gid"))
-                        gid = raw & ~(FLIP_H | FLIP_V | FLIP_D) & 0xFFFFFFFF
-                        first, ts, ts_folder = next(t for t in reversed(tilesets) if gid >= t[0])
-                        tile = next((t for t in ts.findall("tile") if int(t.get("id")) == gid - first), None)
-                        tw, th = int(ts.get("tilewidth")), int(ts.get("tileheight"))
-                        if tile is not None and tile.find("image") is not None:
-                            tw, th = int(tile.find("image").get("width")), int(tile.find("image").get("height"))
-                        group = tile.find("objectgroup") if tile is not None else None
-                        parts = [_object(q, ts_folder) for q in (group.findall("object") if group is not None else [])]
-                        parts = [q for q in parts if q[0] is not None]
-                        if not parts:
+                        shaped = _tile_shape(int(o.get("gid")), [own] if own else sets)
+                        if shaped is None:
                             continue  # no collision objects: not solid under `shapes`
-                        g = unary_union([q[0] for q in parts])
-                        bw, bh = tw, th
-                        if raw & FLIP_D:
-                            g, bw, bh = affinity.affine_transform(g, [0, 1, 1, 0, 0, 0]), th, tw
-                        if raw & FLIP_H:
-                            g = affinity.affine_transform(g, [-1, 0, 0, 1, bw, 0])
-                        if raw & FLIP_V:
-                            g = affinity.affine_transform(g, [1, 0, 0, -1, 0, bh])
+                        g, bw, bh, curve = shaped
                         w, h = float(o.get("width", bw)), float(o.get("height", bh))
                         x, y = float(o.get("x", 0)) + ox + dx, float(o.get("y", 0)) + oy + dy
                         g = affinity.scale(g, w / bw, h / bh, origin=(0, 0))
@@ -329,7 +321,7 @@ def declared_objects(path, layer_name, tile_layer):
                         if float(o.get("rotation", 0)):
                             g = affinity.rotate(g, float(o.get("rotation")), origin=(x, y))
                         placed.append(g)
-                        curves += sum(q[1] for q in parts) * max(w / bw, h / bh)
+                        curves += curve * max(w / bw, h / bh)
                     else:
                         g, curve = _object(o, folder)
                         if g is not None:

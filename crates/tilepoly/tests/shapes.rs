@@ -453,6 +453,48 @@ fn check_pieces(
     Ok(())
 }
 
+/// Every piece mode through [`check_pieces`], and bridged: one ring per
+/// polygon of `out`, with its area, from its first vertex.
+fn check_modes(
+    w: u32,
+    shapes: &[Option<TileShape>],
+    m: &ShapedGrid,
+    conn: Connectivity,
+    out: &Outlines,
+) -> Result<(), String> {
+    let opts = BuildOptions::default().with_connectivity(conn);
+    for mode in [Mode::Triangles, Mode::Convex, Mode::Rects, Mode::Slabs] {
+        check_pieces(
+            w,
+            shapes,
+            &build_shaped(m, &opts.with_mode(mode)),
+            opts.max_vertices,
+        )?;
+    }
+    let Geometry::Bridged(b) = build_shaped(m, &opts.with_mode(Mode::Bridged)) else {
+        return Err("bridged: not bridged rings".into());
+    };
+    if b.num_rings() != out.num_polygons() {
+        return Err(format!(
+            "bridged: {} rings for {} polygons",
+            b.num_rings(),
+            out.num_polygons()
+        ));
+    }
+    for (ring, poly) in b.rings().zip(out.polygons()) {
+        let want: i128 = poly.rings().map(signed_area2).sum();
+        if signed_area2(ring) != want || ring[0] != poly.outer()[0] {
+            return Err(format!(
+                "bridged: ring from {:?} of area {} for polygon from {:?} of area {want}",
+                ring[0],
+                signed_area2(ring),
+                poly.outer()[0]
+            ));
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -468,17 +510,7 @@ proptest! {
         // Cell by cell and through i_overlay over everything: the same rings.
         let general = tilepoly::internals::shaped_outlines_general(&m, &four().with_connectivity(conn));
         prop_assert_eq!(&out, &general);
-        let opts = BuildOptions::default().with_connectivity(conn);
-        for mode in [Mode::Triangles, Mode::Convex, Mode::Rects, Mode::Slabs] {
-            let g = build_shaped(&m, &opts.with_mode(mode));
-            prop_assert_eq!(check_pieces(w, &shapes, &g, opts.max_vertices), Ok(()));
-        }
-        let Geometry::Bridged(b) = build_shaped(&m, &opts.with_mode(Mode::Bridged)) else { unreachable!() };
-        prop_assert_eq!(b.num_rings(), out.num_polygons());
-        for (ring, poly) in b.rings().zip(out.polygons()) {
-            prop_assert_eq!(signed_area2(ring), poly.rings().map(signed_area2).sum::<i128>());
-            prop_assert_eq!(ring[0], poly.outer()[0]);
-        }
+        prop_assert_eq!(check_modes(w, &shapes, &m, conn, &out), Ok(()));
     }
 }
 
@@ -688,16 +720,6 @@ proptest! {
             return Ok(());
         }
         prop_assert_eq!(check(w, &shapes, &out), Ok(()));
-        let opts = BuildOptions::default().with_connectivity(conn);
-        for mode in [Mode::Triangles, Mode::Convex, Mode::Rects, Mode::Slabs] {
-            let g = build_shaped(&m, &opts.with_mode(mode));
-            prop_assert_eq!(check_pieces(w, &shapes, &g, opts.max_vertices), Ok(()));
-        }
-        let Geometry::Bridged(b) = build_shaped(&m, &opts.with_mode(Mode::Bridged)) else { unreachable!() };
-        prop_assert_eq!(b.num_rings(), out.num_polygons());
-        for (ring, poly) in b.rings().zip(out.polygons()) {
-            prop_assert_eq!(signed_area2(ring), poly.rings().map(signed_area2).sum::<i128>());
-            prop_assert_eq!(ring[0], poly.outer()[0]);
-        }
+        prop_assert_eq!(check_modes(w, &shapes, &m, conn, &out), Ok(()));
     }
 }
