@@ -459,3 +459,39 @@ fn a_large_template_named_many_times_is_refused_before_it_is_copied() {
         "{e}"
     );
 }
+
+#[test]
+fn templates_of_a_json_tilesets_collision_objects_are_read_relative_to_it() {
+    // A tile whose collision object is the ramp template: in an embedded
+    // tileset (relative to the map) and in an external one (relative to it).
+    let mut files = template_files();
+    files.insert(
+        "ts/ramps.tsj".into(),
+        br#"{"type":"tileset","name":"r","tilewidth":16,"tileheight":16,"tilecount":1,"columns":1,
+          "tiles":[{"id":0,"objectgroup":{"type":"objectgroup","objects":[
+            {"id":1,"template":"../t/ramp.tx","x":0,"y":16}]}}]}"#
+            .to_vec(),
+    );
+    let tmj = r#"{"type":"map","orientation":"orthogonal","width":2,"height":1,"tilewidth":16,"tileheight":16,
+      "tilesets":[{"firstgid":1,"name":"e","tilewidth":16,"tileheight":16,"tilecount":1,"columns":1,
+          "tiles":[{"id":0,"objectgroup":{"type":"objectgroup","objects":[
+            {"id":1,"template":"t/ramp.tx","x":0,"y":16}]}}]},
+        {"firstgid":2,"source":"ts/ramps.tsj"}],
+      "layers":[{"type":"tilelayer","name":"Collision","width":2,"height":1,"data":[1,2]}]}"#;
+    let opts = ReadOptions::default().with_classes(["solid=shapes".parse().unwrap()]);
+    let json =
+        tilepoly_formats::input::read_tmj(Path::new("m.tmj"), tmj.as_bytes(), &mut files, &opts)
+            .unwrap();
+    // Both tiles: the ramp's triangle from their bottom-left corner, two
+    // polygons meeting at the point (16, 16).
+    assert_eq!(
+        pixel_rings(&json.maps[0]),
+        vec![(
+            "solid".to_string(),
+            vec![
+                vec![(16.0, 0.0), (16.0, 16.0), (0.0, 16.0)],
+                vec![(32.0, 0.0), (32.0, 16.0), (16.0, 16.0)]
+            ]
+        )]
+    );
+}

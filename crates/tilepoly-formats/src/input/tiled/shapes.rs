@@ -89,7 +89,7 @@ impl Obj {
         } else if v.get("text").is_some() {
             ObjShape::Ignored("text")
         } else if v.get("template").is_some() {
-            ObjShape::Ignored("template (in a tile's collision objects)")
+            ObjShape::Ignored("template (in a JSON tileset of an XML map: not read)")
         } else if flag("ellipse") {
             ObjShape::Ellipse { width, height }
         } else if flag("capsule") {

@@ -21,10 +21,10 @@ pub(super) struct Template {
     tileset: Option<TilesetInfo>,
 }
 
-/// The templates of one map, each read once, relative to the map's folder.
-pub(super) struct Templates<'a> {
+/// The templates of one map (or JSON tileset), each read once, relative to
+/// its folder.
+pub(super) struct Templates {
     dir: PathBuf,
-    resources: &'a mut dyn Resources,
     cache: HashMap<PathBuf, Rc<Template>>,
     /// Polygon and polyline points copied out of templates so far.
     expanded: u64,
@@ -48,11 +48,10 @@ pub(super) struct Resolved {
 
 const WHAT: &str = "object template";
 
-impl<'a> Templates<'a> {
-    pub fn new(dir: &Path, resources: &'a mut dyn Resources) -> Templates<'a> {
+impl Templates {
+    pub fn new(dir: &Path) -> Templates {
         Templates {
             dir: dir.to_path_buf(),
-            resources,
             cache: HashMap::new(),
             expanded: 0,
         }
@@ -60,7 +59,11 @@ impl<'a> Templates<'a> {
 
     /// `v` itself if it is no template instance; else its template's object
     /// with `v`'s own fields over it (properties merged by name).
-    pub fn resolve(&mut self, v: &Value) -> Result<Resolved, ReadError> {
+    pub fn resolve(
+        &mut self,
+        v: &Value,
+        resources: &mut dyn Resources,
+    ) -> Result<Resolved, ReadError> {
         let Some(rel) = v.get("template").and_then(Value::as_str) else {
             return Ok(Resolved {
                 object: v.clone(),
@@ -72,7 +75,7 @@ impl<'a> Templates<'a> {
         let template = match self.cache.get(&path) {
             Some(t) => Rc::clone(t),
             None => {
-                let t = Rc::new(self.read(&path)?);
+                let t = Rc::new(read(&path, resources)?);
                 self.cache.insert(path.clone(), Rc::clone(&t));
                 t
             }
@@ -169,52 +172,51 @@ impl<'a> Templates<'a> {
             )),
         )
     }
+}
 
-    fn read(&mut self, path: &Path) -> Result<Template, ReadError> {
-        let bytes = self
-            .resources
-            .read(path)
-            .map_err(|e| ReadError::resource(path, WHAT, e))?;
-        let is_xml = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("tx"));
-        let (mut object, tileset) = if is_xml {
-            xml_template(&bytes)
-                .map_err(|m| ReadError::resource(path, WHAT, ReadError::Invalid(m)))?
-        } else {
-            json_template(&bytes).map_err(|e| ReadError::resource(path, WHAT, e))?
-        };
-        let tileset = match tileset {
-            None => None,
-            Some((firstgid, source)) => {
-                super::check_firstgid(firstgid)
-                    .map_err(|m| ReadError::resource(path, WHAT, ReadError::Syntax(m)))?;
-                let dir = path.parent().unwrap_or(Path::new(""));
-                Some(super::tmj::external_tileset(
-                    &dir.join(source),
-                    firstgid,
-                    self.resources,
-                )?)
-            }
-        };
-        // The polygon's points once, as the object's own reader takes them;
-        // the fields keep an empty one, so that the object stays a polygon.
-        let polygon = object.get("polygon").map(|_| {
-            let shape = super::shapes::Obj::of_json(&Value::Object(object.clone())).shape;
-            match shape {
-                super::shapes::ObjShape::Polygon(points) => Rc::new(points),
-                _ => Rc::new(Vec::new()),
-            }
-        });
-        if polygon.is_some() {
-            object.insert("polygon".into(), Value::Array(Vec::new()));
+/// A template file (`.tx` XML, else JSON), its tileset read.
+fn read(path: &Path, resources: &mut dyn Resources) -> Result<Template, ReadError> {
+    let bytes = resources
+        .read(path)
+        .map_err(|e| ReadError::resource(path, WHAT, e))?;
+    let is_xml = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("tx"));
+    let (mut object, tileset) = if is_xml {
+        xml_template(&bytes).map_err(|m| ReadError::resource(path, WHAT, ReadError::Invalid(m)))?
+    } else {
+        json_template(&bytes).map_err(|e| ReadError::resource(path, WHAT, e))?
+    };
+    let tileset = match tileset {
+        None => None,
+        Some((firstgid, source)) => {
+            super::check_firstgid(firstgid)
+                .map_err(|m| ReadError::resource(path, WHAT, ReadError::Syntax(m)))?;
+            let dir = path.parent().unwrap_or(Path::new(""));
+            Some(super::tmj::external_tileset(
+                &dir.join(source),
+                firstgid,
+                resources,
+            )?)
         }
-        Ok(Template {
-            object,
-            polygon,
-            tileset,
-        })
+    };
+    // The polygon's points once, as the object's own reader takes them;
+    // the fields keep an empty one, so that the object stays a polygon.
+    let polygon = object.get("polygon").map(|_| {
+        let shape = super::shapes::Obj::of_json(&Value::Object(object.clone())).shape;
+        match shape {
+            super::shapes::ObjShape::Polygon(points) => Rc::new(points),
+            _ => Rc::new(Vec::new()),
+        }
+    });
+    if polygon.is_some() {
+        object.insert("polygon".into(), Value::Array(Vec::new()));
     }
+    Ok(Template {
+        object,
+        polygon,
+        tileset,
+    })
 }
 
 /// A tileset reference: first gid, file.

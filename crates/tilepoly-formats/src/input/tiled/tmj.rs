@@ -1,6 +1,7 @@
 //! `.tmj` maps (Tiled's JSON form, which the `tiled` crate does not read) and
 //! `.tsj` external tilesets, with serde structs of our own.
 
+use super::template::{Resolved, Templates};
 use super::tmx::{tileset_info, tsx_tileset};
 use super::{
     check_chunk_at, check_firstgid, check_orthogonal, Bounds, Budget, Cells, Chunk, TileInfo,
@@ -8,6 +9,7 @@ use super::{
 };
 use crate::input::{Loaded, ReadError, ReadOptions, Resources};
 use serde::Deserialize;
+use std::collections::HashMap;
 use std::path::Path;
 
 #[derive(Deserialize)]
@@ -182,11 +184,14 @@ pub fn read_tmj(
         options.check_size(map.width as u64, map.height as u64)?;
     }
     let dir = source.parent().unwrap_or(Path::new(""));
+    let mut templates = super::template::Templates::new(dir);
     let mut tilesets = Vec::new();
     for ts in map.tilesets {
         check_firstgid(ts.firstgid).map_err(ReadError::Syntax)?;
         tilesets.push(match &ts.source {
-            None => ts.body.info(ts.firstgid),
+            None => ts
+                .body
+                .info(ts.firstgid, Some((&mut templates, &mut *resources)))?,
             Some(rel) => external_tileset(&dir.join(rel), ts.firstgid, resources)?,
         });
     }
@@ -194,7 +199,6 @@ pub fn read_tmj(
     let mut object_layers = Vec::new();
     let mut budget = Budget::default();
     let mut out = (&mut layers, &mut object_layers);
-    let mut templates = super::template::Templates::new(dir, resources);
     flatten(
         map.layers,
         (0.0, 0.0),
@@ -202,7 +206,7 @@ pub fn read_tmj(
         options,
         &mut budget,
         &mut out,
-        &mut templates,
+        (&mut templates, resources),
     )?;
     TileMap {
         width: map.width,
@@ -226,14 +230,10 @@ type ObjectLayers = Vec<super::ObjectLayer>;
 fn map_object(
     v: &serde_json::Value,
     offset: (f64, f64),
-    templates: &mut super::template::Templates,
+    (templates, resources): (&mut Templates, &mut dyn Resources),
 ) -> Result<super::MapObject, ReadError> {
-    let resolved = templates.resolve(v)?;
+    let (mut obj, resolved) = resolved_obj(v, templates, resources)?;
     let v = &resolved.object;
-    let mut obj = super::shapes::Obj::of_json(v);
-    if let Some(points) = &resolved.polygon {
-        obj.shape = super::shapes::ObjShape::Polygon(points.as_ref().clone());
-    }
     obj.x += offset.0;
     obj.y += offset.1;
     let raw = v
@@ -276,6 +276,24 @@ fn map_object(
     })
 }
 
+/// Templates and the resources they are read through.
+type TemplateReader<'a> = (&'a mut Templates, &'a mut dyn Resources);
+
+/// A Tiled JSON object as collision needs it, its template (if any) under
+/// its own fields.
+fn resolved_obj(
+    v: &serde_json::Value,
+    templates: &mut Templates,
+    resources: &mut dyn Resources,
+) -> Result<(super::shapes::Obj, Resolved), ReadError> {
+    let resolved = templates.resolve(v, resources)?;
+    let mut obj = super::shapes::Obj::of_json(&resolved.object);
+    if let Some(points) = &resolved.polygon {
+        obj.shape = super::shapes::ObjShape::Polygon(points.as_ref().clone());
+    }
+    Ok((obj, resolved))
+}
+
 /// Tile layers at any group depth, in document order, their data kept for
 /// decoding; and the object layers.
 fn flatten(
@@ -285,17 +303,25 @@ fn flatten(
     options: &ReadOptions,
     budget: &mut Budget,
     out: &mut (&mut Vec<TileLayer>, &mut ObjectLayers),
-    templates: &mut super::template::Templates,
+    (templates, resources): TemplateReader,
 ) -> Result<(), ReadError> {
     for l in layers {
         let offset = (offset.0 + l.offsetx, offset.1 + l.offsety);
         match l.kind.as_str() {
-            "group" => flatten(l.layers, offset, infinite, options, budget, out, templates)?,
+            "group" => flatten(
+                l.layers,
+                offset,
+                infinite,
+                options,
+                budget,
+                out,
+                (&mut *templates, &mut *resources),
+            )?,
             "objectgroup" => out.1.push(super::ObjectLayer {
                 objects: l
                     .objects
                     .iter()
-                    .map(|o| map_object(o, offset, templates))
+                    .map(|o| map_object(o, offset, (&mut *templates, &mut *resources)))
                     .collect::<Result<_, _>>()?,
                 name: l.name,
                 class: l.class,
@@ -367,8 +393,14 @@ fn flatten(
 }
 
 impl JTilesetBody {
-    /// What the tileset says, starting at `firstgid`.
-    fn info(mut self, firstgid: u32) -> TilesetInfo {
+    /// What the tileset says, starting at `firstgid`; its tiles' collision
+    /// objects that are template instances read with `templates` (else
+    /// ignored, with a warning where they are placed).
+    fn info(
+        mut self,
+        firstgid: u32,
+        mut templates: Option<TemplateReader>,
+    ) -> Result<TilesetInfo, ReadError> {
         let tile_size = (self.tilewidth, self.tileheight);
         if self.tilecount == 0 && self.image.is_some() {
             // As Tiled computes it: whole tiles between the margins.
@@ -408,44 +440,52 @@ impl JTilesetBody {
                 }
             }
         }
-        TilesetInfo {
+        let mut objects_of =
+            |g: Option<JObjectGroup>| -> Result<Vec<super::shapes::Obj>, ReadError> {
+                let Some(g) = g else {
+                    return Ok(Vec::new());
+                };
+                g.objects
+                    .iter()
+                    .map(|o| match templates.as_mut() {
+                        Some((t, r)) => resolved_obj(o, t, &mut **r).map(|(obj, _)| obj),
+                        None => Ok(super::shapes::Obj::of_json(o)),
+                    })
+                    .collect()
+            };
+        let mut tiles = HashMap::with_capacity(self.tiles.len());
+        for t in self.tiles {
+            let properties = t
+                .properties
+                .into_iter()
+                .filter_map(|p| value_text(&p.value).map(|v| (p.name, v)))
+                .collect();
+            let objects = objects_of(t.objectgroup)?;
+            let size = if t.imagewidth > 0 && t.imageheight > 0 {
+                (t.imagewidth as f64, t.imageheight as f64)
+            } else {
+                (tile_size.0 as f64, tile_size.1 as f64)
+            };
+            tiles.insert(
+                t.id,
+                TileInfo {
+                    properties,
+                    has_shapes: !objects.is_empty(),
+                    class: t.class,
+                    objects,
+                    size,
+                },
+            );
+        }
+        Ok(TilesetInfo {
             firstgid,
             name: self.name,
             tilecount: self.tilecount,
             tile_size: (tile_size.0 as f64, tile_size.1 as f64),
             collection: self.image.is_none(),
             unknown_size: false,
-            tiles: self
-                .tiles
-                .into_iter()
-                .map(|t| {
-                    let properties = t
-                        .properties
-                        .into_iter()
-                        .filter_map(|p| value_text(&p.value).map(|v| (p.name, v)))
-                        .collect();
-                    let objects: Vec<super::shapes::Obj> = t
-                        .objectgroup
-                        .map(|g| g.objects.iter().map(super::shapes::Obj::of_json).collect())
-                        .unwrap_or_default();
-                    let size = if t.imagewidth > 0 && t.imageheight > 0 {
-                        (t.imagewidth as f64, t.imageheight as f64)
-                    } else {
-                        (tile_size.0 as f64, tile_size.1 as f64)
-                    };
-                    (
-                        t.id,
-                        TileInfo {
-                            properties,
-                            has_shapes: !objects.is_empty(),
-                            class: t.class,
-                            objects,
-                            size,
-                        },
-                    )
-                })
-                .collect(),
-        }
+            tiles,
+        })
     }
 }
 
@@ -469,8 +509,11 @@ pub(super) fn external_tileset(
             tsx_tileset(path, adapted.bytes).map_err(|e| ReadError::resource(path, what, e))?;
         return Ok(tileset_info(&ts, firstgid, false));
     }
-    json_tileset(&bytes)
-        .map(|info| TilesetInfo { firstgid, ..info })
+    // Its tiles' templates relative to its own folder.
+    let mut templates = Templates::new(path.parent().unwrap_or(Path::new("")));
+    serde_json::from_slice::<JTilesetBody>(crate::input::strip_bom(&bytes))
+        .map_err(ReadError::json)
+        .and_then(|body| body.info(firstgid, Some((&mut templates, &mut *resources))))
         .map_err(|e| ReadError::resource(path, what, e))
 }
 
@@ -526,8 +569,8 @@ fn properties<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<JProperty>, 
 /// until the map sets it.
 pub(super) fn json_tileset(bytes: &[u8]) -> Result<TilesetInfo, ReadError> {
     serde_json::from_slice::<JTilesetBody>(crate::input::strip_bom(bytes))
-        .map(|body| body.info(0))
         .map_err(ReadError::json)
+        .and_then(|body| body.info(0, None))
 }
 
 fn value_text(v: &serde_json::Value) -> Option<String> {
