@@ -802,14 +802,23 @@ fn link(items: &Items, out: &mut Rings) {
                     .map(|t| yx_key(*t.0)),
             );
             keys.sort_unstable();
-            if keys.windows(2).any(|w| w[0] == w[1]) {
+            // The repeated ones, once each (sorted).
+            let mut w = 0;
+            for j in 1..keys.len() {
+                if keys[j] == keys[j - 1] && (w == 0 || keys[w - 1] != keys[j]) {
+                    keys[w] = keys[j];
+                    w += 1;
+                }
+            }
+            keys.truncate(w);
+            if !keys.is_empty() {
                 ring.points.clear();
                 ring.points.extend_from_slice(&out.points[at..]);
                 ring.multi.clear();
                 ring.multi.extend_from_slice(&out.multi[at..]);
                 out.points.truncate(at);
                 out.multi.truncate(at);
-                split(&ring.points, &ring.multi, out);
+                split(&ring.points, &ring.multi, &keys, out);
                 continue;
             }
         }
@@ -818,39 +827,19 @@ fn link(items: &Items, out: &mut Rings) {
 }
 
 /// A ring cut where it passes a point twice: each loop its own ring,
-/// appended to `out`. Only points marked `multi` can repeat.
-fn split(ring: &[Point], multi: &[bool], out: &mut Rings) {
-    let mut watched: Vec<Point> = ring
-        .iter()
-        .zip(multi)
-        .filter(|(_, &m)| m)
-        .map(|(&p, _)| p)
-        .collect();
-    watched.sort_unstable_by_key(|&p| yx_key(p));
-    let twice: Vec<Point> = watched
-        .windows(2)
-        .filter(|w| w[0] == w[1])
-        .map(|w| w[0])
-        .collect();
+/// appended to `out`. Only points marked `multi` can repeat; `twice` are
+/// those that do (their `yx_key`s, sorted), found by the caller.
+fn split(ring: &[Point], multi: &[bool], twice: &[u64], out: &mut Rings) {
     let push = |pts: &[(Point, bool)], out: &mut Rings| {
         out.points.extend(pts.iter().map(|t| t.0));
         out.multi.extend(pts.iter().map(|t| t.1));
         out.starts.push(out.points.len() as u32);
     };
-    if twice.is_empty() {
-        out.points.extend_from_slice(ring);
-        out.multi.extend_from_slice(multi);
-        out.starts.push(out.points.len() as u32);
-        return;
-    }
     let mut stack: Vec<(Point, bool)> = Vec::with_capacity(ring.len());
     // Where each watched point on the stack is (a few per ring).
     let mut at: Vec<(Point, usize)> = Vec::new();
     for (&p, &m) in ring.iter().zip(multi) {
-        let watch = m
-            && twice
-                .binary_search_by_key(&yx_key(p), |&q| yx_key(q))
-                .is_ok();
+        let watch = m && twice.binary_search(&yx_key(p)).is_ok();
         if watch {
             if let Some(&(_, i)) = at.iter().find(|e| e.0 == p) {
                 push(&stack[i..], out);

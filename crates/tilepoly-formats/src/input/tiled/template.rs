@@ -39,8 +39,9 @@ pub(super) const MAX_TEMPLATE_POINTS: u64 = 1 << 22;
 /// An instance of a template, resolved: the object, and the tile a tile
 /// object takes from the template's tileset (the instance did not set a
 /// tile of its own).
-pub(super) struct Resolved {
-    pub object: Value,
+pub(super) struct Resolved<'v> {
+    /// The object itself (borrowed when it is no template instance).
+    pub object: std::borrow::Cow<'v, Value>,
     /// The template's polygon, when the instance did not draw its own.
     pub polygon: Option<Rc<Vec<(f64, f64)>>>,
     pub tile: Option<TileInfo>,
@@ -59,14 +60,14 @@ impl Templates {
 
     /// `v` itself if it is no template instance; else its template's object
     /// with `v`'s own fields over it (properties merged by name).
-    pub fn resolve(
+    pub fn resolve<'v>(
         &mut self,
-        v: &Value,
+        v: &'v Value,
         resources: &mut dyn Resources,
-    ) -> Result<Resolved, ReadError> {
+    ) -> Result<Resolved<'v>, ReadError> {
         let Some(rel) = v.get("template").and_then(Value::as_str) else {
             return Ok(Resolved {
-                object: v.clone(),
+                object: std::borrow::Cow::Borrowed(v),
                 polygon: None,
                 tile: None,
             });
@@ -156,7 +157,7 @@ impl Templates {
             return Err(self.over(&path));
         }
         Ok(Resolved {
-            object: Value::Object(object),
+            object: std::borrow::Cow::Owned(Value::Object(object)),
             polygon,
             tile,
         })

@@ -233,7 +233,7 @@ fn map_object(
     (templates, resources): (&mut Templates, &mut dyn Resources),
 ) -> Result<super::MapObject, ReadError> {
     let (mut obj, resolved) = resolved_obj(v, templates, resources)?;
-    let v = &resolved.object;
+    let v: &serde_json::Value = &resolved.object;
     obj.x += offset.0;
     obj.y += offset.1;
     let raw = v
@@ -281,11 +281,11 @@ type TemplateReader<'a> = (&'a mut Templates, &'a mut dyn Resources);
 
 /// A Tiled JSON object as collision needs it, its template (if any) under
 /// its own fields.
-fn resolved_obj(
-    v: &serde_json::Value,
+fn resolved_obj<'v>(
+    v: &'v serde_json::Value,
     templates: &mut Templates,
     resources: &mut dyn Resources,
-) -> Result<(super::shapes::Obj, Resolved), ReadError> {
+) -> Result<(super::shapes::Obj, Resolved<'v>), ReadError> {
     let resolved = templates.resolve(v, resources)?;
     let mut obj = super::shapes::Obj::of_json(&resolved.object);
     if let Some(points) = &resolved.polygon {
