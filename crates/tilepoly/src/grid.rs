@@ -471,10 +471,19 @@ impl Grid {
     /// ```
     pub fn crop(&self, x: u32, y: u32, width: u32, height: u32) -> Result<Grid, GridError> {
         let mut out = Grid::new(width, height)?;
+        self.crop_into(x, y, &mut out);
+        Ok(out)
+    }
+
+    /// [`Grid::crop`] into `out`, a grid of the window's size, reusing its
+    /// words (a live map's chunks, `live.rs`).
+    pub(crate) fn crop_into(&self, x: u32, y: u32, out: &mut Grid) {
+        let (width, height) = (out.width, out.height);
         let rows = height.min(self.height.saturating_sub(y));
         let cols = width.min(self.width.saturating_sub(x));
         if cols == 0 {
-            return Ok(out);
+            out.bits.fill(0);
+            return;
         }
         let (shift, first) = (x % 64, (x / 64) as usize);
         for r in 0..rows {
@@ -499,7 +508,26 @@ impl Grid {
                 *w = 0;
             }
         }
-        Ok(out)
+        for r in rows..height {
+            out.row_mut(r).fill(0);
+        }
+    }
+
+    /// Resizes to `width × height`, every cell empty, keeping the words'
+    /// allocation. The size must be one [`Grid::new`] accepts.
+    pub(crate) fn reset(&mut self, width: u32, height: u32) {
+        debug_assert!(Self::check_size(width as u64, height as u64).is_ok());
+        self.width = width;
+        self.height = height;
+        self.words_per_row = (width as usize).div_ceil(64);
+        self.bits.clear();
+        self.bits.resize(self.words_per_row * height as usize, 0);
+    }
+
+    /// Whether any cell of the `width × height` window at (x, y) is solid
+    /// (the window within the grid).
+    pub(crate) fn any_in_rect(&self, x: u32, y: u32, width: u32, height: u32) -> bool {
+        (y..y + height).any(|r| self.any_in_row(r, x, x + width))
     }
 
     /// Number of packed words (`words_per_row × height`).
@@ -748,6 +776,30 @@ mod tests {
     fn row_grid(s: &str) -> Grid {
         let b: Vec<bool> = s.bytes().map(|c| c == b'#').collect();
         Grid::from_bools(b.len() as u32, 1, &b).unwrap()
+    }
+
+    #[test]
+    fn cropping_into_a_reused_grid_matches_a_fresh_crop() {
+        let g = Grid::from_fn(150, 40, |x, y| (x * 7 + y * 13) % 5 < 2).unwrap();
+        let mut out = Grid::new(0, 0).unwrap();
+        // Large then small windows, across word borders, some past the grid's edge.
+        for (x, y, w, h) in [
+            (0, 0, 150, 40),
+            (63, 5, 70, 9),
+            (1, 1, 3, 2),
+            (140, 35, 16, 16),
+            (70, 0, 1, 40),
+        ] {
+            out.reset(w, h);
+            g.crop_into(x, y, &mut out);
+            let fresh = g.crop(x, y, w, h).unwrap();
+            assert_eq!(out, fresh, "window {x},{y} {w}×{h}");
+            let any = (0..h).any(|r| (0..w).any(|c| g.get_i((x + c) as i64, (y + r) as i64)));
+            if x + w <= 150 && y + h <= 40 {
+                assert_eq!(g.any_in_rect(x, y, w, h), any);
+            }
+        }
+        assert!(!Grid::new(64, 8).unwrap().any_in_rect(0, 0, 64, 8));
     }
 
     #[test]

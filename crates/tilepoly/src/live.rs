@@ -51,6 +51,10 @@ fn pending_limit(width: u32, height: u32) -> usize {
     (cells / 64).clamp(4096, MAX_PENDING)
 }
 
+/// An update whose windows cover at least 1 / `WHOLE_TRACE_SHARE` of the
+/// map traces the whole grid and compares instead (`docs/live.md`).
+const WHOLE_TRACE_SHARE: u64 = 4;
+
 /// Side of the buckets that find a cell's polygon, in cells.
 const BUCKET: u32 = 32;
 
@@ -468,6 +472,8 @@ pub struct LiveMap {
     /// Scratch for chunks: a traced window, a ring moved to map coordinates,
     /// a ring's pieces.
     scratch: (crate::Outlines, Vec<Point>, Vec<(Point, Point, bool)>),
+    /// A chunk's cells, cropped for its trace (its words reused).
+    window: Grid,
 }
 
 impl LiveMap {
@@ -495,6 +501,7 @@ impl LiveMap {
             chunks_x,
             tracer: Tracer::new(),
             scratch: Default::default(),
+            window: Grid::new(0, 0).expect("an empty grid"),
         };
         if options.colliders.is_chunked() {
             let chunks_y = live.grid.height().div_ceil(cs);
@@ -885,6 +892,10 @@ impl LiveMap {
             touches.push(t);
         }
         let groups = self.groups(&cells, &touches);
+        if whole_trace_pays(&groups, self.grid.width(), self.grid.height()) {
+            self.rebuild(changes);
+            return;
+        }
         // Every polygon of the new grid made of a group's touched polygons'
         // cells or edited cells lies inside the group's window, and is one of
         // the window's own polygons: trace the window, keep those.
@@ -1046,29 +1057,40 @@ impl LiveMap {
         }
         let opts = self.outline_options();
         let traced = self.tracer.outlines(&self.grid, &opts);
-        let mut kept: BTreeSet<u32> = BTreeSet::new();
+        // Both lists are in canonical order (by first vertex, and no two
+        // polygons share one): walk them side by side.
+        let mut gone: Vec<u32> = Vec::new();
         let mut fresh: Vec<usize> = Vec::new();
+        let mut old = self.order.iter().map(|(&k, &s)| (k, s)).peekable();
         for (i, p) in traced.polygons().enumerate() {
-            let same = self.order.get(&p.outer()[0].yx()).copied().filter(|&s| {
-                let live = self.slots[s as usize]
-                    .as_ref()
-                    .expect("ordered slots are live");
-                live.flat.len() == p.rings().len()
-                    && live.flat.rings().zip(p.rings()).all(|(a, b)| a == b)
-            });
-            match same {
-                Some(s) => {
-                    kept.insert(s);
+            let first = p.outer()[0].yx();
+            while let Some(&(k, s)) = old.peek() {
+                if k >= first {
+                    break;
                 }
-                None => fresh.push(i),
+                gone.push(s);
+                old.next();
+            }
+            let same = match old.peek() {
+                Some(&(k, s)) if k == first => {
+                    old.next();
+                    let live = self.slots[s as usize]
+                        .as_ref()
+                        .expect("ordered slots are live");
+                    let same = live.flat.len() == p.rings().len()
+                        && live.flat.rings().zip(p.rings()).all(|(a, b)| a == b);
+                    if !same {
+                        gone.push(s);
+                    }
+                    same
+                }
+                _ => false,
+            };
+            if !same {
+                fresh.push(i);
             }
         }
-        let gone: Vec<u32> = self
-            .order
-            .values()
-            .copied()
-            .filter(|s| !kept.contains(s))
-            .collect();
+        gone.extend(old.map(|(_, s)| s));
         let mut removed: Vec<PolygonId> = gone.into_iter().map(|s| self.remove(s)).collect();
         removed.sort_unstable();
         changes.removed = removed;
@@ -1129,13 +1151,13 @@ impl LiveMap {
             cells: Rect::new(x0, y0, w, h),
             ..ChunkColliders::default()
         };
-        let window = self
-            .grid
-            .crop(x0, y0, w, h)
-            .expect("a window of the grid is a valid grid");
-        if window.count_solid() == 0 {
+        if !self.grid.any_in_rect(x0, y0, w, h) {
             return out;
         }
+        let mut window =
+            std::mem::replace(&mut self.window, Grid::new(0, 0).expect("an empty grid"));
+        window.reset(w, h);
+        self.grid.crop_into(x0, y0, &mut window);
         let off = Point::new(x0 as i32, y0 as i32);
         match self.options.colliders {
             Colliders::Polygons => {}
@@ -1173,8 +1195,24 @@ impl LiveMap {
                 }
             }
         }
+        self.window = window;
         out
     }
+}
+
+/// Whether the groups' windows together cover so much of a `width ×
+/// height` map that tracing it whole and comparing costs less than tracing
+/// them one by one and sorting out their polygons (a polygon spanning the
+/// map makes its group's window the whole map).
+fn whole_trace_pays(groups: &[Group], width: u32, height: u32) -> bool {
+    let covered: u64 = groups
+        .iter()
+        .map(|g| {
+            let [x0, y0, x1, y1] = g.window;
+            (x1 - x0) as u64 * (y1 - y0) as u64
+        })
+        .sum();
+    covered * WHOLE_TRACE_SHARE >= width as u64 * height as u64
 }
 
 /// Whether the rings of a polygon enclose the centre of cell (x, y): an
@@ -1310,6 +1348,49 @@ mod tests {
         assert_eq!((c.removed.len(), c.added.len()), (1, 2));
         // New ids, never reused.
         assert!(c.added.iter().all(|(id, _)| id.get() >= 4));
+        assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
+    }
+
+    #[test]
+    fn an_edit_of_a_polygon_spanning_the_map_traces_it_whole_and_keeps_the_others() {
+        // A frame around a 64 × 64 map, two blocks inside it.
+        let grid = Grid::from_fn(64, 64, |x, y| {
+            x == 0
+                || y == 0
+                || x == 63
+                || y == 63
+                || (30..33).contains(&x) && (30..33).contains(&y)
+                || (x, y) == (10, 10)
+        })
+        .unwrap();
+        let mut live = LiveMap::new(grid, &LiveOptions::default());
+        let frame = live.polygon_at(0, 0).unwrap();
+        let inner = [
+            live.polygon_at(31, 31).unwrap(),
+            live.polygon_at(10, 10).unwrap(),
+        ];
+        live.set(1, 1, true).unwrap(); // the frame's window is the whole map
+        let cells: Vec<(u32, u32)> = live.pending.keys().copied().collect();
+        let touches = vec![vec![live.old_slot(0, 1)]];
+        let groups = live.groups(&cells, &touches);
+        assert!(whole_trace_pays(&groups, 64, 64));
+        let c = live.update();
+        assert_eq!(c.removed, vec![frame]);
+        assert_eq!(c.added.len(), 1);
+        assert_eq!(
+            [
+                live.polygon_at(31, 31).unwrap(),
+                live.polygon_at(10, 10).unwrap()
+            ],
+            inner
+        );
+        assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
+        // Small windows are traced one by one.
+        live.set(20, 20, true).unwrap();
+        let cells: Vec<(u32, u32)> = live.pending.keys().copied().collect();
+        assert!(!whole_trace_pays(&live.groups(&cells, &[vec![]]), 64, 64));
+        let c = live.update();
+        assert_eq!((c.removed.len(), c.added.len()), (0, 1));
         assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
     }
 
