@@ -48,7 +48,7 @@ pub(crate) struct Polys {
 }
 
 impl Polys {
-    fn new() -> Polys {
+    pub(crate) fn new() -> Polys {
         Polys {
             ring_starts: vec![0],
             poly_starts: vec![0],
@@ -159,12 +159,20 @@ fn corner_bit((dx, dy): (u32, u32)) -> u8 {
 /// Pieces of boundary to link, in flat buffers: item `i` is
 /// `points[starts[i]..starts[i + 1]]` (two points for an edge, more for a
 /// chain of a traced ring between two places where it had to be cut).
-struct Items {
-    points: Vec<Point>,
-    starts: Vec<u32>,
+pub(crate) struct Items {
+    pub points: Vec<Point>,
+    pub starts: Vec<u32>,
 }
 
 impl Items {
+    /// No items.
+    pub(crate) fn new() -> Items {
+        Items {
+            points: Vec::new(),
+            starts: vec![0],
+        }
+    }
+
     fn len(&self) -> usize {
         self.starts.len() - 1
     }
@@ -180,8 +188,8 @@ impl Items {
 }
 
 /// A piece of a traced ring: from, to, and what it is.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Piece {
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub(crate) enum Piece {
     /// Along a side of a shaped cell: taken out (the side cancellation
     /// decides what of it stays).
     Local,
@@ -370,7 +378,8 @@ fn quiet(ring: &[Point], ctx: &Ctx) -> bool {
 
 /// The pieces of a ring `scan` cut as chains (each from a cut to the next,
 /// in ring order), appended to `items` on the sub-tile lattice.
-fn chains(pieces: &[(Point, Point, Piece)], ctx: &Ctx, items: &mut Items) {
+pub(crate) fn chains(pieces: &[(Point, Point, Piece)], k: u32, items: &mut Items) {
+    let up = |p: Point| Point::new(p.x << k, p.y << k);
     let m = pieces.len();
     // Start just after a local piece or at a break, so that every chain is whole.
     let s = match pieces.iter().position(|p| p.2 == Piece::Local) {
@@ -391,10 +400,10 @@ fn chains(pieces: &[(Point, Point, Piece)], ctx: &Ctx, items: &mut Items) {
             }
             _ => {
                 if !open {
-                    items.points.push(ctx.up(a));
+                    items.points.push(up(a));
                     open = true;
                 }
-                items.points.push(ctx.up(b));
+                items.points.push(up(b));
                 if kind == Piece::Break {
                     items.finish();
                     open = false;
@@ -502,7 +511,7 @@ pub(crate) fn union(
         let mut from = 0;
         for (ring, &(cut, end)) in poly.rings().zip(&ring_ends) {
             if cut {
-                chains(&ring_pieces[from..end], &ctx, &mut items);
+                chains(&ring_pieces[from..end], ctx.k, &mut items);
             } else {
                 fixed.points.extend(ring.iter().map(|&q| ctx.up(q)));
                 fixed.ring_starts.push(fixed.points.len() as u32);
@@ -663,13 +672,21 @@ pub(crate) fn cw_cmp(r: (i64, i64), a: (i64, i64), b: (i64, i64)) -> std::cmp::O
 /// Rings in a flat buffer, each point marked if several items start there
 /// (the only points where rings can meet, or a ring meet itself).
 #[derive(Default)]
-struct Rings {
+pub(crate) struct Rings {
     points: Vec<Point>,
     multi: Vec<bool>,
     starts: Vec<u32>,
 }
 
 impl Rings {
+    /// No rings.
+    pub(crate) fn new() -> Rings {
+        Rings {
+            starts: vec![0],
+            ..Rings::default()
+        }
+    }
+
     fn len(&self) -> usize {
         self.starts.len() - 1
     }
@@ -687,7 +704,7 @@ pub(crate) fn yx_key(p: Point) -> u64 {
 /// The items linked into rings (each once; at a point with several ways on,
 /// the first clockwise from the way in), each ring then split where it
 /// passes a point twice (each loop its own ring), appended to `out`.
-fn link(items: &Items, out: &mut Rings) {
+pub(crate) fn link(items: &Items, out: &mut Rings) {
     let n = items.len();
     let first = |i: usize| items.points[items.starts[i] as usize];
     let second = |i: usize| items.points[items.starts[i] as usize + 1];
@@ -860,7 +877,7 @@ fn split(ring: &[Point], multi: &[bool], twice: &[u64], out: &mut Rings) {
 /// `fixed` are rings kept whole (no point of them is marked). Collinear
 /// points are dropped except where two rings of one polygon touch (a
 /// vertex of both, as the tracer's pinches are).
-fn assign(rings: &Rings, fixed: &Polys, out: &mut Polys) {
+pub(crate) fn assign(rings: &Rings, fixed: &Polys, out: &mut Polys) {
     let nl = rings.len();
     let total = nl + fixed.ring_starts.len() - 1;
     let pts = |r: usize| -> &[Point] {
