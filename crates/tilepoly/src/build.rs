@@ -459,6 +459,13 @@ pub mod internals {
     use super::*;
     pub use crate::pieces::rects::RectStats;
 
+    /// A live map that re-makes every group of edits around its edits only
+    /// (`splice.rs`) and lists every polygon as wide, whatever their sizes,
+    /// so that small test maps take the paths large maps take.
+    pub fn live_map_on_every_path(grid: Grid, options: &crate::LiveOptions) -> crate::LiveMap {
+        crate::LiveMap::tuned(grid, options, crate::live::Tuning::EVERY_PATH)
+    }
+
     /// Hertel–Mehlhorn alone on every polygon, under a cap of `cap` corners.
     pub fn hertel_mehlhorn(grid: &Grid, connectivity: Connectivity, cap: usize) -> Pieces {
         let o = crate::outlines(

@@ -10,6 +10,7 @@ mod live;
 mod outline;
 mod pieces;
 mod shapes;
+mod splice;
 mod transform;
 
 #[cfg(feature = "internals")]

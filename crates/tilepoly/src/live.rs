@@ -14,6 +14,7 @@
 //!   chunk's border is left out), so nothing snags where chunks meet.
 
 use crate::geom::FlatRings;
+use crate::splice::{self, Windows};
 use crate::{
     BuildOptions, Connectivity, Grid, GridError, Mode, OutlineOptions, Point, Polygon, PolygonRef,
     Tracer, Transform, WorldRing,
@@ -54,6 +55,49 @@ fn pending_limit(width: u32, height: u32) -> usize {
 /// An update whose windows cover at least 1 / `WHOLE_TRACE_SHARE` of the
 /// map traces the whole grid and compares instead (`docs/live.md`).
 const WHOLE_TRACE_SHARE: u64 = 4;
+
+/// A group of edits whose window (the box of what they touch) has at least
+/// this many cells, and `SPLICE_SHARE` times its edits' own windows, is
+/// re-made around its edits only (`splice.rs`).
+const SPLICE_MIN_AREA: u64 = 1 << 16;
+const SPLICE_SHARE: u64 = 8;
+
+/// A polygon whose box meets more buckets than this is listed in
+/// `LiveMap::wide`, not in its buckets.
+const WIDE: u32 = 64;
+
+/// Whether a box of cells meets more than `limit` buckets.
+fn wide(bbox: [u32; 4], limit: u32) -> bool {
+    let [x0, y0, x1, y1] = bbox;
+    ((x1 - 1) / BUCKET - x0 / BUCKET + 1) * ((y1 - 1) / BUCKET - y0 / BUCKET + 1) > limit
+}
+
+/// Where a live map switches paths; measured ([`Tuning::MEASURED`]), or
+/// every path taken at once on small test maps.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Tuning {
+    /// [`SPLICE_MIN_AREA`].
+    pub splice_min_area: u64,
+    /// [`SPLICE_SHARE`].
+    pub splice_share: u64,
+    /// [`WIDE`].
+    pub wide: u32,
+}
+
+impl Tuning {
+    pub(crate) const MEASURED: Tuning = Tuning {
+        splice_min_area: SPLICE_MIN_AREA,
+        splice_share: SPLICE_SHARE,
+        wide: WIDE,
+    };
+    /// Every group spliced, every polygon listed wide.
+    #[cfg(feature = "internals")]
+    pub(crate) const EVERY_PATH: Tuning = Tuning {
+        splice_min_area: 0,
+        splice_share: 0,
+        wide: 0,
+    };
+}
 
 /// Side of the buckets that find a cell's polygon, in cells.
 const BUCKET: u32 = 32;
@@ -464,6 +508,9 @@ pub struct LiveMap {
     /// Per bucket of `BUCKET²` cells (row-major), the slots of the polygons
     /// whose bounding box meets it.
     buckets: Vec<Vec<u32>>,
+    /// The polygons whose boxes meet more than [`WIDE`] buckets, listed
+    /// here instead (a polygon spanning the map would be in every bucket).
+    wide: Vec<u32>,
     buckets_x: u32,
     // Chunks.
     chunks: Vec<ChunkColliders>,
@@ -472,6 +519,8 @@ pub struct LiveMap {
     /// Scratch for chunks: a traced window, a ring moved to map coordinates,
     /// a ring's pieces.
     scratch: (crate::Outlines, Vec<Point>, Vec<(Point, Point, bool)>),
+    splice_scratch: crate::splice::Scratch,
+    tuning: Tuning,
     /// A chunk's cells, cropped for its trace (its words reused).
     window: Grid,
 }
@@ -479,6 +528,11 @@ pub struct LiveMap {
 impl LiveMap {
     /// A live map of `grid`, its colliders built at once.
     pub fn new(grid: Grid, options: &LiveOptions) -> LiveMap {
+        Self::tuned(grid, options, Tuning::MEASURED)
+    }
+
+    /// [`LiveMap::new`] with the given paths' thresholds.
+    pub(crate) fn tuned(grid: Grid, options: &LiveOptions, tuning: Tuning) -> LiveMap {
         let options = options.with_chunk_size(options.chunk_size);
         let cs = options.chunk_size;
         let chunks_x = grid.width().div_ceil(cs);
@@ -488,6 +542,7 @@ impl LiveMap {
                 (grid.width().div_ceil(BUCKET) * grid.height().div_ceil(BUCKET)) as usize
             ],
             buckets_x: grid.width().div_ceil(BUCKET),
+            wide: Vec::new(),
             grid,
             options,
             pending: BTreeMap::new(),
@@ -502,6 +557,8 @@ impl LiveMap {
             tracer: Tracer::new(),
             scratch: Default::default(),
             window: Grid::new(0, 0).expect("an empty grid"),
+            splice_scratch: Default::default(),
+            tuning,
         };
         if options.colliders.is_chunked() {
             let chunks_y = live.grid.height().div_ceil(cs);
@@ -718,7 +775,8 @@ impl LiveMap {
         use std::mem::size_of;
         let grid = self.grid.words_len() * 8;
         let buckets = self.buckets.capacity() * size_of::<Vec<u32>>()
-            + self.buckets.iter().map(|b| b.capacity() * 4).sum::<usize>();
+            + self.buckets.iter().map(|b| b.capacity() * 4).sum::<usize>()
+            + self.wide.capacity() * 4;
         // BTreeMap and HashMap entries with their keys, values and overhead.
         let maps = self.order.len() * 32 + self.by_id.capacity() * 24 + self.pending.len() * 32;
         let mut output =
@@ -764,7 +822,9 @@ impl LiveMap {
     /// whose rings enclose its centre; the largest needs no test, since
     /// exactly one holds a solid cell.
     fn old_slot(&self, x: u32, y: u32) -> u32 {
-        let bucket = &self.buckets[((y / BUCKET) * self.buckets_x + x / BUCKET) as usize];
+        let bucket = self.buckets[((y / BUCKET) * self.buckets_x + x / BUCKET) as usize]
+            .iter()
+            .chain(&self.wide);
         let live = |s: u32| {
             self.slots[s as usize]
                 .as_ref()
@@ -776,13 +836,12 @@ impl LiveMap {
         };
         // The candidate with the most vertices (ties: the lowest slot).
         let largest = bucket
-            .iter()
+            .clone()
             .filter(|s| holds(s))
             .max_by_key(|&&s| (live(s).flat.points.len(), std::cmp::Reverse(s)))
             .copied()
             .expect("a solid cell lies in some polygon's box");
         bucket
-            .iter()
             .filter(|s| holds(s))
             .copied()
             .find(|&s| s != largest && encloses(&live(s).flat, x, y))
@@ -810,8 +869,12 @@ impl LiveMap {
                 self.slots.len() as u32 - 1
             }
         };
-        for b in self.buckets_of(live.bbox) {
-            self.buckets[b].push(slot);
+        if wide(live.bbox, self.tuning.wide) {
+            self.wide.push(slot);
+        } else {
+            for b in self.buckets_of(live.bbox) {
+                self.buckets[b].push(slot);
+            }
         }
         self.order.insert(live.first(), slot);
         self.by_id.insert(id, slot);
@@ -842,10 +905,16 @@ impl LiveMap {
         let live = self.slots[slot as usize]
             .take()
             .expect("removed slots are live");
-        for b in self.buckets_of(live.bbox) {
-            let list = &mut self.buckets[b];
-            if let Some(k) = list.iter().position(|&s| s == slot) {
-                list.swap_remove(k);
+        if wide(live.bbox, self.tuning.wide) {
+            if let Some(k) = self.wide.iter().position(|&s| s == slot) {
+                self.wide.swap_remove(k);
+            }
+        } else {
+            for b in self.buckets_of(live.bbox) {
+                let list = &mut self.buckets[b];
+                if let Some(k) = list.iter().position(|&s| s == slot) {
+                    list.swap_remove(k);
+                }
             }
         }
         self.order.remove(&live.first());
@@ -892,7 +961,35 @@ impl LiveMap {
             touches.push(t);
         }
         let groups = self.groups(&cells, &touches);
-        if whole_trace_pays(&groups, self.grid.width(), self.grid.height()) {
+        // With 4-connectivity, a group whose window is much larger than its
+        // edits is re-made around its edits only (`splice`).
+        let local: Vec<Option<Windows>> = groups
+            .iter()
+            .map(|g| {
+                if self.options.connectivity != Connectivity::Four {
+                    return None;
+                }
+                let [x0, y0, x1, y1] = g.window;
+                let area = (x1 - x0) as u64 * (y1 - y0) as u64;
+                if area < self.tuning.splice_min_area {
+                    return None;
+                }
+                let windows = Windows::around(g.cells.iter().map(|&(y, x)| (x, y)));
+                (windows.area() * self.tuning.splice_share <= area).then_some(windows)
+            })
+            .collect();
+        let covered: u64 = groups
+            .iter()
+            .zip(&local)
+            .map(|(g, l)| match l {
+                Some(w) => w.area(),
+                None => {
+                    let [x0, y0, x1, y1] = g.window;
+                    (x1 - x0) as u64 * (y1 - y0) as u64
+                }
+            })
+            .sum();
+        if whole_trace_pays(covered, self.grid.width(), self.grid.height()) {
             self.rebuild(changes);
             return;
         }
@@ -902,7 +999,11 @@ impl LiveMap {
         let opts = self.outline_options();
         let mut fresh: Vec<((i32, i32), Polygon)> = Vec::new();
         let mut touched_all: BTreeSet<u32> = BTreeSet::new();
-        for group in &groups {
+        for (group, local) in groups.iter().zip(&local) {
+            if let Some(windows) = local {
+                self.splice_group(windows, &group.touched, &mut fresh, &mut touched_all);
+                continue;
+            }
             let [x0, y0, x1, y1] = group.window;
             let window = self
                 .grid
@@ -938,6 +1039,67 @@ impl LiveMap {
             let id = self.insert_owned(&polygon);
             changes.added.push((id, polygon));
         }
+    }
+
+    /// Re-makes the polygons with a cell in `windows` and the `touched` ones
+    /// (`splice`): those that changed go to `gone`, their new forms to `fresh`;
+    /// the others keep their ids.
+    fn splice_group(
+        &mut self,
+        windows: &Windows,
+        touched: &BTreeSet<u32>,
+        fresh: &mut Vec<((i32, i32), Polygon)>,
+        gone: &mut BTreeSet<u32>,
+    ) {
+        // The polygons with a cell in a window (by their boxes: more is only slower).
+        let mut old: BTreeSet<u32> = touched.clone();
+        let (w, h) = (self.grid.width() as i32, self.grid.height() as i32);
+        for r in &windows.rects {
+            let c = [r[0].max(0), r[1].max(0), r[2].min(w), r[3].min(h)];
+            if c[0] >= c[2] || c[1] >= c[3] {
+                continue;
+            }
+            let cells = [c[0] as u32, c[1] as u32, c[2] as u32, c[3] as u32];
+            for b in self.buckets_of(cells) {
+                for &slot in self.buckets[b].iter().chain(&self.wide) {
+                    let bb = self.slots[slot as usize].as_ref().expect("live").bbox;
+                    if bb[0] < cells[2] && cells[0] < bb[2] && bb[1] < cells[3] && cells[1] < bb[3]
+                    {
+                        old.insert(slot);
+                    }
+                }
+            }
+        }
+        let made = splice::splice(
+            &self.grid,
+            old.iter()
+                .map(|&s| &self.slots[s as usize].as_ref().expect("live").flat),
+            windows,
+            &mut self.tracer,
+            &mut self.splice_scratch,
+        );
+        let mut kept: BTreeSet<u32> = BTreeSet::new();
+        for polygon in made {
+            let first = polygon.outer[0].yx();
+            let same = self.order.get(&first).copied().filter(|s| {
+                old.contains(s) && {
+                    let live = self.slots[*s as usize].as_ref().expect("live");
+                    live.flat.len() == 1 + polygon.holes.len()
+                        && live
+                            .flat
+                            .rings()
+                            .zip(std::iter::once(&polygon.outer).chain(&polygon.holes))
+                            .all(|(a, b)| a == &b[..])
+                }
+            });
+            match same {
+                Some(s) => {
+                    kept.insert(s);
+                }
+                None => fresh.push((first, polygon)),
+            }
+        }
+        gone.extend(old.difference(&kept).copied());
     }
 
     /// Groups edited cells whose new polygons may meet: cells touching the
@@ -993,10 +1155,11 @@ impl LiveMap {
                     e[3].max(b[3]),
                 ];
             }
-            // Buckets of 64 × 64 cells: windows meeting in a bucket are compared.
+            // Buckets of 64 × 64 cells: windows meeting in a bucket are
+            // compared (one window meets none).
             let mut buckets: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
             let mut merged = false;
-            for (&r, b) in &rects {
+            for (&r, b) in rects.iter().filter(|_| rects.len() > 1) {
                 let grown = [
                     b[0].saturating_sub(1),
                     b[1].saturating_sub(1),
@@ -1204,14 +1367,7 @@ impl LiveMap {
 /// height` map that tracing it whole and comparing costs less than tracing
 /// them one by one and sorting out their polygons (a polygon spanning the
 /// map makes its group's window the whole map).
-fn whole_trace_pays(groups: &[Group], width: u32, height: u32) -> bool {
-    let covered: u64 = groups
-        .iter()
-        .map(|g| {
-            let [x0, y0, x1, y1] = g.window;
-            (x1 - x0) as u64 * (y1 - y0) as u64
-        })
-        .sum();
+fn whole_trace_pays(covered: u64, width: u32, height: u32) -> bool {
     covered * WHOLE_TRACE_SHARE >= width as u64 * height as u64
 }
 
@@ -1352,8 +1508,11 @@ mod tests {
     }
 
     #[test]
-    fn an_edit_of_a_polygon_spanning_the_map_traces_it_whole_and_keeps_the_others() {
-        // A frame around a 64 × 64 map, two blocks inside it.
+    fn an_edit_of_a_polygon_spanning_the_map_keeps_the_others() {
+        // A frame around a 64 × 64 map, two blocks inside it. An edit beside
+        // the frame makes its group's window the whole map: with
+        // 4-connectivity the frame is re-made around the edit (`splice`),
+        // with 8 the map is traced whole and compared.
         let grid = Grid::from_fn(64, 64, |x, y| {
             x == 0
                 || y == 0
@@ -1363,35 +1522,32 @@ mod tests {
                 || (x, y) == (10, 10)
         })
         .unwrap();
-        let mut live = LiveMap::new(grid, &LiveOptions::default());
-        let frame = live.polygon_at(0, 0).unwrap();
-        let inner = [
-            live.polygon_at(31, 31).unwrap(),
-            live.polygon_at(10, 10).unwrap(),
-        ];
-        live.set(1, 1, true).unwrap(); // the frame's window is the whole map
-        let cells: Vec<(u32, u32)> = live.pending.keys().copied().collect();
-        let touches = vec![vec![live.old_slot(0, 1)]];
-        let groups = live.groups(&cells, &touches);
-        assert!(whole_trace_pays(&groups, 64, 64));
-        let c = live.update();
-        assert_eq!(c.removed, vec![frame]);
-        assert_eq!(c.added.len(), 1);
-        assert_eq!(
-            [
+        for c in [Connectivity::Four, Connectivity::Eight] {
+            let mut live = LiveMap::new(grid.clone(), &LiveOptions::default().with_connectivity(c));
+            let frame = live.polygon_at(0, 0).unwrap();
+            let inner = [
                 live.polygon_at(31, 31).unwrap(),
-                live.polygon_at(10, 10).unwrap()
-            ],
-            inner
-        );
-        assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
-        // Small windows are traced one by one.
-        live.set(20, 20, true).unwrap();
-        let cells: Vec<(u32, u32)> = live.pending.keys().copied().collect();
-        assert!(!whole_trace_pays(&live.groups(&cells, &[vec![]]), 64, 64));
-        let c = live.update();
-        assert_eq!((c.removed.len(), c.added.len()), (0, 1));
-        assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
+                live.polygon_at(10, 10).unwrap(),
+            ];
+            live.set(1, 1, true).unwrap();
+            let changes = live.update();
+            assert_eq!(changes.removed, vec![frame]);
+            assert_eq!(changes.added.len(), 1);
+            let now_inner = [
+                live.polygon_at(31, 31).unwrap(),
+                live.polygon_at(10, 10).unwrap(),
+            ];
+            assert_eq!(now_inner, inner);
+            assert_eq!(now(&live), fresh(live.grid(), c));
+            // The frame cut through, then joined to the block: one polygon.
+            live.set(0, 20, false).unwrap();
+            live.fill(Rect::new(1, 31, 29, 1), true).unwrap();
+            let changes = live.update();
+            assert_eq!(changes.added.len(), 1);
+            assert_eq!(changes.removed.len(), 2);
+            assert_eq!(now(&live), fresh(live.grid(), c));
+            assert_eq!(live.polygon_at(10, 10).unwrap(), inner[1]);
+        }
     }
 
     #[test]

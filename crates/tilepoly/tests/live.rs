@@ -104,7 +104,22 @@ fn check_update(
 
 /// Runs `script` (edits, an update after each batch) on `grid`, checking every update.
 fn run_polygons(grid: Grid, c: Connectivity, script: &[Vec<Edit>]) {
-    let mut live = LiveMap::new(grid, &LiveOptions::default().with_connectivity(c));
+    run_polygons_of(
+        LiveMap::new(grid, &LiveOptions::default().with_connectivity(c)),
+        script,
+    );
+}
+
+/// As [`run_polygons`], every group of edits re-made around its edits only
+/// (with 4-connectivity) and every polygon listed as wide: what large maps
+/// do when a polygon is much larger than the edits (`docs/live.md`).
+fn run_spliced(grid: Grid, c: Connectivity, script: &[Vec<Edit>]) {
+    let opts = LiveOptions::default().with_connectivity(c);
+    let live = tilepoly::internals::live_map_on_every_path(grid, &opts);
+    run_polygons_of(live, script);
+}
+
+fn run_polygons_of(mut live: LiveMap, script: &[Vec<Edit>]) {
     let mut seen = None;
     let mut before: BTreeMap<PolygonId, Polygon> = live
         .polygons()
@@ -273,6 +288,11 @@ proptest! {
     }
 
     #[test]
+    fn spliced_polygons_equal_fresh_traces((g, script) in map_and_script(), c in conn()) {
+        run_spliced(g, c, &script);
+    }
+
+    #[test]
     fn chunk_chains_equal_fresh_chunks((g, script) in map_and_script(), c in conn(), size in 1..9u32) {
         run_chunks(g, c, Colliders::ChunkChains, size, &script);
     }
@@ -338,6 +358,7 @@ fn real_map_grids_edited_at_random() {
         };
         let script = script_for(&g, 12, i as u64);
         run_polygons(g.clone(), c, &script);
+        run_spliced(g.clone(), c, &script);
         run_chunks(g, c, Colliders::ChunkChains, 16, &script);
     }
 }
@@ -349,6 +370,7 @@ fn generated_maps_edited_at_random() {
         for c in [Connectivity::Four, Connectivity::Eight] {
             let script = script_for(&g, 20, 9);
             run_polygons(g.clone(), c, &script);
+            run_spliced(g.clone(), c, &script);
             run_chunks(g.clone(), c, Colliders::ChunkChains, 32, &script);
             run_chunks(
                 g.clone(),
