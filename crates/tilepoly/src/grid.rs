@@ -479,6 +479,26 @@ impl Grid {
     /// words (a live map's chunks, `live.rs`).
     pub(crate) fn crop_into(&self, x: u32, y: u32, out: &mut Grid) {
         let (width, height) = (out.width, out.height);
+        if width <= 64 && x + width <= self.width && y + height <= self.height {
+            // One word per row (a live map's chunks): two reads, a shift, a mask.
+            let (shift, first) = (x % 64, (x / 64) as usize);
+            let mask = if width == 64 {
+                u64::MAX
+            } else {
+                (1u64 << width) - 1
+            };
+            let wpr = self.words_per_row;
+            let spill = shift != 0 && first + 1 < wpr;
+            for (r, dst) in out.bits.iter_mut().enumerate() {
+                let at = (y as usize + r) * wpr + first;
+                let mut word = self.bits[at] >> shift;
+                if spill {
+                    word |= self.bits[at + 1] << (64 - shift);
+                }
+                *dst = word & mask;
+            }
+            return;
+        }
         let rows = height.min(self.height.saturating_sub(y));
         let cols = width.min(self.width.saturating_sub(x));
         if cols == 0 {
@@ -522,6 +542,11 @@ impl Grid {
         self.words_per_row = (width as usize).div_ceil(64);
         self.bits.clear();
         self.bits.resize(self.words_per_row * height as usize, 0);
+    }
+
+    /// Whether no cell is solid.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.bits.iter().all(|&w| w == 0)
     }
 
     /// Whether any cell of the `width × height` window at (x, y) is solid

@@ -521,6 +521,8 @@ pub struct LiveMap {
     scratch: (crate::Outlines, Vec<Point>, Vec<(Point, Point, bool)>),
     splice_scratch: crate::splice::Scratch,
     tuning: Tuning,
+    /// A chunk's chains as an update builds them.
+    flat: FlatChains,
     /// A chunk's cells, cropped for its trace (its words reused).
     window: Grid,
 }
@@ -557,6 +559,7 @@ impl LiveMap {
             tracer: Tracer::new(),
             scratch: Default::default(),
             window: Grid::new(0, 0).expect("an empty grid"),
+            flat: FlatChains::default(),
             splice_scratch: Default::default(),
             tuning,
         };
@@ -1293,11 +1296,50 @@ impl LiveMap {
 
     /// Rebuilds chunk (cx, cy) and lists it in `changes` if it differs.
     fn refresh_chunk(&mut self, cx: u32, cy: u32, changes: &mut Changes) {
-        let new = self.chunk(cx, cy);
         let i = (cy * self.chunks_x + cx) as usize;
+        if self.options.colliders == Colliders::ChunkChains {
+            // Built in the flat buffers first: an unchanged chunk allocates nothing.
+            self.chains_into(cx, cy);
+            if self.flat.same_as(&self.chunks[i].chains) {
+                return;
+            }
+            let old = &mut self.chunks[i];
+            old.chains = self.flat.to_chains();
+            changes.chunks.push(old.clone());
+            return;
+        }
+        let new = self.chunk(cx, cy);
         if self.chunks[i] != new {
             self.chunks[i] = new.clone();
             changes.chunks.push(new);
+        }
+    }
+
+    /// Chunk (cx, cy)'s chains from the current grid, into `self.flat`.
+    fn chains_into(&mut self, cx: u32, cy: u32) {
+        let cs = self.options.chunk_size;
+        let (x0, y0) = (cx * cs, cy * cs);
+        let (w, h) = (
+            cs.min(self.grid.width() - x0),
+            cs.min(self.grid.height() - y0),
+        );
+        self.flat.clear();
+        self.window.reset(w, h);
+        self.grid.crop_into(x0, y0, &mut self.window);
+        if self.window.is_empty() {
+            return;
+        }
+        let opts = self.outline_options();
+        let (traced, moved, pieces) = &mut self.scratch;
+        self.tracer.outlines_into(&self.window, &opts, traced);
+        let bounds = [x0 as i32, y0 as i32, (x0 + w) as i32, (y0 + h) as i32];
+        for ring in traced.rings() {
+            moved.clear();
+            moved.extend(
+                ring.iter()
+                    .map(|&p| Point::new(p.x + x0 as i32, p.y + y0 as i32)),
+            );
+            split_ring(&self.grid, moved, bounds, pieces, &mut self.flat);
         }
     }
 
@@ -1314,6 +1356,11 @@ impl LiveMap {
             cells: Rect::new(x0, y0, w, h),
             ..ChunkColliders::default()
         };
+        if self.options.colliders == Colliders::ChunkChains {
+            self.chains_into(cx, cy);
+            out.chains = self.flat.to_chains();
+            return out;
+        }
         if !self.grid.any_in_rect(x0, y0, w, h) {
             return out;
         }
@@ -1323,18 +1370,8 @@ impl LiveMap {
         self.grid.crop_into(x0, y0, &mut window);
         let off = Point::new(x0 as i32, y0 as i32);
         match self.options.colliders {
-            Colliders::Polygons => {}
-            Colliders::ChunkChains => {
-                let opts = self.outline_options();
-                let (traced, moved, pieces) = &mut self.scratch;
-                self.tracer.outlines_into(&window, &opts, traced);
-                let bounds = [x0 as i32, y0 as i32, (x0 + w) as i32, (y0 + h) as i32];
-                for ring in traced.rings() {
-                    moved.clear();
-                    moved.extend(ring.iter().map(|&p| Point::new(p.x + off.x, p.y + off.y)));
-                    split_ring(&self.grid, moved, bounds, pieces, &mut out.chains);
-                }
-            }
+            // Chains are made above; polygons have no chunks.
+            Colliders::Polygons | Colliders::ChunkChains => {}
             Colliders::ChunkPieces(mode) => {
                 let opts = BuildOptions::default()
                     .with_mode(mode)
@@ -1396,7 +1433,7 @@ fn split_ring(
     ring: &[Point],
     bounds: [i32; 4],
     pieces: &mut Vec<(Point, Point, bool)>,
-    out: &mut Vec<Chain>,
+    out: &mut FlatChains,
 ) {
     let [x0, y0, x1, y1] = bounds;
     // Pieces of edges: (from, to, kept).
@@ -1446,32 +1483,76 @@ fn split_ring(
         pieces.push((from, b, kept.unwrap_or(true)));
     }
     let Some(cut) = pieces.iter().position(|p| !p.2) else {
-        out.push(Chain {
-            points: ring.to_vec(),
-            closed: true,
-        });
+        out.points.extend_from_slice(ring);
+        out.end(true);
         return;
     };
-    let mut chain: Vec<Point> = Vec::new();
+    let mut open = false;
     for k in 1..=pieces.len() {
         let (from, to, keep) = pieces[(cut + k) % pieces.len()];
         if keep {
-            if chain.is_empty() {
-                chain.push(from);
+            if !open {
+                out.points.push(from);
+                open = true;
             }
-            chain.push(to);
-        } else if !chain.is_empty() {
-            out.push(Chain {
-                points: std::mem::take(&mut chain),
-                closed: false,
-            });
+            out.points.push(to);
+        } else if open {
+            out.end(false);
+            open = false;
         }
     }
-    if !chain.is_empty() {
-        out.push(Chain {
-            points: chain,
-            closed: false,
-        });
+    if open {
+        out.end(false);
+    }
+}
+
+/// A chunk's chains in flat buffers, reused from chunk to chunk: what an
+/// update builds before it knows whether the chunk changed.
+#[derive(Default, Debug)]
+struct FlatChains {
+    points: Vec<Point>,
+    /// Per chain: where its points end, and whether it is closed.
+    ends: Vec<(u32, bool)>,
+}
+
+impl FlatChains {
+    fn clear(&mut self) {
+        self.points.clear();
+        self.ends.clear();
+    }
+
+    /// Ends the chain begun after the last one.
+    fn end(&mut self, closed: bool) {
+        self.ends.push((self.points.len() as u32, closed));
+    }
+
+    fn chains(&self) -> impl ExactSizeIterator<Item = (&[Point], bool)> + '_ {
+        self.ends.iter().enumerate().map(|(i, &(e, closed))| {
+            let s = if i == 0 {
+                0
+            } else {
+                self.ends[i - 1].0 as usize
+            };
+            (&self.points[s..e as usize], closed)
+        })
+    }
+
+    /// Whether these are exactly `chains`.
+    fn same_as(&self, chains: &[Chain]) -> bool {
+        self.ends.len() == chains.len()
+            && self
+                .chains()
+                .zip(chains)
+                .all(|((p, closed), c)| closed == c.closed && p == &c.points[..])
+    }
+
+    fn to_chains(&self) -> Vec<Chain> {
+        self.chains()
+            .map(|(p, closed)| Chain {
+                points: p.to_vec(),
+                closed,
+            })
+            .collect()
     }
 }
 
