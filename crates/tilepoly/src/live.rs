@@ -1082,24 +1082,31 @@ impl LiveMap {
             &mut self.splice_scratch,
         );
         let mut kept: BTreeSet<u32> = BTreeSet::new();
-        for polygon in made {
-            let first = polygon.outer[0].yx();
+        for p in 0..made.num_polygons() {
+            let rings = made.rings_of(p);
+            let first = made.ring(rings[0])[0].yx();
             let same = self.order.get(&first).copied().filter(|s| {
                 old.contains(s) && {
                     let live = self.slots[*s as usize].as_ref().expect("live");
-                    live.flat.len() == 1 + polygon.holes.len()
+                    live.flat.len() == rings.len()
                         && live
                             .flat
                             .rings()
-                            .zip(std::iter::once(&polygon.outer).chain(&polygon.holes))
-                            .all(|(a, b)| a == &b[..])
+                            .zip(rings)
+                            .all(|(a, &r)| a == made.ring(r))
                 }
             });
             match same {
                 Some(s) => {
                     kept.insert(s);
                 }
-                None => fresh.push((first, polygon)),
+                None => {
+                    let polygon = Polygon {
+                        outer: made.ring(rings[0]).to_vec(),
+                        holes: rings[1..].iter().map(|&r| made.ring(r).to_vec()).collect(),
+                    };
+                    fresh.push((first, polygon));
+                }
             }
         }
         gone.extend(old.difference(&kept).copied());
@@ -1110,33 +1117,24 @@ impl LiveMap {
     /// bounding boxes of what they touch, grown by a cell) overlap. A new
     /// polygon never reaches past its group's window.
     fn groups(&self, cells: &[(u32, u32)], touches: &[Vec<u32>]) -> Vec<Group> {
+        use crate::splice::{find, union};
         let n = cells.len();
         let mut parent: Vec<usize> = (0..n).collect();
-        fn find(parent: &mut [usize], mut i: usize) -> usize {
-            while parent[i] != i {
-                parent[i] = parent[parent[i]];
-                i = parent[i];
-            }
-            i
-        }
-        fn union(parent: &mut [usize], a: usize, b: usize) -> bool {
-            let (ra, rb) = (find(parent, a), find(parent, b));
-            if ra != rb {
-                parent[ra.max(rb)] = ra.min(rb);
-            }
-            ra != rb
-        }
-        // Cells touching the same polygon.
-        let mut first_of: HashMap<u32, usize> = HashMap::new();
-        for (i, t) in touches.iter().enumerate() {
-            for &s in t {
-                let f = *first_of.entry(s).or_insert(i);
-                union(&mut parent, f, i);
+        // Cells touching the same polygon: (slot, cell) pairs, sorted.
+        let mut by_slot: Vec<(u32, usize)> = touches
+            .iter()
+            .enumerate()
+            .flat_map(|(i, t)| t.iter().map(move |&s| (s, i)))
+            .collect();
+        by_slot.sort_unstable();
+        for w in by_slot.windows(2) {
+            if w[0].0 == w[1].0 {
+                union(&mut parent, w[0].1, w[1].1);
             }
         }
         // Then windows that overlap, until none do.
         loop {
-            let mut rects: BTreeMap<usize, [u32; 4]> = BTreeMap::new();
+            let mut rects: Vec<Option<[u32; 4]>> = vec![None; n];
             for i in 0..n {
                 let r = find(&mut parent, i);
                 let (y, x) = cells[i];
@@ -1150,7 +1148,7 @@ impl LiveMap {
                         b[3].max(bb[3]),
                     ];
                 }
-                let e = rects.entry(r).or_insert(b);
+                let e = rects[r].get_or_insert(b);
                 *e = [
                     e[0].min(b[0]),
                     e[1].min(b[1]),
@@ -1158,40 +1156,43 @@ impl LiveMap {
                     e[3].max(b[3]),
                 ];
             }
-            // Buckets of 64 × 64 cells: windows meeting in a bucket are
-            // compared (one window meets none).
-            let mut buckets: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+            let roots: Vec<usize> = (0..n).filter(|&i| rects[i].is_some()).collect();
+            // Windows grown by a cell that meet a window are merged: found
+            // through buckets (one window meets none).
             let mut merged = false;
-            for (&r, b) in rects.iter().filter(|_| rects.len() > 1) {
-                let grown = [
-                    b[0].saturating_sub(1),
-                    b[1].saturating_sub(1),
-                    b[2] + 1,
-                    b[3] + 1,
-                ];
-                for by in grown[1] / 64..=(grown[3] - 1) / 64 {
-                    for bx in grown[0] / 64..=(grown[2] - 1) / 64 {
-                        let list = buckets.entry((bx, by)).or_default();
-                        for &other in list.iter() {
-                            let o = rects[&other];
-                            let meet = grown[0] < o[2]
-                                && o[0] < grown[2]
-                                && grown[1] < o[3]
-                                && o[1] < grown[3];
-                            if meet && union(&mut parent, r, other) {
-                                merged = true;
-                            }
-                        }
-                        list.push(r);
+            if roots.len() > 1 {
+                let grown: Vec<[i32; 4]> = roots
+                    .iter()
+                    .map(|&r| {
+                        let b = rects[r].expect("a root's window");
+                        [
+                            b[0] as i32 - 1,
+                            b[1] as i32 - 1,
+                            b[2] as i32 + 1,
+                            b[3] as i32 + 1,
+                        ]
+                    })
+                    .collect();
+                crate::splice::bucketed(grown, 64).each_pair(|i, j| {
+                    let (a, o) = (rects[roots[i]].expect("a"), rects[roots[j]].expect("b"));
+                    let g = [
+                        a[0].saturating_sub(1),
+                        a[1].saturating_sub(1),
+                        a[2] + 1,
+                        a[3] + 1,
+                    ];
+                    let meet = g[0] < o[2] && o[0] < g[2] && g[1] < o[3] && o[1] < g[3];
+                    if meet && union(&mut parent, roots[i], roots[j]) {
+                        merged = true;
                     }
-                }
+                });
             }
             if !merged {
                 let mut groups: BTreeMap<usize, Group> = BTreeMap::new();
                 for i in 0..n {
                     let r = find(&mut parent, i);
                     let g = groups.entry(r).or_insert_with(|| Group {
-                        window: rects[&r],
+                        window: rects[r].expect("a root's window"),
                         touched: BTreeSet::new(),
                         cells: BTreeSet::new(),
                     });

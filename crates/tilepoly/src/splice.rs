@@ -24,8 +24,7 @@
 
 use crate::cellunion::{self, Items, Piece, Polys, Rings};
 use crate::geom::FlatRings;
-use crate::{Grid, OutlineOptions, Point, Polygon, Tracer};
-use std::collections::HashMap;
+use crate::{Grid, OutlineOptions, Point, Tracer};
 
 /// Cells per side of the buckets that find the windows along an edge.
 const WB: i32 = 16;
@@ -34,6 +33,8 @@ const WB: i32 = 16;
 /// cell past the map), with a bucket index.
 pub(crate) struct Windows {
     pub rects: Vec<[i32; 4]>,
+    /// Cells per side of a bucket.
+    side: i32,
     /// The buckets over the windows' bounding box: bucket column and row of
     /// its corner, and how many columns and rows.
     bx0: i32,
@@ -49,9 +50,9 @@ fn overlap(a: &[i32; 4], b: &[i32; 4]) -> bool {
     a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
 }
 
-fn buckets_of(r: &[i32; 4]) -> impl Iterator<Item = (i32, i32)> {
-    let (bx0, bx1) = (r[0].div_euclid(WB), (r[2] - 1).div_euclid(WB));
-    let (by0, by1) = (r[1].div_euclid(WB), (r[3] - 1).div_euclid(WB));
+fn buckets_of(r: &[i32; 4], side: i32) -> impl Iterator<Item = (i32, i32)> {
+    let (bx0, bx1) = (r[0].div_euclid(side), (r[2] - 1).div_euclid(side));
+    let (by0, by1) = (r[1].div_euclid(side), (r[3] - 1).div_euclid(side));
     (by0..=by1).flat_map(move |by| (bx0..=bx1).map(move |bx| (bx, by)))
 }
 
@@ -65,36 +66,28 @@ impl Windows {
             })
             .collect();
         loop {
-            let mut buckets: HashMap<(i32, i32), Vec<u32>> = HashMap::new();
-            let mut parent: Vec<usize> = (0..rects.len()).collect();
-            fn find(parent: &mut [usize], mut i: usize) -> usize {
-                while parent[i] != i {
-                    parent[i] = parent[parent[i]];
-                    i = parent[i];
-                }
-                i
+            // Buckets of at least WB cells, about four per window.
+            let (mut lo, mut hi) = ((i32::MAX, i32::MAX), (i32::MIN, i32::MIN));
+            for r in &rects {
+                lo = (lo.0.min(r[0]), lo.1.min(r[1]));
+                hi = (hi.0.max(r[2]), hi.1.max(r[3]));
             }
+            let span = (hi.0 as i64 - lo.0 as i64) * (hi.1 as i64 - lo.1 as i64);
+            let per = (span / (4 * rects.len().max(1) as i64)).max(1);
+            let side = (per.isqrt() as i32).max(WB);
+            let windows = Windows::index(rects, side);
+            let mut parent: Vec<usize> = (0..windows.rects.len()).collect();
             let mut merged = false;
-            for (i, r) in rects.iter().enumerate() {
-                for b in buckets_of(r) {
-                    let list = buckets.entry(b).or_default();
-                    for &j in list.iter() {
-                        if overlap(r, &rects[j as usize]) {
-                            let (ri, rj) = (find(&mut parent, i), find(&mut parent, j as usize));
-                            if ri != rj {
-                                parent[ri.max(rj)] = ri.min(rj);
-                                merged = true;
-                            }
-                        }
-                    }
-                    list.push(i as u32);
+            windows.pairs(|i, j| {
+                if overlap(&windows.rects[i], &windows.rects[j]) && union(&mut parent, i, j) {
+                    merged = true;
                 }
-            }
+            });
             if !merged {
-                return Windows::index(rects);
+                return windows;
             }
-            let mut boxes: Vec<Option<[i32; 4]>> = vec![None; rects.len()];
-            for (i, &a) in rects.iter().enumerate() {
+            let mut boxes: Vec<Option<[i32; 4]>> = vec![None; windows.rects.len()];
+            for (i, &a) in windows.rects.iter().enumerate() {
                 let r = find(&mut parent, i);
                 boxes[r] = Some(match boxes[r] {
                     None => a,
@@ -110,14 +103,30 @@ impl Windows {
         }
     }
 
-    /// `rects` (disjoint) with their buckets, counted then filled.
-    fn index(rects: Vec<[i32; 4]>) -> Windows {
+    /// Calls `f(i, j)` for every two windows (i < j) that share a bucket,
+    /// once per bucket they share.
+    fn pairs(&self, mut f: impl FnMut(usize, usize)) {
+        for b in 0..self.starts.len() - 1 {
+            let list = &self.lists[self.starts[b] as usize..self.starts[b + 1] as usize];
+            for (k, &i) in list.iter().enumerate() {
+                for &j in &list[k + 1..] {
+                    f(i as usize, j as usize);
+                }
+            }
+        }
+    }
+
+    /// `rects` with their buckets, counted then filled.
+    fn index(rects: Vec<[i32; 4]>, side: i32) -> Windows {
         let (mut lo, mut hi) = ((i32::MAX, i32::MAX), (i32::MIN, i32::MIN));
         for r in &rects {
-            lo = (lo.0.min(r[0].div_euclid(WB)), lo.1.min(r[1].div_euclid(WB)));
+            lo = (
+                lo.0.min(r[0].div_euclid(side)),
+                lo.1.min(r[1].div_euclid(side)),
+            );
             hi = (
-                hi.0.max((r[2] - 1).div_euclid(WB)),
-                hi.1.max((r[3] - 1).div_euclid(WB)),
+                hi.0.max((r[2] - 1).div_euclid(side)),
+                hi.1.max((r[3] - 1).div_euclid(side)),
             );
         }
         let (nbx, nby) = if rects.is_empty() {
@@ -128,7 +137,7 @@ impl Windows {
         let at = |(bx, by): (i32, i32)| ((by - lo.1) * nbx + (bx - lo.0)) as usize;
         let mut starts = vec![0u32; (nbx * nby) as usize + 1];
         for r in &rects {
-            for b in buckets_of(r) {
+            for b in buckets_of(r, side) {
                 starts[at(b) + 1] += 1;
             }
         }
@@ -138,7 +147,7 @@ impl Windows {
         let mut fill = starts.clone();
         let mut lists = vec![0u32; *starts.last().unwrap_or(&0) as usize];
         for (i, r) in rects.iter().enumerate() {
-            for b in buckets_of(r) {
+            for b in buckets_of(r, side) {
                 let f = &mut fill[at(b)];
                 lists[*f as usize] = i as u32;
                 *f += 1;
@@ -146,6 +155,7 @@ impl Windows {
         }
         Windows {
             rects,
+            side,
             bx0: lo.0,
             by0: lo.1,
             nbx,
@@ -163,13 +173,19 @@ impl Windows {
             .sum()
     }
 
+    /// Calls `f(i, j)` for every two rects (i < j) that share a bucket.
+    pub(crate) fn each_pair(&self, f: impl FnMut(usize, usize)) {
+        self.pairs(f)
+    }
+
     /// The windows with a cell in `[x0, x1) × [y0, y1)`, ascending, each once.
     fn near(&self, x0: i32, y0: i32, x1: i32, y1: i32, out: &mut Vec<u32>) {
         out.clear();
-        let bx0 = (x0.div_euclid(WB) - self.bx0).max(0);
-        let bx1 = ((x1 - 1).div_euclid(WB) - self.bx0).min(self.nbx - 1);
-        let by0 = (y0.div_euclid(WB) - self.by0).max(0);
-        let by1 = ((y1 - 1).div_euclid(WB) - self.by0).min(self.nby - 1);
+        let side = self.side;
+        let bx0 = (x0.div_euclid(side) - self.bx0).max(0);
+        let bx1 = ((x1 - 1).div_euclid(side) - self.bx0).min(self.nbx - 1);
+        let by0 = (y0.div_euclid(side) - self.by0).max(0);
+        let by1 = ((y1 - 1).div_euclid(side) - self.by0).min(self.nby - 1);
         if bx0 > bx1 || by0 > by1 {
             return;
         }
@@ -186,6 +202,31 @@ impl Windows {
             out.dedup();
         }
     }
+}
+
+/// Union-find: the root of `i`, halving the path.
+pub(crate) fn find(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+/// Union-find: joins the sets of `a` and `b` under the smaller root;
+/// whether they were apart.
+pub(crate) fn union(parent: &mut [usize], a: usize, b: usize) -> bool {
+    let (ra, rb) = (find(parent, a), find(parent, b));
+    if ra != rb {
+        parent[ra.max(rb)] = ra.min(rb);
+    }
+    ra != rb
+}
+
+/// Rects in buckets of `side` cells (over their own bounding box), for
+/// [`Windows::each_pair`]: the index of any rects, overlapping or not.
+pub(crate) fn bucketed(rects: Vec<[i32; 4]>, side: i32) -> Windows {
+    Windows::index(rects, side)
 }
 
 /// Whether lattice point `p` is a pinch of `grid`: two diagonal cells
@@ -320,14 +361,14 @@ fn window_pieces(
 /// The polygons made anew from the `old` polygons (their rings, outer first,
 /// map coordinates, unit lattice) and the windows traced from `grid` (the
 /// map after the edits), each in canonical order (rings from their smallest
-/// vertex, holes by theirs), in no particular order.
+/// vertex, holes by theirs), the polygons in no particular order.
 pub(crate) fn splice<'a>(
     grid: &Grid,
     old: impl Iterator<Item = &'a FlatRings>,
     windows: &Windows,
     tracer: &mut Tracer,
     s: &mut Scratch,
-) -> Vec<Polygon> {
+) -> Polys {
     let mut items = Items::new();
     let mut fixed = Polys::new();
     for flat in old {
@@ -368,23 +409,41 @@ pub(crate) fn splice<'a>(
     cellunion::link(&items, &mut rings);
     let mut polys = Polys::new();
     cellunion::assign(&rings, &fixed, &mut polys);
-    (0..polys.num_polygons())
-        .map(|p| {
-            let mut rs: Vec<Vec<Point>> = polys
-                .rings_of(p)
-                .iter()
-                .map(|&r| {
-                    let pts = polys.ring(r);
-                    let m = (0..pts.len()).min_by_key(|&j| pts[j].yx()).unwrap_or(0);
-                    let mut v = Vec::with_capacity(pts.len());
-                    v.extend_from_slice(&pts[m..]);
-                    v.extend_from_slice(&pts[..m]);
-                    v
-                })
-                .collect();
-            let outer = rs.remove(0);
-            rs.sort_by(|a, b| a.iter().map(|p| p.yx()).cmp(b.iter().map(|p| p.yx())));
-            Polygon { outer, holes: rs }
+    // Canonical: each ring from its smallest vertex, holes by theirs.
+    let mut made = Polys::new();
+    let mut order: Vec<u32> = Vec::new();
+    // Where each ring's smallest vertex is.
+    let from: Vec<u32> = (0..polys.ring_starts.len() - 1)
+        .map(|r| {
+            let pts = polys.ring(r as u32);
+            (0..pts.len()).min_by_key(|&j| pts[j].yx()).unwrap_or(0) as u32
         })
-        .collect()
+        .collect();
+    for p in 0..polys.num_polygons() {
+        let rs = polys.rings_of(p);
+        let from = |r: u32| from[r as usize] as usize;
+        let rotated = |r: u32| {
+            let pts = polys.ring(r);
+            let m = from(r);
+            pts[m..].iter().chain(&pts[..m]).map(|q| q.yx())
+        };
+        order.clear();
+        order.extend_from_slice(&rs[1..]);
+        order.sort_by(|&a, &b| {
+            let (pa, pb) = (polys.ring(a)[from(a)], polys.ring(b)[from(b)]);
+            pa.yx()
+                .cmp(&pb.yx())
+                .then_with(|| rotated(a).cmp(rotated(b)))
+        });
+        for &r in std::iter::once(&rs[0]).chain(&order) {
+            let pts = polys.ring(r);
+            let m = from(r);
+            made.points.extend_from_slice(&pts[m..]);
+            made.points.extend_from_slice(&pts[..m]);
+            made.ring_starts.push(made.points.len() as u32);
+            made.poly_rings.push(made.ring_starts.len() as u32 - 2);
+        }
+        made.poly_starts.push(made.poly_rings.len() as u32);
+    }
+    made
 }
