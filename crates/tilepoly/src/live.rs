@@ -1173,7 +1173,7 @@ impl LiveMap {
                         ]
                     })
                     .collect();
-                crate::splice::bucketed(grown, 64).each_pair(|i, j| {
+                Windows::index(grown, 64).pairs(|i, j| {
                     let (a, o) = (rects[roots[i]].expect("a"), rects[roots[j]].expect("b"));
                     let g = [
                         a[0].saturating_sub(1),

@@ -29,8 +29,9 @@ use crate::{Grid, OutlineOptions, Point, Tracer};
 /// Cells per side of the buckets that find the windows along an edge.
 const WB: i32 = 16;
 
-/// Disjoint windows of cells, `[x0, y0, x1, y1]` (ends exclusive, possibly a
-/// cell past the map), with a bucket index.
+/// Rects of cells, `[x0, y0, x1, y1]` (ends exclusive, possibly a cell past
+/// the map), with a bucket index. A splice's windows are disjoint
+/// ([`Windows::around`]); the live map's grouping indexes any rects.
 pub(crate) struct Windows {
     pub rects: Vec<[i32; 4]>,
     /// Cells per side of a bucket.
@@ -103,9 +104,9 @@ impl Windows {
         }
     }
 
-    /// Calls `f(i, j)` for every two windows (i < j) that share a bucket,
+    /// Calls `f(i, j)` for every two rects (i < j) that share a bucket,
     /// once per bucket they share.
-    fn pairs(&self, mut f: impl FnMut(usize, usize)) {
+    pub(crate) fn pairs(&self, mut f: impl FnMut(usize, usize)) {
         for b in 0..self.starts.len() - 1 {
             let list = &self.lists[self.starts[b] as usize..self.starts[b + 1] as usize];
             for (k, &i) in list.iter().enumerate() {
@@ -116,8 +117,9 @@ impl Windows {
         }
     }
 
-    /// `rects` with their buckets, counted then filled.
-    fn index(rects: Vec<[i32; 4]>, side: i32) -> Windows {
+    /// `rects` (any, overlapping or not) in buckets of `side` cells over
+    /// their bounding box, counted then filled.
+    pub(crate) fn index(rects: Vec<[i32; 4]>, side: i32) -> Windows {
         let (mut lo, mut hi) = ((i32::MAX, i32::MAX), (i32::MIN, i32::MIN));
         for r in &rects {
             lo = (
@@ -173,11 +175,6 @@ impl Windows {
             .sum()
     }
 
-    /// Calls `f(i, j)` for every two rects (i < j) that share a bucket.
-    pub(crate) fn each_pair(&self, f: impl FnMut(usize, usize)) {
-        self.pairs(f)
-    }
-
     /// The windows with a cell in `[x0, x1) × [y0, y1)`, ascending, each once.
     fn near(&self, x0: i32, y0: i32, x1: i32, y1: i32, out: &mut Vec<u32>) {
         out.clear();
@@ -223,12 +220,6 @@ pub(crate) fn union(parent: &mut [usize], a: usize, b: usize) -> bool {
     ra != rb
 }
 
-/// Rects in buckets of `side` cells (over their own bounding box), for
-/// [`Windows::each_pair`]: the index of any rects, overlapping or not.
-pub(crate) fn bucketed(rects: Vec<[i32; 4]>, side: i32) -> Windows {
-    Windows::index(rects, side)
-}
-
 /// Whether lattice point `p` is a pinch of `grid`: two diagonal cells
 /// solid, the other two not.
 fn pinch(grid: &Grid, p: Point) -> bool {
@@ -261,40 +252,38 @@ fn old_pieces(ring: &[Point], windows: &Windows, grid: &Grid, s: &mut Scratch) -
     for i in 0..n {
         let (a, b) = (ring[i], ring[if i + 1 == n { 0 } else { i + 1 }]);
         cuts.clear();
-        if a.y == b.y {
-            // Cells (x, y - 1) and (x, y) for x in [lo, hi).
-            let (lo, hi, y) = (a.x.min(b.x), a.x.max(b.x), a.y);
-            windows.near(lo, y - 1, hi, y + 1, near);
-            for &w in near.iter() {
-                let r = windows.rects[w as usize];
-                if r[1] < y && y < r[3] {
-                    let (p, q) = (lo.max(r[0]), hi.min(r[2]));
-                    if p < q {
-                        cuts.push((p, q));
-                    }
-                }
-            }
+        // Along the edge: t in [lo, hi) at line c. Across it, the cells on
+        // its two sides (c - 1 and c); a window holds both when c is
+        // strictly inside its span across. Rects are x0, y0, x1, y1.
+        let horizontal = a.y == b.y;
+        let (lo, hi, c) = if horizontal {
+            (a.x.min(b.x), a.x.max(b.x), a.y)
         } else {
-            let (lo, hi, x) = (a.y.min(b.y), a.y.max(b.y), a.x);
-            windows.near(x - 1, lo, x + 1, hi, near);
-            for &w in near.iter() {
-                let r = windows.rects[w as usize];
-                if r[0] < x && x < r[2] {
-                    let (p, q) = (lo.max(r[1]), hi.min(r[3]));
-                    if p < q {
-                        cuts.push((p, q));
-                    }
+            (a.y.min(b.y), a.y.max(b.y), a.x)
+        };
+        let (along, across) = if horizontal { (0, 1) } else { (1, 0) };
+        if horizontal {
+            windows.near(lo, c - 1, hi, c + 1, near);
+        } else {
+            windows.near(c - 1, lo, c + 1, hi, near);
+        }
+        for &w in near.iter() {
+            let r = windows.rects[w as usize];
+            if r[across] < c && c < r[across + 2] {
+                let (p, q) = (lo.max(r[along]), hi.min(r[along + 2]));
+                if p < q {
+                    cuts.push((p, q));
                 }
             }
         }
         // In the direction of travel.
-        let forward = if a.y == b.y { b.x > a.x } else { b.y > a.y };
+        let forward = if horizontal { b.x > a.x } else { b.y > a.y };
         cuts.sort_unstable();
         if !forward {
             cuts.reverse();
         }
         let at = |t: i32| {
-            if a.y == b.y {
+            if horizontal {
                 Point::new(t, a.y)
             } else {
                 Point::new(a.x, t)
