@@ -522,7 +522,7 @@ pub(crate) fn union(
     side_edges(cells, &split, unit, &shaped, grid, &mut items);
     let mut rings = Rings::default();
     rings.starts.push(0);
-    link(&items, &mut rings);
+    link(&items, false, &mut rings);
     assign(&rings, &fixed, &mut made);
     CellUnion { made, kept }
 }
@@ -702,9 +702,13 @@ pub(crate) fn yx_key(p: Point) -> u64 {
 }
 
 /// The items linked into rings (each once; at a point with several ways on,
-/// the first clockwise from the way in), each ring then split where it
-/// passes a point twice (each loop its own ring), appended to `out`.
-pub(crate) fn link(items: &Items, out: &mut Rings) {
+/// the first clockwise from the way in, which keeps solid that meets at a
+/// point apart), each ring then split where it passes a point twice (each
+/// loop its own ring), appended to `out`. With `joined`, the last clockwise
+/// instead, and no split: solid that meets at a point is joined there, one
+/// ring passing the point twice (8-connectivity on the unit lattice, where
+/// such points are the pinches).
+pub(crate) fn link(items: &Items, joined: bool, out: &mut Rings) {
     let n = items.len();
     let first = |i: usize| items.points[items.starts[i] as usize];
     let second = |i: usize| items.points[items.starts[i] as usize + 1];
@@ -789,7 +793,7 @@ pub(crate) fn link(items: &Items, out: &mut Rings) {
                     let c = j as usize;
                     let o = cw_cmp(back, dir(v, second(c)), dir(v, second(best)))
                         .then_with(|| (yx_key(second(c)), c).cmp(&(yx_key(second(best)), best)));
-                    if o.is_lt() {
+                    if if joined { o.is_gt() } else { o.is_lt() } {
                         best = c;
                     }
                     j = next[c];
@@ -808,7 +812,7 @@ pub(crate) fn link(items: &Items, out: &mut Rings) {
                 break;
             }
         }
-        if any_multi >= 2 {
+        if !joined && any_multi >= 2 {
             // Whether a marked point repeats: then the ring is split.
             keys.clear();
             keys.extend(

@@ -964,14 +964,11 @@ impl LiveMap {
             touches.push(t);
         }
         let groups = self.groups(&cells, &touches);
-        // With 4-connectivity, a group whose window is much larger than its
-        // edits is re-made around its edits only (`splice`).
+        // A group whose window is much larger than its edits is re-made
+        // around its edits only (`splice`).
         let local: Vec<Option<Windows>> = groups
             .iter()
             .map(|g| {
-                if self.options.connectivity != Connectivity::Four {
-                    return None;
-                }
                 let [x0, y0, x1, y1] = g.window;
                 let area = (x1 - x0) as u64 * (y1 - y0) as u64;
                 if area < self.tuning.splice_min_area {
@@ -1078,6 +1075,7 @@ impl LiveMap {
             old.iter()
                 .map(|&s| &self.slots[s as usize].as_ref().expect("live").flat),
             windows,
+            self.options.connectivity,
             &mut self.tracer,
             &mut self.splice_scratch,
         );
@@ -1592,9 +1590,8 @@ mod tests {
     #[test]
     fn an_edit_of_a_polygon_spanning_the_map_keeps_the_others() {
         // A frame around a 64 × 64 map, two blocks inside it. An edit beside
-        // the frame makes its group's window the whole map: with
-        // 4-connectivity the frame is re-made around the edit (`splice`),
-        // with 8 the map is traced whole and compared.
+        // the frame makes its group's window the whole map, so the frame is
+        // re-made around the edit (`splice`) in either connectivity.
         let grid = Grid::from_fn(64, 64, |x, y| {
             x == 0
                 || y == 0

@@ -1,7 +1,7 @@
-//! Whole polygons re-made around edited cells only (`docs/live.md`, "How an
-//! update works"): what a live map does, with 4-connectivity, when a group of
-//! edits touches a polygon much larger than the edits (a polygon spanning the
-//! map, whose bounding box would otherwise be traced whole).
+//! Whole polygons re-made around edited cells only (`docs/live.md`, "Whole
+//! polygons", "How"): what a live map does when a group of edits touches a
+//! polygon much larger than the edits (a polygon spanning the map, whose
+//! bounding box would otherwise be traced whole).
 //!
 //! Each edited cell gets the 3 × 3 window of cells around it; windows that
 //! overlap are merged (their bounding box) until none do. Every unit edge of
@@ -16,15 +16,17 @@
 //!   window's border (where the crop cut),
 //!
 //! linked where the pieces meet (on window borders, and at pinches, where the
-//! rule keeps solid that meets at a point apart, as 4-connectivity does),
-//! then grouped into polygons (`cellunion::assign`) and put in canonical
-//! order. A window reaches a cell past the map where an edited cell lies on
+//! rule keeps solid that meets at a point apart with 4-connectivity, and
+//! joins it with 8, as the tracer pairs them), then grouped into polygons
+//! (`cellunion::assign`) and put in canonical order. With 4-connectivity a
+//! ring that passes a point twice is split there, as the tracer's walk
+//! splits it; with 8 it stays one ring, as the tracer leaves it. A window reaches a cell past the map where an edited cell lies on
 //! its edge: there the crop stops at the map, and the map's border edges are
 //! inside the window.
 
 use crate::cellunion::{self, Items, Piece, Polys, Rings};
 use crate::geom::FlatRings;
-use crate::{Grid, OutlineOptions, Point, Tracer};
+use crate::{Connectivity, Grid, OutlineOptions, Point, Tracer};
 
 /// Cells per side of the buckets that find the windows along an edge.
 const WB: i32 = 16;
@@ -355,6 +357,7 @@ pub(crate) fn splice<'a>(
     grid: &Grid,
     old: impl Iterator<Item = &'a FlatRings>,
     windows: &Windows,
+    connectivity: Connectivity,
     tracer: &mut Tracer,
     s: &mut Scratch,
 ) -> Polys {
@@ -371,7 +374,7 @@ pub(crate) fn splice<'a>(
         }
     }
     let (w, h) = (grid.width() as i32, grid.height() as i32);
-    let opts = OutlineOptions::default();
+    let opts = OutlineOptions::default().with_connectivity(connectivity);
     for &r in &windows.rects {
         let (x0, y0) = (r[0].max(0), r[1].max(0));
         let (x1, y1) = (r[2].min(w), r[3].min(h));
@@ -395,7 +398,7 @@ pub(crate) fn splice<'a>(
         }
     }
     let mut rings = Rings::new();
-    cellunion::link(&items, &mut rings);
+    cellunion::link(&items, connectivity == Connectivity::Eight, &mut rings);
     let mut polys = Polys::new();
     cellunion::assign(&rings, &fixed, &mut polys);
     // Canonical: each ring from its smallest vertex, holes by theirs.
