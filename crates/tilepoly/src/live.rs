@@ -1005,18 +1005,27 @@ impl LiveMap {
                 continue;
             }
             let [x0, y0, x1, y1] = group.window;
-            let window = self
-                .grid
-                .crop(x0, y0, x1 - x0, y1 - y0)
-                .expect("a window of the grid is a valid grid");
-            let traced = self.tracer.outlines(&window, &opts);
+            self.window.reset(x1 - x0, y1 - y0);
+            self.grid.crop_into(x0, y0, &mut self.window);
+            let mut traced = std::mem::take(&mut self.scratch.0);
+            self.tracer.outlines_into(&self.window, &opts, &mut traced);
             for p in traced.polygons() {
                 // Its first vertex is the top-left corner of one of its cells.
                 let v = p.outer()[0];
                 let (cx, cy) = (v.x as u32 + x0, v.y as u32 + y0);
+                // A live polygon with that first vertex: an untouched one is
+                // this polygon (untouched polygons stay as they are, perhaps
+                // cut by the window's edge), and a touched one held its
+                // first cell, which is unedited (or it would be in `cells`).
+                let known = self.order.get(&(cy as i32, cx as i32));
                 let ours = group.cells.contains(&(cy, cx))
-                    || (!self.pending.contains_key(&(cy, cx))
-                        && group.touched.contains(&self.old_slot(cx, cy)));
+                    || match known {
+                        Some(s) => group.touched.contains(s),
+                        None => {
+                            !self.pending.contains_key(&(cy, cx))
+                                && group.touched.contains(&self.old_slot(cx, cy))
+                        }
+                    };
                 if ours {
                     let (dx, dy) = (x0 as i32, y0 as i32);
                     let moved = |r: &[Point]| -> Vec<Point> {
@@ -1029,6 +1038,7 @@ impl LiveMap {
                     fresh.push((polygon.outer[0].yx(), polygon));
                 }
             }
+            self.scratch.0 = traced;
             touched_all.extend(group.touched.iter().copied());
         }
         let mut removed: Vec<PolygonId> = touched_all.iter().map(|&s| self.remove(s)).collect();
