@@ -1,8 +1,9 @@
 //! Tile shapes (`docs/shapes.md`): a 1024² testkit platformer traced with
 //! full tiles, against the same map where 10 % of the solid tiles (chosen at
 //! random, seeded) are slopes and half tiles (a random one of the 16 partial
-//! built-ins each), traced by `shaped_outlines`; and a map without shapes
-//! through `shaped_outlines`, which must cost what `outlines` costs.
+//! built-ins each), traced by `shaped_outlines`, and where as many 45° slopes
+//! lie on its surface only; and a map without shapes through
+//! `shaped_outlines`, which must cost what `outlines` costs.
 //!
 //! Run: `cargo bench -p tilepoly --bench shapes`.
 
@@ -85,6 +86,16 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("slopes_10pct/general_union", |b| {
         b.iter(|| black_box(tilepoly::internals::shaped_outlines_general(&shaped, &opts)))
+    });
+    // The same share of the solid tiles as 45° slopes, all on the surface
+    // (where a platformer has them): about 14.5 % of its surface tiles.
+    let on_surface = surface(&grid, 0.145, 11);
+    eprintln!(
+        "platformer 1024², slopes on the surface: {} with a partial shape",
+        on_surface.num_shaped()
+    );
+    g.bench_function("surface_slopes/shaped_outlines", |b| {
+        b.iter(|| black_box(tracer.shaped_outlines(&on_surface, &opts)))
     });
     g.finish();
     // Caves: one large connected terrain, a few slopes on its surface.
