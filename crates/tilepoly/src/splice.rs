@@ -20,8 +20,10 @@
 //! joins it with 8, as the tracer pairs them), then grouped into polygons
 //! (`cellunion::assign`) and put in canonical order. With 4-connectivity a
 //! ring that passes a point twice is split there, as the tracer's walk
-//! splits it; with 8 it stays one ring, as the tracer leaves it. A window reaches a cell past the map where an edited cell lies on
-//! its edge: there the crop stops at the map, and the map's border edges are
+//! splits it; with 8 it stays one ring, as the tracer leaves it.
+//!
+//! A window reaches a cell past the map where an edited cell lies on its
+//! edge: there the crop stops at the map, and the map's border edges are
 //! inside the window.
 
 use crate::cellunion::{self, Items, Piece, Polys, Rings};
@@ -35,6 +37,7 @@ const WB: i32 = 16;
 /// the map), with a bucket index. A splice's windows are disjoint
 /// ([`Windows::around`]); the live map's grouping indexes any rects.
 pub(crate) struct Windows {
+    /// The rects, in the order given (after merging, for a splice).
     pub rects: Vec<[i32; 4]>,
     /// Cells per side of a bucket.
     side: i32,
