@@ -463,10 +463,7 @@ pub(crate) fn union(
         breaks: &breaks,
         k: unit.trailing_zeros(),
     };
-    let mut items = Items {
-        points: Vec::new(),
-        starts: vec![0],
-    };
+    let mut items = Items::new();
     // Rings of made polygons that no shape meets: kept whole.
     let mut fixed = Polys::new();
     let mut made = Polys::new();
@@ -520,8 +517,7 @@ pub(crate) fn union(
         }
     }
     side_edges(cells, &split, unit, &shaped, grid, &mut items);
-    let mut rings = Rings::default();
-    rings.starts.push(0);
+    let mut rings = Rings::new();
     link(&items, false, &mut rings);
     assign(&rings, &fixed, &mut made);
     CellUnion { made, kept }
@@ -757,8 +753,7 @@ pub(crate) fn link(items: &Items, joined: bool, out: &mut Rings) {
     }
     let dir = |a: Point, b: Point| ((b.x - a.x) as i64, (b.y - a.y) as i64);
     let mut used = vec![false; n];
-    let mut ring = Rings::default();
-    ring.starts.push(0);
+    let mut ring = Rings::new();
     let mut keys: Vec<u64> = Vec::new();
     for start in 0..n {
         if used[start] {

@@ -461,6 +461,11 @@ impl Live {
     fn first(&self) -> (i32, i32) {
         self.flat.points[0].yx()
     }
+
+    /// Whether its rings are exactly `rings` (outer first).
+    fn same_rings<'r>(&self, rings: impl ExactSizeIterator<Item = &'r [Point]>) -> bool {
+        self.flat.len() == rings.len() && self.flat.rings().zip(rings).all(|(a, b)| a == b)
+    }
 }
 
 /// A tile grid you edit while the game runs, keeping its collision geometry
@@ -969,8 +974,7 @@ impl LiveMap {
         let local: Vec<Option<Windows>> = groups
             .iter()
             .map(|g| {
-                let [x0, y0, x1, y1] = g.window;
-                let area = (x1 - x0) as u64 * (y1 - y0) as u64;
+                let area = cells_in(g.window);
                 if area < self.tuning.splice_min_area {
                     return None;
                 }
@@ -981,13 +985,7 @@ impl LiveMap {
         let covered: u64 = groups
             .iter()
             .zip(&local)
-            .map(|(g, l)| match l {
-                Some(w) => w.area(),
-                None => {
-                    let [x0, y0, x1, y1] = g.window;
-                    (x1 - x0) as u64 * (y1 - y0) as u64
-                }
-            })
+            .map(|(g, l)| l.as_ref().map_or(cells_in(g.window), Windows::area))
             .sum();
         if whole_trace_pays(covered, self.grid.width(), self.grid.height()) {
             self.rebuild(changes);
@@ -1070,13 +1068,11 @@ impl LiveMap {
                 continue;
             }
             let cells = [c[0] as u32, c[1] as u32, c[2] as u32, c[3] as u32];
-            for b in self.buckets_of(cells) {
-                for &slot in self.buckets[b].iter().chain(&self.wide) {
-                    let bb = self.slots[slot as usize].as_ref().expect("live").bbox;
-                    if bb[0] < cells[2] && cells[0] < bb[2] && bb[1] < cells[3] && cells[1] < bb[3]
-                    {
-                        old.insert(slot);
-                    }
+            let bucketed = self.buckets_of(cells).flat_map(|b| &self.buckets[b]);
+            for &slot in bucketed.chain(&self.wide) {
+                let bb = self.slots[slot as usize].as_ref().expect("live").bbox;
+                if bb[0] < cells[2] && cells[0] < bb[2] && bb[1] < cells[3] && cells[1] < bb[3] {
+                    old.insert(slot);
                 }
             }
         }
@@ -1094,15 +1090,11 @@ impl LiveMap {
             let rings = made.rings_of(p);
             let first = made.ring(rings[0])[0].yx();
             let same = self.order.get(&first).copied().filter(|s| {
-                old.contains(s) && {
-                    let live = self.slots[*s as usize].as_ref().expect("live");
-                    live.flat.len() == rings.len()
-                        && live
-                            .flat
-                            .rings()
-                            .zip(rings)
-                            .all(|(a, &r)| a == made.ring(r))
-                }
+                old.contains(s)
+                    && self.slots[*s as usize]
+                        .as_ref()
+                        .expect("live")
+                        .same_rings(rings.iter().map(|&r| made.ring(r)))
             });
             match same {
                 Some(s) => {
@@ -1181,14 +1173,11 @@ impl LiveMap {
                         ]
                     })
                     .collect();
-                Windows::index(grown, 64).pairs(|i, j| {
-                    let (a, o) = (rects[roots[i]].expect("a"), rects[roots[j]].expect("b"));
-                    let g = [
-                        a[0].saturating_sub(1),
-                        a[1].saturating_sub(1),
-                        a[2] + 1,
-                        a[3] + 1,
-                    ];
+                let index = Windows::index(grown, 64);
+                index.pairs(|i, j| {
+                    // Window i grown by a cell against window j.
+                    let (g, o) = (index.rects[i], rects[roots[j]].expect("a root's window"));
+                    let o = o.map(|v| v as i32);
                     let meet = g[0] < o[2] && o[0] < g[2] && g[1] < o[3] && o[1] < g[3];
                     if meet && union(&mut parent, roots[i], roots[j]) {
                         merged = true;
@@ -1249,11 +1238,10 @@ impl LiveMap {
             let same = match old.peek() {
                 Some(&(k, s)) if k == first => {
                     old.next();
-                    let live = self.slots[s as usize]
+                    let same = self.slots[s as usize]
                         .as_ref()
-                        .expect("ordered slots are live");
-                    let same = live.flat.len() == p.rings().len()
-                        && live.flat.rings().zip(p.rings()).all(|(a, b)| a == b);
+                        .expect("ordered slots are live")
+                        .same_rings(p.rings());
                     if !same {
                         gone.push(s);
                     }
@@ -1407,6 +1395,11 @@ impl LiveMap {
         self.window = window;
         out
     }
+}
+
+/// The number of cells in a box `[x0, y0, x1, y1]` (ends exclusive).
+fn cells_in([x0, y0, x1, y1]: [u32; 4]) -> u64 {
+    (x1 - x0) as u64 * (y1 - y0) as u64
 }
 
 /// Whether the groups' windows together cover so much of a `width ×
