@@ -479,7 +479,9 @@ impl Grid {
     /// words (a live map's chunks, `live.rs`).
     pub(crate) fn crop_into(&self, x: u32, y: u32, out: &mut Grid) {
         let (width, height) = (out.width, out.height);
-        if width <= 64 && x + width <= self.width && y + height <= self.height {
+        let inside = x as u64 + width as u64 <= self.width as u64
+            && y as u64 + height as u64 <= self.height as u64;
+        if width <= 64 && inside {
             // One word per row (a live map's chunks): two reads, a shift, a mask.
             let (shift, first) = (x % 64, (x / 64) as usize);
             let mask = if width == 64 {
@@ -801,6 +803,15 @@ mod tests {
     fn row_grid(s: &str) -> Grid {
         let b: Vec<bool> = s.bytes().map(|c| c == b'#').collect();
         Grid::from_bools(b.len() as u32, 1, &b).unwrap()
+    }
+
+    #[test]
+    fn a_crop_far_past_the_edge_is_empty() {
+        let g = Grid::from_fn(100, 10, |_, _| true).unwrap();
+        for (x, y) in [(u32::MAX - 10, 0), (0, u32::MAX - 3), (u32::MAX, u32::MAX)] {
+            let c = g.crop(x, y, 20, 4).unwrap();
+            assert_eq!((c.width(), c.height(), c.count_solid()), (20, 4, 0));
+        }
     }
 
     #[test]
