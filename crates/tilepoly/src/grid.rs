@@ -557,6 +557,11 @@ impl Grid {
         (y..y + height).any(|r| self.any_in_row(r, x, x + width))
     }
 
+    /// The packed words, row after row (`words_per_row` each).
+    pub(crate) fn words(&self) -> &[u64] {
+        &self.bits
+    }
+
     /// Number of packed words (`words_per_row × height`).
     pub(crate) fn words_len(&self) -> usize {
         self.bits.len()

@@ -4,6 +4,7 @@
 mod bridge;
 mod build;
 mod cellunion;
+mod chunkchains;
 mod geom;
 mod grid;
 mod live;

@@ -13,6 +13,7 @@
 //!   the polygon. Chains keep only the outline's own edges (the cut along a
 //!   chunk's border is left out), so nothing snags where chunks meet.
 
+use crate::chunkchains::FlatChains;
 use crate::geom::FlatRings;
 use crate::splice::{self, Windows};
 use crate::{
@@ -521,9 +522,10 @@ pub struct LiveMap {
     chunks: Vec<ChunkColliders>,
     chunks_x: u32,
     tracer: Tracer,
-    /// Scratch for chunks: a traced window, a ring moved to map coordinates,
-    /// a ring's pieces.
-    scratch: (crate::Outlines, Vec<Point>, Vec<(Point, Point, bool)>),
+    /// A traced window (polygons' windows, chunk pieces).
+    traced: crate::Outlines,
+    /// The buffers of a chunk's chains.
+    chain_scratch: crate::chunkchains::Scratch,
     splice_scratch: crate::splice::Scratch,
     tuning: Tuning,
     /// A chunk's chains as an update builds them.
@@ -562,7 +564,8 @@ impl LiveMap {
             chunks: Vec::new(),
             chunks_x,
             tracer: Tracer::new(),
-            scratch: Default::default(),
+            traced: Default::default(),
+            chain_scratch: Default::default(),
             window: Grid::new(0, 0).expect("an empty grid"),
             flat: FlatChains::default(),
             splice_scratch: Default::default(),
@@ -1005,7 +1008,7 @@ impl LiveMap {
             let [x0, y0, x1, y1] = group.window;
             self.window.reset(x1 - x0, y1 - y0);
             self.grid.crop_into(x0, y0, &mut self.window);
-            let mut traced = std::mem::take(&mut self.scratch.0);
+            let mut traced = std::mem::take(&mut self.traced);
             self.tracer.outlines_into(&self.window, &opts, &mut traced);
             for p in traced.polygons() {
                 // Its first vertex is the top-left corner of one of its cells.
@@ -1036,7 +1039,7 @@ impl LiveMap {
                     fresh.push((polygon.outer[0].yx(), polygon));
                 }
             }
-            self.scratch.0 = traced;
+            self.traced = traced;
             touched_all.extend(group.touched.iter().copied());
         }
         let mut removed: Vec<PolygonId> = touched_all.iter().map(|&s| self.remove(s)).collect();
@@ -1320,24 +1323,9 @@ impl LiveMap {
             cs.min(self.grid.width() - x0),
             cs.min(self.grid.height() - y0),
         );
-        self.flat.clear();
-        self.window.reset(w, h);
-        self.grid.crop_into(x0, y0, &mut self.window);
-        if self.window.is_empty() {
-            return;
-        }
-        let opts = self.outline_options();
-        let (traced, moved, pieces) = &mut self.scratch;
-        self.tracer.outlines_into(&self.window, &opts, traced);
-        let bounds = [x0 as i32, y0 as i32, (x0 + w) as i32, (y0 + h) as i32];
-        for ring in traced.rings() {
-            moved.clear();
-            moved.extend(
-                ring.iter()
-                    .map(|&p| Point::new(p.x + x0 as i32, p.y + y0 as i32)),
-            );
-            split_ring(&self.grid, moved, bounds, pieces, &mut self.flat);
-        }
+        let four = self.options.connectivity == Connectivity::Four;
+        let (s, out) = (&mut self.chain_scratch, &mut self.flat);
+        crate::chunkchains::chunk_chains(&self.grid, [x0, y0, w, h], four, s, out);
     }
 
     /// Chunk (cx, cy)'s colliders from the current grid.
@@ -1427,118 +1415,7 @@ fn encloses(flat: &FlatRings, x: u32, y: u32) -> bool {
     inside
 }
 
-/// Splits a chunk's ring into chains: its edges less the units along the
-/// chunk's border `[x0, y0, x1, y1]` whose cell across the border is solid
-/// (those are cuts, not outline).
-fn split_ring(
-    grid: &Grid,
-    ring: &[Point],
-    bounds: [i32; 4],
-    pieces: &mut Vec<(Point, Point, bool)>,
-    out: &mut FlatChains,
-) {
-    let [x0, y0, x1, y1] = bounds;
-    // Pieces of edges: (from, to, kept).
-    pieces.clear();
-    let n = ring.len();
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[(i + 1) % n]);
-        // The cell across the border from the unit square at p..p+d, if the
-        // edge lies along the border.
-        // (dx, dy): the step from a unit's cell inside to the cell across.
-        let side: Option<(i64, i64)> = if a.x == b.x && a.x == x0 {
-            Some((-1, 0))
-        } else if a.x == b.x && a.x == x1 {
-            Some((0, 0))
-        } else if a.y == b.y && a.y == y0 {
-            Some((0, -1))
-        } else if a.y == b.y && a.y == y1 {
-            Some((0, 0))
-        } else {
-            None
-        };
-        let across = side.map(|(dx, dy)| {
-            move |p: Point, q: Point| (p.x.min(q.x) as i64 + dx, p.y.min(q.y) as i64 + dy)
-        });
-        let Some(across) = across else {
-            pieces.push((a, b, true));
-            continue;
-        };
-        let d = Point::new((b.x - a.x).signum(), (b.y - a.y).signum());
-        let len = (b.x - a.x).abs().max((b.y - a.y).abs());
-        let mut from = a;
-        let mut kept = None;
-        for k in 0..len {
-            let p = Point::new(a.x + d.x * k, a.y + d.y * k);
-            let q = Point::new(p.x + d.x, p.y + d.y);
-            let (cx, cy) = across(p, q);
-            let keep = !grid.get_i(cx, cy);
-            match kept {
-                Some(k) if k != keep => {
-                    pieces.push((from, p, k));
-                    from = p;
-                }
-                _ => {}
-            }
-            kept = Some(keep);
-        }
-        pieces.push((from, b, kept.unwrap_or(true)));
-    }
-    let Some(cut) = pieces.iter().position(|p| !p.2) else {
-        out.points.extend_from_slice(ring);
-        out.end(true);
-        return;
-    };
-    let mut open = false;
-    for k in 1..=pieces.len() {
-        let (from, to, keep) = pieces[(cut + k) % pieces.len()];
-        if keep {
-            if !open {
-                out.points.push(from);
-                open = true;
-            }
-            out.points.push(to);
-        } else if open {
-            out.end(false);
-            open = false;
-        }
-    }
-    if open {
-        out.end(false);
-    }
-}
-
-/// A chunk's chains in flat buffers, reused from chunk to chunk: what an
-/// update builds before it knows whether the chunk changed.
-#[derive(Default, Debug)]
-struct FlatChains {
-    points: Vec<Point>,
-    /// Per chain: where its points end, and whether it is closed.
-    ends: Vec<(u32, bool)>,
-}
-
 impl FlatChains {
-    fn clear(&mut self) {
-        self.points.clear();
-        self.ends.clear();
-    }
-
-    /// Ends the chain begun after the last one.
-    fn end(&mut self, closed: bool) {
-        self.ends.push((self.points.len() as u32, closed));
-    }
-
-    fn chains(&self) -> impl ExactSizeIterator<Item = (&[Point], bool)> + '_ {
-        self.ends.iter().enumerate().map(|(i, &(e, closed))| {
-            let s = if i == 0 {
-                0
-            } else {
-                self.ends[i - 1].0 as usize
-            };
-            (&self.points[s..e as usize], closed)
-        })
-    }
-
     /// Whether these are exactly `chains`.
     fn same_as(&self, chains: &[Chain]) -> bool {
         self.ends.len() == chains.len()
