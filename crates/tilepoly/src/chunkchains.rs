@@ -304,16 +304,16 @@ fn walk<const FOUR: bool>(s: &mut Scratch, len: usize) {
     s.points.clear();
     s.points.resize(len, Point::default());
     s.ring_ends.clear();
-    if FOUR {
-        stack.clear();
-        stack.resize(len, 0);
-    }
+    // FOUR: the nodes of the ring being walked (index k - ring start).
     let mut k = 0usize;
     for f in 0..len {
         if next[f] & VISITED != 0 {
             continue;
         }
         let ring_start = k;
+        if FOUR {
+            stack.clear();
+        }
         let mut i = f;
         loop {
             if FOUR && pinch[i / 64] >> (i % 64) & 1 == 1 {
@@ -325,13 +325,14 @@ fn walk<const FOUR: bool>(s: &mut Scratch, len: usize) {
                     // handed back to be met again at its smallest node.
                     let at = (np & !VISITED) as usize;
                     let rest = next[i];
-                    let stretch = &stack[at + 1..k];
+                    let stretch = &stack[at + 1 - ring_start..];
                     for pair in stretch.windows(2) {
                         next[pair[0] as usize] = pair[1];
                     }
                     next[*stretch.last().expect("a stretch") as usize] = i as u32;
                     next[i] = stretch[0];
                     k = at + 1;
+                    stack.truncate(k - ring_start);
                     i = rest as usize;
                     if i == f {
                         break;
@@ -340,7 +341,7 @@ fn walk<const FOUR: bool>(s: &mut Scratch, len: usize) {
                 }
             }
             if FOUR {
-                stack[k] = i as u32;
+                stack.push(i as u32);
             }
             s.points[k] = pos[i];
             let n = next[i] as usize;

@@ -64,11 +64,9 @@ pub(crate) fn walk<const FOUR: bool>(
     out.flat.points.resize(len, Point::default());
     out.flat.ring_starts.clear();
     out.flat.ring_starts.push(0);
-    if FOUR {
-        // The nodes of the ring being walked, in order, at their output index.
-        stack.clear();
-        stack.resize(len, 0);
-    }
+    // FOUR: the nodes of the ring being walked, in order (index k - ring
+    // start), as long as the longest ring, not all of them (4 bytes a node
+    // on a checkerboard's 33 M nodes).
     let mut k = 0usize;
     let mut cand = 0usize;
     for f in 0..len {
@@ -93,6 +91,9 @@ pub(crate) fn walk<const FOUR: bool>(
         };
         rings.polygon.push(polygon);
         let ring_start = k;
+        if FOUR {
+            stack.clear();
+        }
         let mut i = f;
         loop {
             if FOUR && pinch[i / 64] >> (i % 64) & 1 == 1 {
@@ -103,13 +104,14 @@ pub(crate) fn walk<const FOUR: bool>(
                     // Second pass through this point on this ring: split it here.
                     let at = (np & !VISITED) as usize;
                     let rest = next[i];
-                    let stretch = &stack[at + 1..k];
+                    let stretch = &stack[at + 1 - ring_start..];
                     for w in stretch.windows(2) {
                         next[w[0] as usize] = w[1];
                     }
                     next[*stretch.last().unwrap() as usize] = i as u32;
                     next[i] = stretch[0];
                     k = at + 1;
+                    stack.truncate(k - ring_start);
                     i = rest as usize;
                     if i == f {
                         break;
@@ -118,7 +120,7 @@ pub(crate) fn walk<const FOUR: bool>(
                 }
             }
             if FOUR {
-                stack[k] = i as u32;
+                stack.push(i as u32);
             }
             out.flat.points[k] = pos[i];
             let n = next[i] as usize;
