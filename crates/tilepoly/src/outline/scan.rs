@@ -22,6 +22,11 @@ use crate::{Grid, Point};
 /// No node.
 pub(crate) const NONE: u32 = u32::MAX;
 
+/// Past this many nodes a sweep's buffers grow to the exact count of the
+/// rows left rather than doubling (a count pass costs about a popcount of
+/// the rows; below this it is not worth it).
+const EXACT_FROM: usize = 1 << 20;
+
 /// The sweep's output: vertex nodes in (y, x) order with their successors.
 #[derive(Default, Debug)]
 pub(crate) struct Trace {
@@ -94,9 +99,23 @@ impl Trace {
                 continue;
             }
             // Room for the most nodes a row can make.
-            let room = self.len + 2 * (w as usize + 1);
+            let slack = 2 * (w as usize + 1);
+            let room = self.len + slack;
             if self.pos.len() < room {
-                let grow = room.max(self.pos.len() * 2);
+                let mut grow = room.max(self.pos.len() * 2);
+                if grow > EXACT_FROM {
+                    // Doubling would touch up to twice the memory the trace
+                    // needs (`resize` writes it all): count the nodes of the
+                    // rows left instead, once, and make room for exactly them.
+                    let row = |r: u32| if r < h { grid.row(r) } else { &zero_row[..] };
+                    let rest: usize = (y..=h)
+                        .map(|r| {
+                            let above = if r > 0 { row(r - 1) } else { &zero_row[..] };
+                            count_row(above, row(r), nwords) as usize
+                        })
+                        .sum();
+                    grow = self.len + rest + slack;
+                }
                 self.pos.resize(grow, Point::default());
                 self.next.resize(grow, NONE);
             }
@@ -338,5 +357,25 @@ impl Ctx<'_> {
             // (its ring's start is smaller) and skipped.
             self.links.tops.push(if pair_x { n2 } else { n1 });
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_large_sweep_grows_its_buffers_to_the_exact_count() {
+        // A 1024² checkerboard: in 4-connectivity each solid cell is a ring
+        // of four nodes, 2 M in all, past `EXACT_FROM` halfway down.
+        let grid = Grid::from_fn(1024, 1024, |x, y| (x + y) % 2 == 0).unwrap();
+        let mut trace = Trace::default();
+        trace.scan::<true>(&grid);
+        let nodes = 4 * (1024 * 1024 / 2);
+        assert_eq!(trace.len, nodes);
+        assert!(trace.len > EXACT_FROM);
+        // Exactly the nodes, and one row's slack that the sweep checks for.
+        assert_eq!(trace.pos.len(), nodes + 2 * 1025);
+        assert_eq!(trace.next.len(), trace.pos.len());
     }
 }
