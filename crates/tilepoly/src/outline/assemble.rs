@@ -157,10 +157,15 @@ pub(crate) fn group_by_polygon(rings: &Rings, out: &mut Outlines) {
     }
     out.polygon_rings.clear();
     out.polygon_rings.resize(rings.polygon.len(), 0);
-    let mut fill: Vec<u32> = out.polygon_starts[..np].to_vec();
+    // Each polygon's start serves as its cursor, so that it ends at the next
+    // polygon's start; shifted back by one below. (A separate cursor array
+    // was a fresh allocation per trace: 34 MB on a 4096² checkerboard.)
+    let starts = &mut out.polygon_starts;
     for (r, &p) in rings.polygon.iter().enumerate() {
-        let slot = &mut fill[p as usize];
+        let slot = &mut starts[p as usize];
         out.polygon_rings[*slot as usize] = r as u32;
         *slot += 1;
     }
+    starts.copy_within(0..np, 1);
+    starts[0] = 0;
 }
