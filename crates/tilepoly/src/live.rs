@@ -500,7 +500,7 @@ pub struct LiveMap {
     grid: Grid,
     options: LiveOptions,
     /// Cells changed since the last update: (y, x) → value at the last update.
-    pending: BTreeMap<(u32, u32), bool>,
+    pending: HashMap<(u32, u32), bool>,
     next_id: u64,
     /// More cells edited since the last update than it remembers one by one.
     overflow: bool,
@@ -554,7 +554,7 @@ impl LiveMap {
             wide: Vec::new(),
             grid,
             options,
-            pending: BTreeMap::new(),
+            pending: HashMap::new(),
             next_id: 0,
             overflow: false,
             slots: Vec::new(),
@@ -951,7 +951,8 @@ impl LiveMap {
         };
         // Per edited cell, the polygons it touches: those holding it or a cell
         // next to it (by the connectivity), as of the last update.
-        let cells: Vec<(u32, u32)> = self.pending.keys().copied().collect();
+        let mut cells: Vec<(u32, u32)> = self.pending.keys().copied().collect();
+        cells.sort_unstable();
         let mut touches: Vec<Vec<u32>> = Vec::with_capacity(cells.len());
         for &(y, x) in &cells {
             let mut t = Vec::new();
@@ -1272,23 +1273,26 @@ impl LiveMap {
         let (cw, ch) = (self.chunks_x, self.grid.height().div_ceil(cs));
         // A cell's own chunk, and the chunk across a border it lies on: whether
         // the border's edge there is an outline edge depends on both cells.
-        let mut dirty: BTreeSet<(u32, u32)> = BTreeSet::new();
+        // (Listed, then sorted: a set's insertions cost more than the sort.)
+        let mut dirty: Vec<(u32, u32)> = Vec::with_capacity(self.pending.len() * 2);
         for &(y, x) in self.pending.keys() {
             let (cx, cy) = (x / cs, y / cs);
-            dirty.insert((cy, cx));
+            dirty.push((cy, cx));
             if x % cs == 0 && cx > 0 {
-                dirty.insert((cy, cx - 1));
+                dirty.push((cy, cx - 1));
             }
             if x % cs == cs - 1 && cx + 1 < cw {
-                dirty.insert((cy, cx + 1));
+                dirty.push((cy, cx + 1));
             }
             if y % cs == 0 && cy > 0 {
-                dirty.insert((cy - 1, cx));
+                dirty.push((cy - 1, cx));
             }
             if y % cs == cs - 1 && cy + 1 < ch {
-                dirty.insert((cy + 1, cx));
+                dirty.push((cy + 1, cx));
             }
         }
+        dirty.sort_unstable();
+        dirty.dedup();
         for (cy, cx) in dirty {
             self.refresh_chunk(cx, cy, changes);
         }
