@@ -56,6 +56,116 @@ impl FlatChains {
     }
 }
 
+/// Every chunk's chains in shared buffers (`LiveMap` with
+/// `Colliders::ChunkChains`): a chunk's chains are a run of `ends`, their
+/// points a run of `points`. A rebuilt chunk's chains are appended and its
+/// old runs left behind, and the buffers are compacted once what is left
+/// behind is as large as what is live. So a rebuilt chunk costs no
+/// allocation of its own (it was one per chain and one per chunk, each
+/// freed again at the next rebuild).
+#[derive(Default, Debug)]
+pub(crate) struct Arena {
+    spans: Vec<Span>,
+    points: Vec<Point>,
+    /// Per chain: where its points end (from its chunk's first point), and
+    /// whether it is closed.
+    ends: Vec<(u32, bool)>,
+    /// Points and ends no span refers to any more.
+    dead_points: usize,
+    dead_ends: usize,
+}
+
+/// One chunk's runs in an [`Arena`].
+#[derive(Clone, Copy, Default, Debug)]
+struct Span {
+    points: usize,
+    ends: usize,
+    chains: u32,
+}
+
+impl Arena {
+    /// An arena of `n` chunks, none with chains.
+    pub fn new(n: usize) -> Arena {
+        Arena {
+            spans: vec![Span::default(); n],
+            ..Arena::default()
+        }
+    }
+
+    /// Chunk `c`'s chains: points, closed.
+    pub fn chains(&self, c: usize) -> impl ExactSizeIterator<Item = (&[Point], bool)> + '_ {
+        let span = self.spans[c];
+        let ends = &self.ends[span.ends..span.ends + span.chains as usize];
+        let points = &self.points[span.points..];
+        ends.iter().enumerate().map(move |(k, &(e, closed))| {
+            let s = if k == 0 { 0 } else { ends[k - 1].0 as usize };
+            (&points[s..e as usize], closed)
+        })
+    }
+
+    /// Whether chunk `c` has no chain.
+    pub fn is_empty(&self, c: usize) -> bool {
+        self.spans[c].chains == 0
+    }
+
+    /// Whether chunk `c`'s chains are exactly `flat`'s.
+    pub fn same_as(&self, c: usize, flat: &FlatChains) -> bool {
+        let span = self.spans[c];
+        let n = span.chains as usize;
+        n == flat.ends.len()
+            && self.ends[span.ends..span.ends + n] == flat.ends[..]
+            && self.points[span.points..span.points + flat.points.len()] == flat.points[..]
+    }
+
+    /// Makes `flat` chunk `c`'s chains.
+    pub fn set(&mut self, c: usize, flat: &FlatChains) {
+        let old = self.spans[c];
+        if old.chains > 0 {
+            self.dead_points += self.ends[old.ends + old.chains as usize - 1].0 as usize;
+            self.dead_ends += old.chains as usize;
+        }
+        self.spans[c] = Span {
+            points: self.points.len(),
+            ends: self.ends.len(),
+            chains: flat.ends.len() as u32,
+        };
+        self.points.extend_from_slice(&flat.points);
+        self.ends.extend_from_slice(&flat.ends);
+        // At most half as much again as what is live.
+        if self.dead_points > 4096 && self.dead_points * 3 >= self.points.len() {
+            self.compact();
+        }
+    }
+
+    /// Drops the runs no chunk refers to, keeping the chunks' order.
+    fn compact(&mut self) {
+        let mut points = Vec::with_capacity(self.points.len() - self.dead_points);
+        let mut ends = Vec::with_capacity(self.ends.len() - self.dead_ends);
+        for span in &mut self.spans {
+            let n = span.chains as usize;
+            let used = if n == 0 {
+                0
+            } else {
+                self.ends[span.ends + n - 1].0 as usize
+            };
+            let (p, e) = (points.len(), ends.len());
+            points.extend_from_slice(&self.points[span.points..span.points + used]);
+            ends.extend_from_slice(&self.ends[span.ends..span.ends + n]);
+            (span.points, span.ends) = (p, e);
+        }
+        self.points = points;
+        self.ends = ends;
+        (self.dead_points, self.dead_ends) = (0, 0);
+    }
+
+    /// Heap bytes held, from the buffers' capacities.
+    pub fn memory(&self) -> usize {
+        self.spans.capacity() * std::mem::size_of::<Span>()
+            + self.points.capacity() * std::mem::size_of::<Point>()
+            + self.ends.capacity() * std::mem::size_of::<(u32, bool)>()
+    }
+}
+
 /// The buffers of a chunk's trace, kept between chunks.
 #[derive(Debug)]
 pub(crate) struct Scratch {
@@ -586,6 +696,36 @@ mod tests {
         let mut want = vec![(block, true), (floor, false), (bottom, false)];
         want.sort();
         assert_eq!(chains, want);
+    }
+
+    #[test]
+    fn the_arena_keeps_every_chunks_last_chains_and_compacts() {
+        let mut arena = Arena::new(3);
+        let flat = |n: i32| {
+            let mut f = FlatChains::default();
+            for k in 0..n {
+                f.points.extend([Point::new(k, n), Point::new(k + 1, n)]);
+                f.end(k % 2 == 0);
+            }
+            f
+        };
+        let mut last = [0; 3];
+        for round in 0..5000 {
+            let (c, n) = (round % 3, (round % 7) as i32);
+            arena.set(c, &flat(n));
+            last[c] = n;
+            assert!(arena.same_as(c, &flat(n)));
+            // Never more than half as much again as what is live (past the
+            // first 4,096 points left behind).
+            let live: usize = last.iter().map(|&n| 2 * n as usize).sum();
+            assert!(arena.points.len() <= (live * 3 / 2).max(live + 4096 + 12));
+        }
+        for (c, &n) in last.iter().enumerate() {
+            let want = flat(n);
+            assert!(arena.chains(c).eq(want.chains()));
+            assert_eq!(arena.is_empty(c), n == 0);
+            assert!(!arena.same_as(c, &flat(n + 1)));
+        }
     }
 
     proptest! {

@@ -519,7 +519,10 @@ pub struct LiveMap {
     wide: Vec<u32>,
     buckets_x: u32,
     // Chunks.
+    /// `Colliders::ChunkPieces`: every chunk's colliders, by row then column.
     chunks: Vec<ChunkColliders>,
+    /// `Colliders::ChunkChains`: every chunk's chains.
+    arena: crate::chunkchains::Arena,
     chunks_x: u32,
     tracer: Tracer,
     /// A traced window (polygons' windows, chunk pieces).
@@ -562,6 +565,7 @@ impl LiveMap {
             order: BTreeMap::new(),
             by_id: HashMap::new(),
             chunks: Vec::new(),
+            arena: Default::default(),
             chunks_x,
             tracer: Tracer::new(),
             traced: Default::default(),
@@ -571,7 +575,16 @@ impl LiveMap {
             splice_scratch: Default::default(),
             tuning,
         };
-        if options.colliders.is_chunked() {
+        if options.colliders == Colliders::ChunkChains {
+            let chunks_y = live.grid.height().div_ceil(cs);
+            live.arena = crate::chunkchains::Arena::new(chunks_x as usize * chunks_y as usize);
+            for cy in 0..chunks_y {
+                for cx in 0..chunks_x {
+                    live.chains_into(cx, cy);
+                    live.arena.set((cy * chunks_x + cx) as usize, &live.flat);
+                }
+            }
+        } else if options.colliders.is_chunked() {
             let chunks_y = live.grid.height().div_ceil(cs);
             for cy in 0..chunks_y {
                 for cx in 0..chunks_x {
@@ -725,7 +738,7 @@ impl LiveMap {
                 .polygons()
                 .map(|(id, p)| (id, p.to_polygon()))
                 .collect(),
-            chunks: self.chunks().cloned().collect(),
+            chunks: self.chunks().collect(),
             size: (self.grid.width(), self.grid.height()),
             ..Changes::default()
         }
@@ -766,19 +779,73 @@ impl LiveMap {
     }
 
     /// Every chunk's colliders (chunked colliders only), by row then column;
-    /// chunks without colliders left out.
-    pub fn chunks(&self) -> impl Iterator<Item = &ChunkColliders> + '_ {
-        self.chunks.iter().filter(|c| !c.is_empty())
+    /// chunks without colliders left out. (Each is made from the live map's
+    /// own buffers as it is met: `snapshot` collects them.)
+    pub fn chunks(&self) -> impl Iterator<Item = ChunkColliders> + '_ {
+        (0..self.num_chunks())
+            .filter(|&i| !self.chunk_is_empty(i))
+            .map(|i| self.colliders_of(i))
     }
 
-    /// The chunk holding cell (x, y) (chunked colliders only).
-    pub fn chunk_at(&self, x: u32, y: u32) -> Option<&ChunkColliders> {
+    /// The colliders of the chunk holding cell (x, y) (chunked colliders only).
+    pub fn chunk_at(&self, x: u32, y: u32) -> Option<ChunkColliders> {
         let cs = self.options.chunk_size;
-        if x >= self.grid.width() || y >= self.grid.height() {
+        if x >= self.grid.width() || y >= self.grid.height() || self.num_chunks() == 0 {
             return None;
         }
-        self.chunks
-            .get(((y / cs) * self.chunks_x + x / cs) as usize)
+        Some(self.colliders_of(((y / cs) * self.chunks_x + x / cs) as usize))
+    }
+
+    /// Number of chunks (0 without chunked colliders).
+    fn num_chunks(&self) -> usize {
+        match self.options.colliders {
+            Colliders::Polygons => 0,
+            _ => {
+                self.chunks_x as usize
+                    * self.grid.height().div_ceil(self.options.chunk_size) as usize
+            }
+        }
+    }
+
+    fn chunk_is_empty(&self, i: usize) -> bool {
+        if self.options.colliders == Colliders::ChunkChains {
+            self.arena.is_empty(i)
+        } else {
+            self.chunks[i].is_empty()
+        }
+    }
+
+    /// Chunk `i`'s colliders, owned.
+    fn colliders_of(&self, i: usize) -> ChunkColliders {
+        if self.options.colliders != Colliders::ChunkChains {
+            return self.chunks[i].clone();
+        }
+        let (cx, cy) = (i as u32 % self.chunks_x, i as u32 / self.chunks_x);
+        ChunkColliders {
+            chunk: (cx, cy),
+            cells: self.chunk_cells(cx, cy),
+            chains: self
+                .arena
+                .chains(i)
+                .map(|(points, closed)| Chain {
+                    points: points.to_vec(),
+                    closed,
+                })
+                .collect(),
+            pieces: Vec::new(),
+        }
+    }
+
+    /// The cells of chunk (cx, cy).
+    fn chunk_cells(&self, cx: u32, cy: u32) -> Rect {
+        let cs = self.options.chunk_size;
+        let (x0, y0) = (cx * cs, cy * cs);
+        Rect::new(
+            x0,
+            y0,
+            cs.min(self.grid.width() - x0),
+            cs.min(self.grid.height() - y0),
+        )
     }
 
     /// What it holds on the heap, in bytes, from its buffers' capacities.
@@ -797,7 +864,7 @@ impl LiveMap {
                 + live.flat.ring_starts.capacity() * 4
                 + live.rings.capacity() * 4;
         }
-        output += self.chunks.capacity() * size_of::<ChunkColliders>();
+        output += self.arena.memory() + self.chunks.capacity() * size_of::<ChunkColliders>();
         for c in &self.chunks {
             output += c.chains.capacity() * size_of::<Chain>()
                 + c.chains
@@ -1271,23 +1338,28 @@ impl LiveMap {
     fn update_chunks(&mut self, changes: &mut Changes) {
         let cs = self.options.chunk_size;
         let (cw, ch) = (self.chunks_x, self.grid.height().div_ceil(cs));
-        // A cell's own chunk, and the chunk across a border it lies on: whether
-        // the border's edge there is an outline edge depends on both cells.
+        // A cell's own chunk, and with chains the chunk across a border it
+        // lies on if that chunk's cell facing it is solid: whether the unit
+        // edge between them is outline there depends on both cells. (That
+        // chunk's chains depend on no other outside cell, and pieces on none:
+        // each chunk is traced with what lies outside it empty.)
         // (Listed, then sorted: a set's insertions cost more than the sort.)
+        let chains = self.options.colliders == Colliders::ChunkChains;
+        let solid = |x: u32, y: u32| chains && self.grid.get(x, y);
         let mut dirty: Vec<(u32, u32)> = Vec::with_capacity(self.pending.len() * 2);
         for &(y, x) in self.pending.keys() {
             let (cx, cy) = (x / cs, y / cs);
             dirty.push((cy, cx));
-            if x % cs == 0 && cx > 0 {
+            if x % cs == 0 && cx > 0 && solid(x - 1, y) {
                 dirty.push((cy, cx - 1));
             }
-            if x % cs == cs - 1 && cx + 1 < cw {
+            if x % cs == cs - 1 && cx + 1 < cw && solid(x + 1, y) {
                 dirty.push((cy, cx + 1));
             }
-            if y % cs == 0 && cy > 0 {
+            if y % cs == 0 && cy > 0 && solid(x, y - 1) {
                 dirty.push((cy - 1, cx));
             }
-            if y % cs == cs - 1 && cy + 1 < ch {
+            if y % cs == cs - 1 && cy + 1 < ch && solid(x, y + 1) {
                 dirty.push((cy + 1, cx));
             }
         }
@@ -1304,12 +1376,16 @@ impl LiveMap {
         if self.options.colliders == Colliders::ChunkChains {
             // Built in the flat buffers first: an unchanged chunk allocates nothing.
             self.chains_into(cx, cy);
-            if self.flat.same_as(&self.chunks[i].chains) {
+            if self.arena.same_as(i, &self.flat) {
                 return;
             }
-            let old = &mut self.chunks[i];
-            old.chains = self.flat.to_chains();
-            changes.chunks.push(old.clone());
+            self.arena.set(i, &self.flat);
+            changes.chunks.push(ChunkColliders {
+                chunk: (cx, cy),
+                cells: self.chunk_cells(cx, cy),
+                chains: self.flat.to_chains(),
+                pieces: Vec::new(),
+            });
             return;
         }
         let new = self.chunk(cx, cy);
@@ -1332,7 +1408,7 @@ impl LiveMap {
         crate::chunkchains::chunk_chains(&self.grid, [x0, y0, w, h], four, s, out);
     }
 
-    /// Chunk (cx, cy)'s colliders from the current grid.
+    /// Chunk (cx, cy)'s colliders (`Colliders::ChunkPieces`) from the current grid.
     fn chunk(&mut self, cx: u32, cy: u32) -> ChunkColliders {
         let cs = self.options.chunk_size;
         let (x0, y0) = (cx * cs, cy * cs);
@@ -1345,11 +1421,6 @@ impl LiveMap {
             cells: Rect::new(x0, y0, w, h),
             ..ChunkColliders::default()
         };
-        if self.options.colliders == Colliders::ChunkChains {
-            self.chains_into(cx, cy);
-            out.chains = self.flat.to_chains();
-            return out;
-        }
         if !self.grid.any_in_rect(x0, y0, w, h) {
             return out;
         }
@@ -1359,7 +1430,7 @@ impl LiveMap {
         self.grid.crop_into(x0, y0, &mut window);
         let off = Point::new(x0 as i32, y0 as i32);
         match self.options.colliders {
-            // Chains are made above; polygons have no chunks.
+            // Chains are kept in the arena; polygons have no chunks.
             Colliders::Polygons | Colliders::ChunkChains => {}
             Colliders::ChunkPieces(mode) => {
                 let opts = BuildOptions::default()
@@ -1420,15 +1491,6 @@ fn encloses(flat: &FlatRings, x: u32, y: u32) -> bool {
 }
 
 impl FlatChains {
-    /// Whether these are exactly `chains`.
-    fn same_as(&self, chains: &[Chain]) -> bool {
-        self.ends.len() == chains.len()
-            && self
-                .chains()
-                .zip(chains)
-                .all(|((p, closed), c)| closed == c.closed && p == &c.points[..])
-    }
-
     fn to_chains(&self) -> Vec<Chain> {
         self.chains()
             .map(|(p, closed)| Chain {
@@ -1524,7 +1586,7 @@ mod tests {
         ] {
             let mut live = LiveMap::new(grid.clone(), &opts);
             let far = live.polygon_at(1095, 2);
-            let before = live.chunk_at(1095, 2).cloned();
+            let before = live.chunk_at(1095, 2);
             live.fill(Rect::new(0, 0, 1050, 1000), true).unwrap();
             assert!(
                 live.has_pending() && live.pending.is_empty(),
@@ -1533,7 +1595,7 @@ mod tests {
             let c = live.update();
             assert!(!live.has_pending());
             if opts.colliders.is_chunked() {
-                assert_eq!(live.chunk_at(1095, 2).cloned(), before);
+                assert_eq!(live.chunk_at(1095, 2), before);
                 let fresh = LiveMap::new(live.grid().clone(), &opts);
                 assert!(live.chunks().eq(fresh.chunks()));
                 assert!(c.chunks.iter().all(|ch| ch.cells.x < 1088));

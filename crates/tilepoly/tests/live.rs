@@ -157,12 +157,12 @@ fn run_chunks(grid: Grid, c: Connectivity, colliders: Colliders, size: u32, scri
         .with_colliders(colliders);
     let mut live = LiveMap::new(grid, &opts);
     for batch in script {
-        let before: Vec<_> = live.chunks().cloned().collect();
+        let before: Vec<_> = live.chunks().collect();
         live.apply(batch.iter().copied()).unwrap();
         let changes = live.update();
-        let after: Vec<_> = live.chunks().cloned().collect();
+        let after: Vec<_> = live.chunks().collect();
         let fresh = LiveMap::new(live.grid().clone(), &opts);
-        assert_eq!(after, fresh.chunks().cloned().collect::<Vec<_>>());
+        assert_eq!(after, fresh.chunks().collect::<Vec<_>>());
         // The changes are the chunks that differ.
         let key =
             |v: &[tilepoly::ChunkColliders]| -> BTreeMap<(u32, u32), tilepoly::ChunkColliders> {
