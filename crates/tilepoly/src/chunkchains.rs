@@ -81,6 +81,9 @@ struct Span {
     points: usize,
     ends: usize,
     chains: u32,
+    /// Its number of points (so that comparing or replacing it reads
+    /// nothing of its runs when the counts already differ).
+    len: u32,
 }
 
 impl Arena {
@@ -113,6 +116,7 @@ impl Arena {
         let span = self.spans[c];
         let n = span.chains as usize;
         n == flat.ends.len()
+            && span.len as usize == flat.points.len()
             && self.ends[span.ends..span.ends + n] == flat.ends[..]
             && self.points[span.points..span.points + flat.points.len()] == flat.points[..]
     }
@@ -120,14 +124,13 @@ impl Arena {
     /// Makes `flat` chunk `c`'s chains.
     pub fn set(&mut self, c: usize, flat: &FlatChains) {
         let old = self.spans[c];
-        if old.chains > 0 {
-            self.dead_points += self.ends[old.ends + old.chains as usize - 1].0 as usize;
-            self.dead_ends += old.chains as usize;
-        }
+        self.dead_points += old.len as usize;
+        self.dead_ends += old.chains as usize;
         self.spans[c] = Span {
             points: self.points.len(),
             ends: self.ends.len(),
             chains: flat.ends.len() as u32,
+            len: flat.points.len() as u32,
         };
         self.points.extend_from_slice(&flat.points);
         self.ends.extend_from_slice(&flat.ends);
@@ -143,13 +146,8 @@ impl Arena {
         let mut ends = Vec::with_capacity(self.ends.len() - self.dead_ends);
         for span in &mut self.spans {
             let n = span.chains as usize;
-            let used = if n == 0 {
-                0
-            } else {
-                self.ends[span.ends + n - 1].0 as usize
-            };
             let (p, e) = (points.len(), ends.len());
-            points.extend_from_slice(&self.points[span.points..span.points + used]);
+            points.extend_from_slice(&self.points[span.points..span.points + span.len as usize]);
             ends.extend_from_slice(&self.ends[span.ends..span.ends + n]);
             (span.points, span.ends) = (p, e);
         }

@@ -20,6 +20,7 @@ use crate::{
     BuildOptions, Connectivity, Grid, GridError, Mode, OutlineOptions, Point, Polygon, PolygonRef,
     Tracer, Transform, WorldRing,
 };
+use std::collections::hash_map::Entry;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt;
 
@@ -641,14 +642,14 @@ impl LiveMap {
                 self.pending.clear();
                 return Ok(());
             }
-            match self.pending.get(&(y, x)) {
+            match self.pending.entry((y, x)) {
                 // Back to what the colliders show: nothing to do any more.
-                Some(&old) if old == solid => {
-                    self.pending.remove(&(y, x));
+                Entry::Occupied(e) if *e.get() == solid => {
+                    e.remove();
                 }
-                Some(_) => {}
-                None => {
-                    self.pending.insert((y, x), was);
+                Entry::Occupied(_) => {}
+                Entry::Vacant(e) => {
+                    e.insert(was);
                 }
             }
         }
