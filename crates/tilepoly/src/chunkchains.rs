@@ -59,10 +59,14 @@ impl FlatChains {
 /// Every chunk's chains in shared buffers (`LiveMap` with
 /// `Colliders::ChunkChains`): a chunk's chains are a run of `ends`, their
 /// points a run of `points`. A rebuilt chunk's chains are appended and its
-/// old runs left behind, and the buffers are compacted once what is left
-/// behind is as large as what is live. So a rebuilt chunk costs no
-/// allocation of its own (it was one per chain and one per chunk, each
-/// freed again at the next rebuild).
+/// old runs left behind; the buffers grow by an eighth at a time and are
+/// compacted once what is left behind is a quarter of them. So a rebuilt
+/// chunk costs no allocation of its own (it was one per chain and one per
+/// chunk, each freed again at the next rebuild), and the arena holds at
+/// most about half as much again as its live chains. `LiveMap` keeps one
+/// per row of chunks, so that growing or compacting one copies a row's
+/// chains (about 100 KB on a 4096² cave map in chunks of 16), not the
+/// map's.
 #[derive(Default, Debug)]
 pub(crate) struct Arena {
     spans: Vec<Span>,
@@ -74,6 +78,18 @@ pub(crate) struct Arena {
     dead_points: usize,
     dead_ends: usize,
 }
+
+/// Room for `more` in `v`, growing it by an eighth at least rather than
+/// doubling (an arena grows at every rebuild; doubling would leave up to
+/// half of it unused).
+fn grow<T>(v: &mut Vec<T>, more: usize) {
+    if v.capacity() - v.len() < more {
+        v.reserve_exact(more.max(v.len() / 8));
+    }
+}
+
+/// An [`Arena`] is compacted only once this many points are dead.
+const COMPACT_FROM: usize = 256;
 
 /// One chunk's runs in an [`Arena`].
 #[derive(Clone, Copy, Default, Debug)]
@@ -132,18 +148,24 @@ impl Arena {
             chains: flat.ends.len() as u32,
             len: flat.points.len() as u32,
         };
+        grow(&mut self.points, flat.points.len());
+        grow(&mut self.ends, flat.ends.len());
         self.points.extend_from_slice(&flat.points);
         self.ends.extend_from_slice(&flat.ends);
-        // At most half as much again as what is live.
-        if self.dead_points > 4096 && self.dead_points * 3 >= self.points.len() {
+        // At most a third as much again as what is live (past a floor).
+        if self.dead_points > COMPACT_FROM && self.dead_points * 4 >= self.points.len() {
             self.compact();
         }
     }
 
     /// Drops the runs no chunk refers to, keeping the chunks' order.
     fn compact(&mut self) {
-        let mut points = Vec::with_capacity(self.points.len() - self.dead_points);
-        let mut ends = Vec::with_capacity(self.ends.len() - self.dead_ends);
+        let (p, e) = (
+            self.points.len() - self.dead_points,
+            self.ends.len() - self.dead_ends,
+        );
+        let mut points = Vec::with_capacity(p + p / 8);
+        let mut ends = Vec::with_capacity(e + e / 8);
         for span in &mut self.spans {
             let n = span.chains as usize;
             let (p, e) = (points.len(), ends.len());
@@ -154,6 +176,12 @@ impl Arena {
         self.points = points;
         self.ends = ends;
         (self.dead_points, self.dead_ends) = (0, 0);
+    }
+
+    /// Frees the buffers' room past what they hold.
+    pub fn shrink_to_fit(&mut self) {
+        self.points.shrink_to_fit();
+        self.ends.shrink_to_fit();
     }
 
     /// Heap bytes held, from the buffers' capacities.
@@ -713,10 +741,10 @@ mod tests {
             arena.set(c, &flat(n));
             last[c] = n;
             assert!(arena.same_as(c, &flat(n)));
-            // Never more than half as much again as what is live (past the
-            // first 4,096 points left behind).
+            // Never more than a third as much again as what is live (past
+            // the first points left behind).
             let live: usize = last.iter().map(|&n| 2 * n as usize).sum();
-            assert!(arena.points.len() <= (live * 3 / 2).max(live + 4096 + 12));
+            assert!(arena.points.len() <= (live * 4 / 3).max(live + COMPACT_FROM + 12));
         }
         for (c, &n) in last.iter().enumerate() {
             let want = flat(n);

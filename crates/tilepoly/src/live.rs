@@ -522,8 +522,10 @@ pub struct LiveMap {
     // Chunks.
     /// `Colliders::ChunkPieces`: every chunk's colliders, by row then column.
     chunks: Vec<ChunkColliders>,
-    /// `Colliders::ChunkChains`: every chunk's chains.
-    arena: crate::chunkchains::Arena,
+    /// `Colliders::ChunkChains`: every chunk's chains, an arena per row of
+    /// chunks (so that growing or compacting one, in an update, copies a
+    /// row's chains, not the map's).
+    arena: Vec<crate::chunkchains::Arena>,
     chunks_x: u32,
     tracer: Tracer,
     /// A traced window (polygons' windows, chunk pieces).
@@ -566,7 +568,7 @@ impl LiveMap {
             order: BTreeMap::new(),
             by_id: HashMap::new(),
             chunks: Vec::new(),
-            arena: Default::default(),
+            arena: Vec::new(),
             chunks_x,
             tracer: Tracer::new(),
             traced: Default::default(),
@@ -578,12 +580,14 @@ impl LiveMap {
         };
         if options.colliders == Colliders::ChunkChains {
             let chunks_y = live.grid.height().div_ceil(cs);
-            live.arena = crate::chunkchains::Arena::new(chunks_x as usize * chunks_y as usize);
             for cy in 0..chunks_y {
+                let mut row = crate::chunkchains::Arena::new(chunks_x as usize);
                 for cx in 0..chunks_x {
                     live.chains_into(cx, cy);
-                    live.arena.set((cy * chunks_x + cx) as usize, &live.flat);
+                    row.set(cx as usize, &live.flat);
                 }
+                row.shrink_to_fit();
+                live.arena.push(row);
             }
         } else if options.colliders.is_chunked() {
             let chunks_y = live.grid.height().div_ceil(cs);
@@ -810,7 +814,8 @@ impl LiveMap {
 
     fn chunk_is_empty(&self, i: usize) -> bool {
         if self.options.colliders == Colliders::ChunkChains {
-            self.arena.is_empty(i)
+            let cx = self.chunks_x as usize;
+            self.arena[i / cx].is_empty(i % cx)
         } else {
             self.chunks[i].is_empty()
         }
@@ -825,9 +830,8 @@ impl LiveMap {
         ChunkColliders {
             chunk: (cx, cy),
             cells: self.chunk_cells(cx, cy),
-            chains: self
-                .arena
-                .chains(i)
+            chains: self.arena[cy as usize]
+                .chains(cx as usize)
                 .map(|(points, closed)| Chain {
                     points: points.to_vec(),
                     closed,
@@ -865,7 +869,8 @@ impl LiveMap {
                 + live.flat.ring_starts.capacity() * 4
                 + live.rings.capacity() * 4;
         }
-        output += self.arena.memory() + self.chunks.capacity() * size_of::<ChunkColliders>();
+        output += self.arena.iter().map(|a| a.memory()).sum::<usize>()
+            + self.chunks.capacity() * size_of::<ChunkColliders>();
         for c in &self.chunks {
             output += c.chains.capacity() * size_of::<Chain>()
                 + c.chains
@@ -1377,10 +1382,11 @@ impl LiveMap {
         if self.options.colliders == Colliders::ChunkChains {
             // Built in the flat buffers first: an unchanged chunk allocates nothing.
             self.chains_into(cx, cy);
-            if self.arena.same_as(i, &self.flat) {
+            let row = &mut self.arena[cy as usize];
+            if row.same_as(cx as usize, &self.flat) {
                 return;
             }
-            self.arena.set(i, &self.flat);
+            row.set(cx as usize, &self.flat);
             changes.chunks.push(ChunkColliders {
                 chunk: (cx, cy),
                 cells: self.chunk_cells(cx, cy),
