@@ -89,6 +89,11 @@ struct Walked {
     start: Vec<u32>,
     /// [`NONE`] for an outer ring; for a hole, its witness node.
     witness: Vec<u32>,
+    /// For a hole whose witness this walk met first, the witness's ring
+    /// (an index into this walk's rings), else [`NONE`]: found on the
+    /// walk's own thread, so the merge (on one thread) need not look the
+    /// witness up.
+    witness_ring: Vec<u32>,
     /// The polygon of each ring (filled by the merge).
     polygon: Vec<u32>,
     /// The nodes of the ring being walked.
@@ -104,6 +109,7 @@ impl Walked {
         self.ring_starts.clear();
         self.start.clear();
         self.witness.clear();
+        self.witness_ring.clear();
         self.polygon.clear();
         self.left.clear();
     }
@@ -481,9 +487,20 @@ fn walk<const FOUR: bool, const BAND: bool>(
             walked.left.push(t);
             continue;
         }
+        // The witness's ring, if this walk has walked it: its node is in
+        // range and marked with this walk's flag (rings are met in order,
+        // so the witness's ring, earlier, is done).
+        let lw = witness.wrapping_sub(base) as usize;
+        let witness_ring = match next.get(lw) {
+            Some(&v) if witness != NONE && v & VISITED != 0 && v & JOINED == flag => {
+                ring_of(&walked.ring_starts, v & !(VISITED | JOINED))
+            }
+            _ => NONE,
+        };
         walked.ring_starts.push(walked.points.len() as u32);
         walked.start.push(t);
         walked.witness.push(witness);
+        walked.witness_ring.push(witness_ring);
     }
     walked.stack = stack;
 }
@@ -538,10 +555,15 @@ fn merge(
             )
         };
         for i in from..to {
-            let witness = walked[s].witness[i];
+            let (witness, local) = (walked[s].witness[i], walked[s].witness_ring[i]);
             let polygon = if witness == NONE {
                 rings.num_polygons += 1;
                 rings.num_polygons - 1
+            } else if local != NONE {
+                // Found by the walk itself: a ring of this walk, merged before.
+                rings.holes.push(rings.polygon.len() as u32);
+                debug_assert!((local as usize) < i, "the witness ring comes first");
+                walked[s].polygon[local as usize]
             } else {
                 rings.holes.push(rings.polygon.len() as u32);
                 let v = next[witness as usize];
