@@ -20,7 +20,7 @@
 //! chunk's refresh (its rows' cache lines, comparing with and replacing its
 //! old chains) costs as much again. The tests compare the two.
 
-use crate::outline::assemble::VISITED;
+use crate::outline::assemble::{walk_ring, VISITED};
 use crate::outline::scan::{sweep_row, BandLinks, Ctx, NONE};
 use crate::{Grid, Point};
 
@@ -440,55 +440,12 @@ fn walk<const FOUR: bool>(s: &mut Scratch, len: usize) {
     s.points.clear();
     s.points.resize(len, Point::default());
     s.ring_ends.clear();
-    // FOUR: the nodes of the ring being walked (index k - ring start).
     let mut k = 0usize;
     for f in 0..len {
-        if next[f] & VISITED != 0 {
-            continue;
+        if next[f] & VISITED == 0 {
+            k = walk_ring::<FOUR>(f, k, pos, next, pinch, stack, &mut s.points);
+            s.ring_ends.push(k as u32);
         }
-        let ring_start = k;
-        if FOUR {
-            stack.clear();
-        }
-        let mut i = f;
-        loop {
-            if FOUR && pinch[i / 64] >> (i % 64) & 1 == 1 {
-                let partner = if pos[i + 1] == pos[i] { i + 1 } else { i - 1 };
-                let np = next[partner];
-                if np & VISITED != 0 && (np & !VISITED) as usize >= ring_start {
-                    // Second pass through this point on this ring: the
-                    // stretch since the first becomes a ring of its own,
-                    // handed back to be met again at its smallest node.
-                    let at = (np & !VISITED) as usize;
-                    let rest = next[i];
-                    let stretch = &stack[at + 1 - ring_start..];
-                    for pair in stretch.windows(2) {
-                        next[pair[0] as usize] = pair[1];
-                    }
-                    next[*stretch.last().expect("a stretch") as usize] = i as u32;
-                    next[i] = stretch[0];
-                    k = at + 1;
-                    stack.truncate(k - ring_start);
-                    i = rest as usize;
-                    if i == f {
-                        break;
-                    }
-                    continue;
-                }
-            }
-            if FOUR {
-                stack.push(i as u32);
-            }
-            s.points[k] = pos[i];
-            let n = next[i] as usize;
-            next[i] = VISITED | k as u32;
-            k += 1;
-            i = n;
-            if i == f {
-                break;
-            }
-        }
-        s.ring_ends.push(k as u32);
     }
     debug_assert_eq!(k, len);
 }

@@ -64,9 +64,6 @@ pub(crate) fn walk<const FOUR: bool>(
     out.flat.points.resize(len, Point::default());
     out.flat.ring_starts.clear();
     out.flat.ring_starts.push(0);
-    // FOUR: the nodes of the ring being walked, in order (index k - ring
-    // start), as long as the longest ring, not all of them (4 bytes a node
-    // on a checkerboard's 33 M nodes).
     let mut k = 0usize;
     let mut cand = 0usize;
     for f in 0..len {
@@ -90,51 +87,73 @@ pub(crate) fn walk<const FOUR: bool>(
             rings.polygon[ring_of(&out.flat.ring_starts, slot) as usize]
         };
         rings.polygon.push(polygon);
-        let ring_start = k;
-        if FOUR {
-            stack.clear();
-        }
-        let mut i = f;
-        loop {
-            if FOUR && pinch[i / 64] >> (i % 64) & 1 == 1 {
-                // The other node of i's pinch: its neighbour at the same point.
-                let partner = if pos[i + 1] == pos[i] { i + 1 } else { i - 1 } as u32;
-                let np = next[partner as usize];
-                if np & VISITED != 0 && (np & !VISITED) as usize >= ring_start {
-                    // Second pass through this point on this ring: split it here.
-                    let at = (np & !VISITED) as usize;
-                    let rest = next[i];
-                    let stretch = &stack[at + 1 - ring_start..];
-                    for w in stretch.windows(2) {
-                        next[w[0] as usize] = w[1];
-                    }
-                    next[*stretch.last().unwrap() as usize] = i as u32;
-                    next[i] = stretch[0];
-                    k = at + 1;
-                    stack.truncate(k - ring_start);
-                    i = rest as usize;
-                    if i == f {
-                        break;
-                    }
-                    continue;
-                }
-            }
-            if FOUR {
-                stack.push(i as u32);
-            }
-            out.flat.points[k] = pos[i];
-            let n = next[i] as usize;
-            next[i] = VISITED | k as u32;
-            k += 1;
-            i = n;
-            if i == f {
-                break;
-            }
-        }
+        k = walk_ring::<FOUR>(f, k, pos, next, pinch, stack, &mut out.flat.points);
         out.flat.ring_starts.push(k as u32);
     }
     debug_assert_eq!(k, len);
     group_by_polygon(rings, out);
+}
+
+/// Walks the ring of unvisited node `f` (its smallest) into `points` from
+/// index `k`, marking each node `VISITED |` its index; returns the index
+/// after the ring. `FOUR`: a second pass through a pinch point splits the
+/// ring there, handing the stretch since the first pass back unvisited
+/// (see [`walk`]); `stack` holds this ring's nodes meanwhile, so it is as
+/// long as the longest ring, not the map (4 bytes a node on a
+/// checkerboard's 33 M nodes). Also the walk of a live map's chunk chains
+/// (`chunkchains.rs`).
+#[inline(always)]
+pub(crate) fn walk_ring<const FOUR: bool>(
+    f: usize,
+    mut k: usize,
+    pos: &[Point],
+    next: &mut [u32],
+    pinch: &[u64],
+    stack: &mut Vec<u32>,
+    points: &mut [Point],
+) -> usize {
+    let ring_start = k;
+    if FOUR {
+        stack.clear();
+    }
+    let mut i = f;
+    loop {
+        if FOUR && pinch[i / 64] >> (i % 64) & 1 == 1 {
+            // The other node of i's pinch: its neighbour at the same point.
+            let partner = if pos[i + 1] == pos[i] { i + 1 } else { i - 1 } as u32;
+            let np = next[partner as usize];
+            if np & VISITED != 0 && (np & !VISITED) as usize >= ring_start {
+                // Second pass through this point on this ring: split it here.
+                let at = (np & !VISITED) as usize;
+                let rest = next[i];
+                let stretch = &stack[at + 1 - ring_start..];
+                for w in stretch.windows(2) {
+                    next[w[0] as usize] = w[1];
+                }
+                next[*stretch.last().expect("a stretch") as usize] = i as u32;
+                next[i] = stretch[0];
+                k = at + 1;
+                stack.truncate(k - ring_start);
+                i = rest as usize;
+                if i == f {
+                    break;
+                }
+                continue;
+            }
+        }
+        if FOUR {
+            stack.push(i as u32);
+        }
+        points[k] = pos[i];
+        let n = next[i] as usize;
+        next[i] = VISITED | k as u32;
+        k += 1;
+        i = n;
+        if i == f {
+            break;
+        }
+    }
+    k
 }
 
 /// The ring holding point `slot`, given the ring start offsets so far.
