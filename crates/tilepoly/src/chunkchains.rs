@@ -14,11 +14,10 @@
 //!
 //! `LiveMap` did this before with a whole [`crate::Tracer`] pass on the
 //! cropped chunk (polygons grouped, holes given their polygon, an `Outlines`
-//! built) and a cell lookup per border unit. This does neither: on 1,000
-//! random edits of the 4096² platformer in chunks of 16 an update runs 8 %
-//! fewer instructions (callgrind), and 3–5 % less time. The rest of a
-//! chunk's refresh (its rows' cache lines, comparing with and replacing its
-//! old chains) costs as much again. The tests compare the two.
+//! built) and a cell lookup per border unit. This does neither (8 % fewer
+//! instructions per update and 3–5 % less time on 1,000 random edits of the
+//! 4096² platformer in chunks of 16; `docs/live.md`, "Measured"). The tests
+//! compare the two. Every chunk's chains are then kept in an [`Arena`].
 
 use crate::outline::assemble::{walk_ring, VISITED};
 use crate::outline::scan::{sweep_row, BandLinks, Ctx, NONE};
