@@ -2,8 +2,8 @@
 //!
 //! - `toggle/*`: one cell flipped and `update()`, in a small polygon, in the
 //!   polygon spanning the map, and with chunked chains (default chunk size)
-//!   in that same large polygon; criterion's medians, and a p99 printed from
-//!   every timed toggle;
+//!   in that same large polygon; criterion's medians, and a p99 and the
+//!   largest printed from every timed toggle;
 //! - `batch/*`: 1,000 random single-cell edits then one `update()` (each
 //!   batch on the map itself: the edits are undone outside the timing), and
 //!   a full re-trace of the same grid beside it;
@@ -69,10 +69,14 @@ fn toggle(
     }
     times.sort();
     let pick = |q: f64| times[((times.len() - 1) as f64 * q) as usize];
+    // The largest too: an update that grows or compacts a buffer shows
+    // there, not in the median (a chain arena for the whole map once made
+    // that 15 ms; `examples/latency.rs` toggles random cells).
     report.push(format!(
-        "{name}/{size}: median {:.1} µs, p99 {:.1} µs over {} toggles",
+        "{name}/{size}: median {:.1} µs, p99 {:.1} µs, largest {:.1} µs over {} toggles",
         pick(0.5).as_secs_f64() * 1e6,
         pick(0.99).as_secs_f64() * 1e6,
+        pick(1.0).as_secs_f64() * 1e6,
         times.len()
     ));
 }
