@@ -376,7 +376,10 @@ pub(crate) fn chunk_chains(
 }
 
 /// The sweep of `outline::scan` over the chunk's `w × h` cells in
-/// `s.rows`; returns the number of nodes.
+/// `s.rows`; returns the number of nodes. (Its own loop round `sweep_row`
+/// rather than `Trace::scan` on a cropped grid: on 16 × 16 chunks the
+/// latter's per-row bookkeeping made a chunked batch update 5–10 % slower,
+/// measured interleaved on 2026-12-24.)
 fn sweep<const FOUR: bool>(s: &mut Scratch, w: u32, h: u32) -> usize {
     let wpr = s.wpr;
     let nwords = w as usize / 64 + 1;

@@ -830,13 +830,7 @@ impl LiveMap {
         ChunkColliders {
             chunk: (cx, cy),
             cells: self.chunk_cells(cx, cy),
-            chains: self.arena[cy as usize]
-                .chains(cx as usize)
-                .map(|(points, closed)| Chain {
-                    points: points.to_vec(),
-                    closed,
-                })
-                .collect(),
+            chains: owned_chains(self.arena[cy as usize].chains(cx as usize)),
             pieces: Vec::new(),
         }
     }
@@ -1404,12 +1398,12 @@ impl LiveMap {
 
     /// Chunk (cx, cy)'s chains from the current grid, into `self.flat`.
     fn chains_into(&mut self, cx: u32, cy: u32) {
-        let cs = self.options.chunk_size;
-        let (x0, y0) = (cx * cs, cy * cs);
-        let (w, h) = (
-            cs.min(self.grid.width() - x0),
-            cs.min(self.grid.height() - y0),
-        );
+        let Rect {
+            x: x0,
+            y: y0,
+            width: w,
+            height: h,
+        } = self.chunk_cells(cx, cy);
         let four = self.options.connectivity == Connectivity::Four;
         let (s, out) = (&mut self.chain_scratch, &mut self.flat);
         crate::chunkchains::chunk_chains(&self.grid, [x0, y0, w, h], four, s, out);
@@ -1417,15 +1411,11 @@ impl LiveMap {
 
     /// Chunk (cx, cy)'s colliders (`Colliders::ChunkPieces`) from the current grid.
     fn chunk(&mut self, cx: u32, cy: u32) -> ChunkColliders {
-        let cs = self.options.chunk_size;
-        let (x0, y0) = (cx * cs, cy * cs);
-        let (w, h) = (
-            cs.min(self.grid.width() - x0),
-            cs.min(self.grid.height() - y0),
-        );
+        let cells = self.chunk_cells(cx, cy);
+        let (x0, y0, w, h) = (cells.x, cells.y, cells.width, cells.height);
         let mut out = ChunkColliders {
             chunk: (cx, cy),
-            cells: Rect::new(x0, y0, w, h),
+            cells,
             ..ChunkColliders::default()
         };
         if !self.grid.any_in_rect(x0, y0, w, h) {
@@ -1499,13 +1489,18 @@ fn encloses(flat: &FlatRings, x: u32, y: u32) -> bool {
 
 impl FlatChains {
     fn to_chains(&self) -> Vec<Chain> {
-        self.chains()
-            .map(|(p, closed)| Chain {
-                points: p.to_vec(),
-                closed,
-            })
-            .collect()
+        owned_chains(self.chains())
     }
+}
+
+/// Chains (points, closed) as owned [`Chain`]s.
+fn owned_chains<'a>(chains: impl Iterator<Item = (&'a [Point], bool)>) -> Vec<Chain> {
+    chains
+        .map(|(points, closed)| Chain {
+            points: points.to_vec(),
+            closed,
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -559,22 +559,23 @@ fn merge(
             let polygon = if witness == NONE {
                 rings.num_polygons += 1;
                 rings.num_polygons - 1
-            } else if local != NONE {
-                // Found by the walk itself: a ring of this walk, merged before.
-                rings.holes.push(rings.polygon.len() as u32);
-                debug_assert!((local as usize) < i, "the witness ring comes first");
-                walked[s].polygon[local as usize]
             } else {
                 rings.holes.push(rings.polygon.len() as u32);
-                let v = next[witness as usize];
-                debug_assert!(v & VISITED != 0, "the witness ring was walked");
-                let slot = v & !(VISITED | JOINED);
-                let src = if v & JOINED != 0 {
-                    nw - 1
+                // The witness's walk and ring there: found by this walk
+                // itself, or looked up from the witness node.
+                let (src, local) = if local != NONE {
+                    (s, local as usize)
                 } else {
-                    bases.partition_point(|&b| b <= witness) - 1
+                    let v = next[witness as usize];
+                    debug_assert!(v & VISITED != 0, "the witness ring was walked");
+                    let slot = v & !(VISITED | JOINED);
+                    let src = if v & JOINED != 0 {
+                        nw - 1
+                    } else {
+                        bases.partition_point(|&b| b <= witness) - 1
+                    };
+                    (src, ring_of(&walked[src].ring_starts, slot) as usize)
                 };
-                let local = ring_of(&walked[src].ring_starts, slot) as usize;
                 debug_assert!(src != s || local < i, "the witness ring comes first");
                 walked[src].polygon[local]
             };
