@@ -410,11 +410,17 @@ impl Tracer {
             return self.build(shaped.grid(), options);
         }
         let opts = options.outline_options();
+        if options.mode == Mode::Outlines {
+            // The same rings without what the piece modes need (which
+            // polygon each came from, the untouched cells): half the time
+            // on a platformer with slopes.
+            return Geometry::Outlines(self.shaped_outlines(shaped, &opts));
+        }
         let full = self.outlines(shaped.grid(), &opts);
         let u = crate::shapes::union(shaped, &full, options.connectivity);
         let o = &u.outlines;
         match options.mode {
-            Mode::Outlines => Geometry::Outlines(u.outlines),
+            Mode::Outlines => unreachable!("traced above"),
             Mode::Bridged => {
                 let plain = self.bridged(shaped.grid(), &opts);
                 Geometry::Bridged(crate::shapes::bridge_general(&u, &plain))
@@ -485,6 +491,17 @@ pub mod internals {
     }
 
     pub use crate::pieces::triangulate::HM_MAX_VERTICES;
+
+    /// The union the piece modes of `build_shaped` cut (cell by cell where
+    /// the shapes lie in their cells), whose rings must be `shaped_outlines`'.
+    pub fn shaped_union(shaped: &crate::ShapedGrid, connectivity: Connectivity) -> Outlines {
+        let opts = OutlineOptions::default().with_connectivity(connectivity);
+        let full = crate::outlines(shaped.grid(), &opts);
+        if shaped.num_shaped() == 0 {
+            return full;
+        }
+        crate::shapes::union(shaped, &full, connectivity).outlines
+    }
 
     /// [`crate::shaped_outlines`] through i_overlay over every touched
     /// polygon and shape, never cell by cell (the differential reference).

@@ -453,11 +453,16 @@ impl ShapedGrid {
                 .set(x, y, true)
                 .map_err(|_| ShapeError::OutOfBounds { x, y })?;
         } else if !shape.is_empty() {
-            let next = self.shapes.len() as u32;
-            let id = *self.index.entry(shape.clone()).or_insert(next);
-            if id == next {
-                self.shapes.push(shape.clone());
-            }
+            // Looked up before cloning: a map repeats a few shapes many times.
+            let id = match self.index.get(shape) {
+                Some(&id) => id,
+                None => {
+                    let id = self.shapes.len() as u32;
+                    self.index.insert(shape.clone(), id);
+                    self.shapes.push(shape.clone());
+                    id
+                }
+            };
             self.cells.push((y, x, id));
         }
         Ok(())

@@ -463,6 +463,16 @@ fn check_modes(
     out: &Outlines,
 ) -> Result<(), String> {
     let opts = BuildOptions::default().with_connectivity(conn);
+    // Outlines mode takes the direct path; the piece modes' union (which
+    // labels the polygons) must give the same rings.
+    match build_shaped(m, &opts) {
+        Geometry::Outlines(o) if o == *out => {}
+        _ => return Err("outlines mode: not the rings of shaped_outlines".into()),
+    }
+    let labelled = tilepoly::internals::shaped_union(m, conn);
+    if labelled != *out {
+        return Err("the piece modes' union: not the rings of shaped_outlines".into());
+    }
     for mode in [Mode::Triangles, Mode::Convex, Mode::Rects, Mode::Slabs] {
         check_pieces(
             w,
