@@ -35,7 +35,7 @@ pub(crate) type Poly = Vec<Vec<Point>>;
 pub(crate) type Cell = (u32, u32, u32);
 
 /// Rings in flat buffers, grouped into polygons (outer ring first).
-#[derive(Default)]
+#[derive(Default, Debug)]
 pub(crate) struct Polys {
     /// Every ring's points, ring after ring.
     pub points: Vec<Point>,
@@ -58,6 +58,16 @@ impl Polys {
 
     pub(crate) fn num_polygons(&self) -> usize {
         self.poly_starts.len() - 1
+    }
+
+    /// No rings, the buffers kept.
+    pub(crate) fn clear(&mut self) {
+        self.points.clear();
+        self.ring_starts.clear();
+        self.ring_starts.push(0);
+        self.poly_rings.clear();
+        self.poly_starts.clear();
+        self.poly_starts.push(0);
     }
 
     pub(crate) fn ring(&self, r: u32) -> &[Point] {
@@ -159,9 +169,16 @@ fn corner_bit((dx, dy): (u32, u32)) -> u8 {
 /// Pieces of boundary to link, in flat buffers: item `i` is
 /// `points[starts[i]..starts[i + 1]]` (two points for an edge, more for a
 /// chain of a traced ring between two places where it had to be cut).
+#[derive(Debug)]
 pub(crate) struct Items {
     pub points: Vec<Point>,
     pub starts: Vec<u32>,
+}
+
+impl Default for Items {
+    fn default() -> Items {
+        Items::new()
+    }
 }
 
 impl Items {
@@ -171,6 +188,13 @@ impl Items {
             points: Vec::new(),
             starts: vec![0],
         }
+    }
+
+    /// No items, the buffers kept.
+    fn clear(&mut self) {
+        self.points.clear();
+        self.starts.clear();
+        self.starts.push(0);
     }
 
     fn len(&self) -> usize {
@@ -416,6 +440,54 @@ pub(crate) fn chains(pieces: &[(Point, Point, Piece)], k: u32, items: &mut Items
     }
 }
 
+/// The buffers of [`union`], kept between calls by a [`crate::Tracer`]
+/// (fresh ones cost a shaped map page faults on every trace).
+#[derive(Debug)]
+pub(crate) struct Scratch {
+    shaped: Grid,
+    sided: [Grid; 4],
+    corners: Grid,
+    breaks: Grid,
+    linker: Linker,
+    items: Items,
+    fixed: Polys,
+    rings: Rings,
+    pieces: Vec<(Point, Point, Piece)>,
+    bits: Vec<u32>,
+    ring_pieces: Vec<(Point, Point, Piece)>,
+    ring_ends: Vec<(bool, usize)>,
+    /// The last union's polygons, handed back by [`Scratch::give_back`].
+    made: Polys,
+}
+
+impl Default for Scratch {
+    fn default() -> Scratch {
+        let empty = || Grid::new(0, 0).expect("an empty grid");
+        Scratch {
+            shaped: empty(),
+            sided: std::array::from_fn(|_| empty()),
+            corners: empty(),
+            breaks: empty(),
+            linker: Linker::default(),
+            items: Items::new(),
+            fixed: Polys::new(),
+            rings: Rings::new(),
+            pieces: Vec::new(),
+            bits: Vec::new(),
+            ring_pieces: Vec::new(),
+            ring_ends: Vec::new(),
+            made: Polys::new(),
+        }
+    }
+}
+
+impl Scratch {
+    /// Returns a [`CellUnion`]'s polygons' buffers for the next call.
+    pub(crate) fn give_back(&mut self, made: Polys) {
+        self.made = made;
+    }
+}
+
 /// The union of the traced polygons of `full` (on the unit lattice, traced
 /// from `grid`) with the shapes `cells` places (sorted by (y, x); `palette`
 /// holds each shape's rings relative to the cell's top-left corner on the
@@ -435,16 +507,33 @@ pub(crate) fn union(
     cells: &[Cell],
     palette: &[Poly],
     unit: i32,
+    scratch: &mut Scratch,
 ) -> CellUnion {
     let (w, h) = (full.width(), full.height());
-    let mut shaped = Grid::new(w, h).expect("the traced grid's size");
+    let Scratch {
+        shaped,
+        sided,
+        corners,
+        breaks,
+        linker,
+        items,
+        fixed,
+        rings,
+        pieces,
+        bits,
+        ring_pieces,
+        ring_ends,
+        made,
+    } = scratch;
+    shaped.reset(w, h);
     for &(x, y, _) in cells {
         let _ = shaped.set(x, y, true);
     }
     let split: Vec<Sides> = palette.iter().map(|rings| sides_of(rings, unit)).collect();
-    let (corners, mut breaks) = Grid::corner_marks(&shaped, grid);
-    let mut sided: [Grid; 4] =
-        std::array::from_fn(|_| Grid::new(w, h).expect("the traced grid's size"));
+    Grid::corner_marks(shaped, grid, corners, breaks);
+    for g in sided.iter_mut() {
+        g.reset(w, h);
+    }
     for &(x, y, s) in cells {
         let sides = &split[s as usize];
         for (side, grid) in sided.iter_mut().enumerate() {
@@ -457,22 +546,20 @@ pub(crate) fn union(
         }
     }
     let ctx = Ctx {
-        shaped: &shaped,
-        sided: &sided,
-        corners: &corners,
-        breaks: &breaks,
+        shaped,
+        sided,
+        corners,
+        breaks,
         k: unit.trailing_zeros(),
     };
-    let mut items = Items::new();
+    items.clear();
     // Rings of made polygons that no shape meets: kept whole.
-    let mut fixed = Polys::new();
-    let mut made = Polys::new();
+    fixed.clear();
+    let mut made = std::mem::take(made);
+    made.clear();
     let mut kept = Vec::new();
-    let mut pieces = Vec::new();
-    let mut bits = Vec::new();
-    // Per ring of the polygon at hand: whether it is cut, and its pieces.
-    let mut ring_pieces: Vec<(Point, Point, Piece)> = Vec::new();
-    let mut ring_ends: Vec<(bool, usize)> = Vec::new();
+    // Per ring of the polygon at hand (`ring_pieces`, `ring_ends`): whether
+    // it is cut, and its pieces.
     for (p, poly) in full.polygons().enumerate() {
         if touched.is_some_and(|t| !t[p]) {
             kept.push(p as u32);
@@ -486,9 +573,9 @@ pub(crate) fn union(
                 ring_ends.push((false, ring_pieces.len()));
                 continue;
             }
-            let f = scan(ring, &ctx, &mut pieces, &mut bits);
+            let f = scan(ring, &ctx, pieces, bits);
             contact |= f.contact;
-            ring_pieces.extend_from_slice(&pieces);
+            ring_pieces.extend_from_slice(pieces);
             ring_ends.push((f.cut, ring_pieces.len()));
         }
         if !contact && touched.is_none() {
@@ -506,9 +593,9 @@ pub(crate) fn union(
             continue;
         }
         let mut from = 0;
-        for (ring, &(cut, end)) in poly.rings().zip(&ring_ends) {
+        for (ring, &(cut, end)) in poly.rings().zip(ring_ends.iter()) {
             if cut {
-                chains(&ring_pieces[from..end], ctx.k, &mut items);
+                chains(&ring_pieces[from..end], ctx.k, items);
             } else {
                 fixed.points.extend(ring.iter().map(|&q| ctx.up(q)));
                 fixed.ring_starts.push(fixed.points.len() as u32);
@@ -516,10 +603,10 @@ pub(crate) fn union(
             from = end;
         }
     }
-    side_edges(cells, &split, unit, &shaped, grid, &mut items);
-    let mut rings = Rings::new();
-    link(&items, false, &mut rings);
-    assign(&rings, &fixed, &mut made);
+    side_edges(cells, &split, unit, shaped, grid, items);
+    rings.clear();
+    linker.link(items, false, rings);
+    assign(rings, fixed, &mut made);
     CellUnion { made, kept }
 }
 
@@ -667,7 +754,7 @@ pub(crate) fn cw_cmp(r: (i64, i64), a: (i64, i64), b: (i64, i64)) -> std::cmp::O
 
 /// Rings in a flat buffer, each point marked if several items start there
 /// (the only points where rings can meet, or a ring meet itself).
-#[derive(Default)]
+#[derive(Default, Debug)]
 pub(crate) struct Rings {
     points: Vec<Point>,
     multi: Vec<bool>,
@@ -685,6 +772,14 @@ impl Rings {
 
     fn len(&self) -> usize {
         self.starts.len() - 1
+    }
+
+    /// No rings, the buffers kept.
+    fn clear(&mut self) {
+        self.points.clear();
+        self.multi.clear();
+        self.starts.clear();
+        self.starts.push(0);
     }
 
     fn range(&self, r: usize) -> std::ops::Range<usize> {
@@ -705,140 +800,162 @@ pub(crate) fn yx_key(p: Point) -> u64 {
 /// ring passing the point twice (8-connectivity on the unit lattice, where
 /// such points are the pinches).
 pub(crate) fn link(items: &Items, joined: bool, out: &mut Rings) {
-    let n = items.len();
-    let first = |i: usize| items.points[items.starts[i] as usize];
-    let second = |i: usize| items.points[items.starts[i] as usize + 1];
-    // The items starting at each point: an open-addressing table from the
-    // point to the first of them (and how many), the rest listed through `next`.
-    let bits = (2 * n.max(1)).next_power_of_two().trailing_zeros();
-    let mask = (1usize << bits) - 1;
-    let slot_of = |k: u64| {
-        // splitmix64's finaliser: lattice points have many zero low bits.
-        let mut z = k;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> (64 - bits)) as usize
-    };
-    const NONE: u32 = u32::MAX;
-    #[derive(Clone, Copy)]
-    struct Slot {
-        key: u64,
-        head: u32,
-        count: u32,
-    }
-    let mut table = vec![
-        Slot {
-            key: 0,
-            head: NONE,
-            count: 0
+    Linker::default().link(items, joined, out)
+}
+
+/// The buffers of [`link`], kept between calls (a fresh table of a large
+/// shaped map is a megabyte of page faults).
+#[derive(Default, Debug)]
+pub(crate) struct Linker {
+    table: Vec<Slot>,
+    next: Vec<u32>,
+    used: Vec<bool>,
+    ring: Rings,
+    keys: Vec<u64>,
+}
+
+/// A slot of [`Linker`]'s table: a point and the first item starting there.
+#[derive(Clone, Copy, Debug)]
+struct Slot {
+    key: u64,
+    head: u32,
+}
+
+impl Linker {
+    /// As [`link`], with these buffers.
+    pub(crate) fn link(&mut self, items: &Items, joined: bool, out: &mut Rings) {
+        let n = items.len();
+        let first = |i: usize| items.points[items.starts[i] as usize];
+        let second = |i: usize| items.points[items.starts[i] as usize + 1];
+        // The items starting at each point: an open-addressing table from the
+        // point to the first of them, the rest listed through `next`. Filled
+        // to at most 3/4 (a smaller table stays in cache).
+        let bits = (n.max(1) * 4 / 3 + 1).next_power_of_two().trailing_zeros();
+        let mask = (1usize << bits) - 1;
+        let slot_of = |k: u64| {
+            // splitmix64's finaliser: lattice points have many zero low bits.
+            let mut z = k;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> (64 - bits)) as usize
         };
-        mask + 1
-    ];
-    let find = |table: &[Slot], k: u64| {
-        let mut h = slot_of(k);
-        while table[h].head != NONE && table[h].key != k {
-            h = (h + 1) & mask;
+        const NONE: u32 = u32::MAX;
+        let table = &mut self.table;
+        table.clear();
+        table.resize(mask + 1, Slot { key: 0, head: NONE });
+        let find = |table: &[Slot], k: u64| {
+            let mut h = slot_of(k);
+            while table[h].head != NONE && table[h].key != k {
+                h = (h + 1) & mask;
+            }
+            h
+        };
+        let next = &mut self.next;
+        next.clear();
+        next.resize(n, NONE);
+        for (i, nx) in next.iter_mut().enumerate() {
+            let k = yx_key(first(i));
+            let h = find(table, k);
+            let s = &mut table[h];
+            s.key = k;
+            *nx = s.head;
+            s.head = i as u32;
         }
-        h
-    };
-    let mut next = vec![NONE; n];
-    for (i, nx) in next.iter_mut().enumerate() {
-        let k = yx_key(first(i));
-        let h = find(&table, k);
-        let s = &mut table[h];
-        s.key = k;
-        *nx = s.head;
-        s.head = i as u32;
-        s.count += 1;
-    }
-    let dir = |a: Point, b: Point| ((b.x - a.x) as i64, (b.y - a.y) as i64);
-    let mut used = vec![false; n];
-    let mut ring = Rings::new();
-    let mut keys: Vec<u64> = Vec::new();
-    for start in 0..n {
-        if used[start] {
-            continue;
-        }
-        let at = out.points.len();
-        let mut e = start;
-        // Whether several items start where item e does.
-        let mut m = table[find(&table, yx_key(first(e)))].count > 1;
-        let mut any_multi = 0;
-        loop {
-            used[e] = true;
-            let it = items.get(e);
-            out.points.extend_from_slice(&it[..it.len() - 1]);
-            out.multi.push(m);
-            out.multi.extend(std::iter::repeat_n(false, it.len() - 2));
-            any_multi += m as usize;
-            let (u, v) = (it[it.len() - 2], it[it.len() - 1]);
-            let slot = table[find(&table, yx_key(v))];
-            let mut j = slot.head;
-            let mut best = j as usize;
-            m = slot.count > 1;
-            if m {
-                // Every way on counts, used or not: the rule pairs each way
-                // in with one way out (solid and empty wedges alternate
-                // around a point), so the ring closes where it picks its
-                // first item. (Two ways on in one direction do not occur;
-                // were they to, the smaller (next point, item) would be taken.)
-                let back = dir(v, u);
-                j = next[best];
-                while j != NONE {
-                    let c = j as usize;
-                    let o = cw_cmp(back, dir(v, second(c)), dir(v, second(best)))
-                        .then_with(|| (yx_key(second(c)), c).cmp(&(yx_key(second(best)), best)));
-                    if if joined { o.is_gt() } else { o.is_lt() } {
-                        best = c;
-                    }
-                    j = next[c];
-                }
-            }
-            if best == start {
-                break;
-            }
-            if best != NONE as usize && !used[best] {
-                e = best;
-            } else {
-                debug_assert!(
-                    false,
-                    "a boundary's pieces pair up at every point: at {v:?}"
-                );
-                break;
-            }
-        }
-        if !joined && any_multi >= 2 {
-            // Whether a marked point repeats: then the ring is split.
-            keys.clear();
-            keys.extend(
-                out.points[at..]
-                    .iter()
-                    .zip(&out.multi[at..])
-                    .filter(|t| *t.1)
-                    .map(|t| yx_key(*t.0)),
-            );
-            keys.sort_unstable();
-            // The repeated ones, once each (sorted).
-            let mut w = 0;
-            for j in 1..keys.len() {
-                if keys[j] == keys[j - 1] && (w == 0 || keys[w - 1] != keys[j]) {
-                    keys[w] = keys[j];
-                    w += 1;
-                }
-            }
-            keys.truncate(w);
-            if !keys.is_empty() {
-                ring.points.clear();
-                ring.points.extend_from_slice(&out.points[at..]);
-                ring.multi.clear();
-                ring.multi.extend_from_slice(&out.multi[at..]);
-                out.points.truncate(at);
-                out.multi.truncate(at);
-                split(&ring.points, &ring.multi, &keys, out);
+        let (table, next) = (&*table, &*next);
+        let dir = |a: Point, b: Point| ((b.x - a.x) as i64, (b.y - a.y) as i64);
+        let used = &mut self.used;
+        used.clear();
+        used.resize(n, false);
+        let ring = &mut self.ring;
+        let keys = &mut self.keys;
+        for start in 0..n {
+            if used[start] {
                 continue;
             }
+            let at = out.points.len();
+            let mut e = start;
+            // Whether several items start where item e does.
+            // (Several start there if the first one's `next` is another.)
+            let mut m = next[table[find(table, yx_key(first(e)))].head as usize] != NONE;
+            let mut any_multi = 0;
+            loop {
+                used[e] = true;
+                let it = items.get(e);
+                out.points.extend_from_slice(&it[..it.len() - 1]);
+                out.multi.push(m);
+                out.multi.extend(std::iter::repeat_n(false, it.len() - 2));
+                any_multi += m as usize;
+                let (u, v) = (it[it.len() - 2], it[it.len() - 1]);
+                let slot = table[find(table, yx_key(v))];
+                let mut j = slot.head;
+                let mut best = j as usize;
+                m = j != NONE && next[best] != NONE;
+                if m {
+                    // Every way on counts, used or not: the rule pairs each way
+                    // in with one way out (solid and empty wedges alternate
+                    // around a point), so the ring closes where it picks its
+                    // first item. (Two ways on in one direction do not occur;
+                    // were they to, the smaller (next point, item) would be taken.)
+                    let back = dir(v, u);
+                    j = next[best];
+                    while j != NONE {
+                        let c = j as usize;
+                        let o =
+                            cw_cmp(back, dir(v, second(c)), dir(v, second(best))).then_with(|| {
+                                (yx_key(second(c)), c).cmp(&(yx_key(second(best)), best))
+                            });
+                        if if joined { o.is_gt() } else { o.is_lt() } {
+                            best = c;
+                        }
+                        j = next[c];
+                    }
+                }
+                if best == start {
+                    break;
+                }
+                if best != NONE as usize && !used[best] {
+                    e = best;
+                } else {
+                    debug_assert!(
+                        false,
+                        "a boundary's pieces pair up at every point: at {v:?}"
+                    );
+                    break;
+                }
+            }
+            if !joined && any_multi >= 2 {
+                // Whether a marked point repeats: then the ring is split.
+                keys.clear();
+                keys.extend(
+                    out.points[at..]
+                        .iter()
+                        .zip(&out.multi[at..])
+                        .filter(|t| *t.1)
+                        .map(|t| yx_key(*t.0)),
+                );
+                keys.sort_unstable();
+                // The repeated ones, once each (sorted).
+                let mut w = 0;
+                for j in 1..keys.len() {
+                    if keys[j] == keys[j - 1] && (w == 0 || keys[w - 1] != keys[j]) {
+                        keys[w] = keys[j];
+                        w += 1;
+                    }
+                }
+                keys.truncate(w);
+                if !keys.is_empty() {
+                    ring.points.clear();
+                    ring.points.extend_from_slice(&out.points[at..]);
+                    ring.multi.clear();
+                    ring.multi.extend_from_slice(&out.multi[at..]);
+                    out.points.truncate(at);
+                    out.multi.truncate(at);
+                    split(&ring.points, &ring.multi, keys, out);
+                    continue;
+                }
+            }
+            out.starts.push(out.points.len() as u32);
         }
-        out.starts.push(out.points.len() as u32);
     }
 }
 

@@ -578,14 +578,15 @@ impl Grid {
     }
 
     /// Marks on the lattice points of `shaped`'s grid ((w + 1) × (h + 1)
-    /// bits, point (x, y) at column x, row y): first, the corners of
-    /// `shaped`'s solid cells; second, the pinches of `full` (two diagonal
-    /// solid cells around the point, the other two empty). Word by word,
-    /// for the cell-by-cell union of shapes. Both grids are one size.
-    pub(crate) fn corner_marks(shaped: &Grid, full: &Grid) -> (Grid, Grid) {
+    /// bits, point (x, y) at column x, row y), written over `corners` and
+    /// `pinches` (their buffers reused): the corners of `shaped`'s solid
+    /// cells, and the pinches of `full` (two diagonal solid cells around the
+    /// point, the other two empty). Word by word, for the cell-by-cell union
+    /// of shapes. Both grids are one size.
+    pub(crate) fn corner_marks(shaped: &Grid, full: &Grid, corners: &mut Grid, pinches: &mut Grid) {
         let (w, h) = (shaped.width, shaped.height);
-        let mut corners = Grid::new(w + 1, h + 1).expect("a shaped grid is small");
-        let mut pinches = corners.clone();
+        corners.reset(w + 1, h + 1);
+        pinches.reset(w + 1, h + 1);
         let wo = corners.words_per_row;
         let load = |g: &Grid, y: i64, into: &mut Vec<u64>| {
             into.clear();
@@ -612,7 +613,6 @@ impl Grid {
                 pinches.row_mut(y)[k] = pinch;
             }
         }
-        (corners, pinches)
     }
 
     /// Whether a cell of row `y` (which must be a row) in `[x0, x1)` is solid,

@@ -530,8 +530,18 @@ impl Tracer {
             // Only the outlines: no polygon labels, the polygons a shape
             // meets found along their rings.
             let placed = partial_cells(&shaped.grid, &cells);
-            let cu = crate::cellunion::union(&shaped.grid, &full, None, &placed, &local, SUBTILE);
-            return assemble_flat(&full, &cu);
+            let cu = crate::cellunion::union(
+                &shaped.grid,
+                &full,
+                None,
+                &placed,
+                &local,
+                SUBTILE,
+                &mut self.shapes,
+            );
+            let r = assemble_flat(&full, &cu);
+            self.shapes.give_back(cu.made);
+            return r;
         }
         union(shaped, &full, options.connectivity).outlines
     }
@@ -633,7 +643,15 @@ pub(crate) fn union_by(
             }
         }
         let placed = partial_cells(grid, &cells);
-        let cu = crate::cellunion::union(grid, full, Some(&touched), &placed, &local, SUBTILE);
+        let cu = crate::cellunion::union(
+            grid,
+            full,
+            Some(&touched),
+            &placed,
+            &local,
+            SUBTILE,
+            &mut Default::default(),
+        );
         for p in 0..cu.made.num_polygons() {
             polys.push((cu.made.to_poly(p), SHAPED));
         }

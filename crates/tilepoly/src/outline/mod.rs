@@ -79,6 +79,8 @@ pub struct Tracer {
     rings: Rings,
     stack: Vec<u32>,
     pub(crate) bridge: crate::bridge::Scratch,
+    /// The cell-by-cell union of shapes (`shaped_outlines`).
+    pub(crate) shapes: crate::cellunion::Scratch,
     /// Threads for [`Tracer::outlines`]; 0 and 1 are one.
     threads: usize,
     par: par::Scratch,
