@@ -265,13 +265,7 @@ struct Found {
 /// split at every unit side of a shaped cell it runs along (those sides are
 /// `Local`). Its edges run along cell sides with the solid on their left,
 /// so the cell on their right is the one to look at.
-fn scan(
-    ring: &[Point],
-    ctx: &Ctx,
-    pieces: &mut Vec<(Point, Point, Piece)>,
-    bits: &mut Vec<u32>,
-) -> Found {
-    pieces.clear();
+fn scan(ring: &[Point], ctx: &Ctx, pieces: &mut Emit, bits: &mut Vec<u32>) -> Found {
     let n = ring.len();
     let (w, h) = (ctx.shaped.width() as i32, ctx.shaped.height() as i32);
     let mut found = Found {
@@ -341,7 +335,7 @@ fn scan(
                 // The side stays, but the shape may touch it at a corner.
                 for q in [here, next] {
                     if q != from && q != b && ctx.breaks.get(q.x as u32, q.y as u32) {
-                        pieces.push((from, q, Piece::Break));
+                        pieces.piece(from, q, Piece::Break);
                         from = q;
                         found.cut = true;
                     }
@@ -350,9 +344,9 @@ fn scan(
             }
             found.cut = true;
             if here != from {
-                pieces.push((from, here, Piece::Break));
+                pieces.piece(from, here, Piece::Break);
             }
-            pieces.push((here, next, Piece::Local));
+            pieces.piece(here, next, Piece::Local);
             from = next;
         }
         if !bits.is_empty() {
@@ -364,7 +358,7 @@ fn scan(
             } else {
                 Piece::Through
             };
-            pieces.push((from, b, kind));
+            pieces.piece(from, b, kind);
         }
     }
     found
@@ -403,40 +397,96 @@ fn quiet(ring: &[Point], ctx: &Ctx) -> bool {
 /// The pieces of a ring `scan` cut as chains (each from a cut to the next,
 /// in ring order), appended to `items` on the sub-tile lattice.
 pub(crate) fn chains(pieces: &[(Point, Point, Piece)], k: u32, items: &mut Items) {
-    let up = |p: Point| Point::new(p.x << k, p.y << k);
-    let m = pieces.len();
-    // Start just after a local piece or at a break, so that every chain is whole.
-    let s = match pieces.iter().position(|p| p.2 == Piece::Local) {
-        Some(i) => i + 1,
-        None => (0..m)
-            .find(|&i| pieces[(i + m - 1) % m].2 == Piece::Break)
-            .expect("a ring that is cut has a break"),
-    };
-    let mut open = false;
-    for j in 0..m {
-        let (a, b, kind) = pieces[if s + j >= m { s + j - m } else { s + j }];
-        match kind {
-            Piece::Local => {
-                if open {
-                    items.finish();
-                }
-                open = false;
-            }
-            _ => {
-                if !open {
-                    items.points.push(up(a));
-                    open = true;
-                }
-                items.points.push(up(b));
-                if kind == Piece::Break {
-                    items.finish();
-                    open = false;
-                }
-            }
+    let mut head = Vec::new();
+    let mut e = Emit::new(items, &mut head, k);
+    for &(a, b, kind) in pieces {
+        e.piece(a, b, kind);
+    }
+    let cut = e.end();
+    debug_assert!(cut, "a ring that is cut has a break");
+}
+
+/// Cuts a ring into chains as its pieces come, in one pass: the chains
+/// after the ring's first cut go straight to `items`; the stretch before it
+/// (`head`) waits, since the ring's last chain goes on into it.
+pub(crate) struct Emit<'a> {
+    items: &'a mut Items,
+    head: &'a mut Vec<Point>,
+    /// Before the ring's first cut.
+    in_head: bool,
+    /// A chain is open in `items`.
+    open: bool,
+    k: u32,
+}
+
+impl<'a> Emit<'a> {
+    /// For a ring whose pieces follow.
+    pub(crate) fn new(items: &'a mut Items, head: &'a mut Vec<Point>, k: u32) -> Emit<'a> {
+        head.clear();
+        Emit {
+            items,
+            head,
+            in_head: true,
+            open: false,
+            k,
         }
     }
-    if open {
-        items.finish();
+
+    fn up(&self, p: Point) -> Point {
+        Point::new(p.x << self.k, p.y << self.k)
+    }
+
+    /// The next piece of the ring, from `a` to `b`.
+    #[inline]
+    pub(crate) fn piece(&mut self, a: Point, b: Point, kind: Piece) {
+        let (a, b) = (self.up(a), self.up(b));
+        if kind == Piece::Local {
+            // Taken out: a cut at a.
+            if self.in_head {
+                self.in_head = false;
+            } else if self.open {
+                self.items.finish();
+                self.open = false;
+            }
+            return;
+        }
+        if self.in_head {
+            if self.head.is_empty() {
+                self.head.push(a);
+            }
+            self.head.push(b);
+            self.in_head = kind != Piece::Break;
+            return;
+        }
+        if !self.open {
+            self.items.points.push(a);
+            self.open = true;
+        }
+        self.items.points.push(b);
+        if kind == Piece::Break {
+            self.items.finish();
+            self.open = false;
+        }
+    }
+
+    /// Ends the ring: its last chain joined with the stretch before the
+    /// first cut. False (and nothing appended) if the ring had no cut.
+    pub(crate) fn end(self) -> bool {
+        if self.in_head {
+            return false;
+        }
+        if self.open {
+            // It ends where the ring began: the head's first point (none
+            // if the ring began with a cut).
+            if let Some(rest) = self.head.get(1..) {
+                self.items.points.extend_from_slice(rest);
+            }
+            self.items.finish();
+        } else if !self.head.is_empty() {
+            self.items.points.extend_from_slice(self.head);
+            self.items.finish();
+        }
+        true
     }
 }
 
@@ -452,10 +502,9 @@ pub(crate) struct Scratch {
     items: Items,
     fixed: Polys,
     rings: Rings,
-    pieces: Vec<(Point, Point, Piece)>,
+    head: Vec<Point>,
     bits: Vec<u32>,
-    ring_pieces: Vec<(Point, Point, Piece)>,
-    ring_ends: Vec<(bool, usize)>,
+    ring_cut: Vec<bool>,
     /// The last union's polygons, handed back by [`Scratch::give_back`].
     made: Polys,
 }
@@ -472,10 +521,9 @@ impl Default for Scratch {
             items: Items::new(),
             fixed: Polys::new(),
             rings: Rings::new(),
-            pieces: Vec::new(),
+            head: Vec::new(),
             bits: Vec::new(),
-            ring_pieces: Vec::new(),
-            ring_ends: Vec::new(),
+            ring_cut: Vec::new(),
             made: Polys::new(),
         }
     }
@@ -519,10 +567,9 @@ pub(crate) fn union(
         items,
         fixed,
         rings,
-        pieces,
+        head,
         bits,
-        ring_pieces,
-        ring_ends,
+        ring_cut,
         made,
     } = scratch;
     shaped.reset(w, h);
@@ -558,31 +605,36 @@ pub(crate) fn union(
     let mut made = std::mem::take(made);
     made.clear();
     let mut kept = Vec::new();
-    // Per ring of the polygon at hand (`ring_pieces`, `ring_ends`): whether
-    // it is cut, and its pieces.
+    // Per ring of the polygon at hand (`ring_cut`): whether it is cut.
     for (p, poly) in full.polygons().enumerate() {
         if touched.is_some_and(|t| !t[p]) {
             kept.push(p as u32);
             continue;
         }
-        ring_pieces.clear();
-        ring_ends.clear();
+        // Each cut ring's chains go to `items` as it is scanned, taken back
+        // if the polygon stays as it is.
+        let (at_items, at_points) = (items.starts.len(), items.points.len());
+        ring_cut.clear();
         let mut contact = false;
         for ring in poly.rings() {
             if quiet(ring, &ctx) {
-                ring_ends.push((false, ring_pieces.len()));
+                ring_cut.push(false);
                 continue;
             }
-            let f = scan(ring, &ctx, pieces, bits);
+            let mut emit = Emit::new(items, head, ctx.k);
+            let f = scan(ring, &ctx, &mut emit, bits);
+            let cut = emit.end();
+            debug_assert_eq!(cut, f.cut);
             contact |= f.contact;
-            ring_pieces.extend_from_slice(pieces);
-            ring_ends.push((f.cut, ring_pieces.len()));
+            ring_cut.push(cut);
         }
         if !contact && touched.is_none() {
+            items.starts.truncate(at_items);
+            items.points.truncate(at_points);
             kept.push(p as u32);
             continue;
         }
-        if !ring_ends.iter().any(|e| e.0) {
+        if !ring_cut.iter().any(|&c| c) {
             // Named by `touched`, met by nothing: made as it is.
             for ring in poly.rings() {
                 made.points.extend(ring.iter().map(|&q| ctx.up(q)));
@@ -592,15 +644,11 @@ pub(crate) fn union(
             made.poly_starts.push(made.poly_rings.len() as u32);
             continue;
         }
-        let mut from = 0;
-        for (ring, &(cut, end)) in poly.rings().zip(ring_ends.iter()) {
-            if cut {
-                chains(&ring_pieces[from..end], ctx.k, items);
-            } else {
+        for (ring, &cut) in poly.rings().zip(ring_cut.iter()) {
+            if !cut {
                 fixed.points.extend(ring.iter().map(|&q| ctx.up(q)));
                 fixed.ring_starts.push(fixed.points.len() as u32);
             }
-            from = end;
         }
     }
     side_edges(cells, &split, unit, shaped, grid, items);
@@ -992,7 +1040,9 @@ fn split(ring: &[Point], multi: &[bool], twice: &[u64], out: &mut Rings) {
 /// each hole (negative) goes to the outer ring of least area around it.
 /// `fixed` are rings kept whole (no point of them is marked). Collinear
 /// points are dropped except where two rings of one polygon touch (a
-/// vertex of both, as the tracer's pinches are).
+/// vertex of both, as the tracer's pinches are). Each ring starts at its
+/// smallest vertex by (y, x) (the first of them if it passes it twice), as
+/// canonical order wants.
 pub(crate) fn assign(rings: &Rings, fixed: &Polys, out: &mut Polys) {
     let nl = rings.len();
     let total = nl + fixed.ring_starts.len() - 1;
@@ -1102,11 +1152,16 @@ pub(crate) fn assign(rings: &Rings, fixed: &Polys, out: &mut Polys) {
         }
         touch.truncate(w);
         for m in members {
+            let at = out.points.len();
             corners(
                 pts(m),
                 |p| touch.binary_search(&yx_key(p)).is_ok(),
                 &mut out.points,
             );
+            let ring = &mut out.points[at..];
+            if let Some(first) = (0..ring.len()).min_by_key(|&j| ring[j].yx()) {
+                ring.rotate_left(first);
+            }
             out.ring_starts.push(out.points.len() as u32);
             out.poly_rings.push(out.ring_starts.len() as u32 - 2);
         }

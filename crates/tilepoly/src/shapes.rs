@@ -742,15 +742,8 @@ fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines 
     let made = &cu.made;
     let starts = &made.ring_starts;
     let nm = starts.len() - 1;
-    // The made rings from their smallest vertex.
-    let mut rot: Vec<Point> = Vec::with_capacity(made.points.len());
-    for r in 0..nm {
-        let pts = &made.points[starts[r] as usize..starts[r + 1] as usize];
-        let m = (0..pts.len()).min_by_key(|&j| pts[j].yx()).unwrap_or(0);
-        rot.extend_from_slice(&pts[m..]);
-        rot.extend_from_slice(&pts[..m]);
-    }
-    let mring = |r: u32| &rot[starts[r as usize] as usize..starts[r as usize + 1] as usize];
+    // The made rings, each from its smallest vertex (`assign` rotates them).
+    let mring = |r: u32| &made.points[starts[r as usize] as usize..starts[r as usize + 1] as usize];
     let mkey: Vec<u64> = (0..nm as u32).map(|r| yx_key(mring(r)[0])).collect();
     let oring = |r: u32| full.flat.ring(r as usize);
     let okey = |r: u32| yx_key(up(oring(r)[0]));
@@ -844,7 +837,7 @@ fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines 
         .collect();
     new_rings.sort_unstable_by(|&a, &b| by_made(a, b).then(a.cmp(&b)));
     let mut flat = FlatRings {
-        points: Vec::with_capacity(rot.len() + full.flat.points.len()),
+        points: Vec::with_capacity(made.points.len() + full.flat.points.len()),
         ring_starts: Vec::with_capacity(n as usize + 1),
     };
     flat.ring_starts.push(0);

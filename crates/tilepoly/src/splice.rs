@@ -404,37 +404,18 @@ pub(crate) fn splice<'a>(
     cellunion::link(&items, connectivity == Connectivity::Eight, &mut rings);
     let mut polys = Polys::new();
     cellunion::assign(&rings, &fixed, &mut polys);
-    // Canonical: each ring from its smallest vertex, holes by theirs.
+    // Canonical: each ring from its smallest vertex (as `assign` gives
+    // them), holes by theirs.
     let mut made = Polys::new();
     let mut order: Vec<u32> = Vec::new();
-    // Where each ring's smallest vertex is.
-    let from: Vec<u32> = (0..polys.ring_starts.len() - 1)
-        .map(|r| {
-            let pts = polys.ring(r as u32);
-            (0..pts.len()).min_by_key(|&j| pts[j].yx()).unwrap_or(0) as u32
-        })
-        .collect();
     for p in 0..polys.num_polygons() {
         let rs = polys.rings_of(p);
-        let from = |r: u32| from[r as usize] as usize;
-        let rotated = |r: u32| {
-            let pts = polys.ring(r);
-            let m = from(r);
-            pts[m..].iter().chain(&pts[..m]).map(|q| q.yx())
-        };
+        let yx = |r: u32| polys.ring(r).iter().map(|q| q.yx());
         order.clear();
         order.extend_from_slice(&rs[1..]);
-        order.sort_by(|&a, &b| {
-            let (pa, pb) = (polys.ring(a)[from(a)], polys.ring(b)[from(b)]);
-            pa.yx()
-                .cmp(&pb.yx())
-                .then_with(|| rotated(a).cmp(rotated(b)))
-        });
+        order.sort_by(|&a, &b| yx(a).cmp(yx(b)));
         for &r in std::iter::once(&rs[0]).chain(&order) {
-            let pts = polys.ring(r);
-            let m = from(r);
-            made.points.extend_from_slice(&pts[m..]);
-            made.points.extend_from_slice(&pts[..m]);
+            made.points.extend_from_slice(polys.ring(r));
             made.ring_starts.push(made.points.len() as u32);
             made.poly_rings.push(made.ring_starts.len() as u32 - 2);
         }
