@@ -58,8 +58,12 @@ impl FlatChains {
 /// Every chunk's chains in shared buffers (`LiveMap` with
 /// `Colliders::ChunkChains`): a chunk's chains are a run of `ends`, their
 /// points a run of `points`. A rebuilt chunk's chains are appended and its
-/// old runs left behind; the buffers grow by an eighth at a time and are
-/// compacted once what is left behind is a quarter of them. So a rebuilt
+/// old runs left behind; the buffers are compacted once what is left behind
+/// is a quarter of them, into room for a third as much again as is live
+/// (exactly what the next quarter left behind needs, so a map whose
+/// chains keep their size never grows a buffer between compactions: each
+/// growth was a copy of the whole row), and grow by an eighth at a time
+/// past that. So a rebuilt
 /// chunk costs no allocation of its own (it was one per chain and one per
 /// chunk, each freed again at the next rebuild), and the arena holds at
 /// most about half as much again as its live chains. `LiveMap` keeps one
@@ -163,8 +167,10 @@ impl Arena {
             self.points.len() - self.dead_points,
             self.ends.len() - self.dead_ends,
         );
-        let mut points = Vec::with_capacity(p + p / 8);
-        let mut ends = Vec::with_capacity(e + e / 8);
+        // The live runs with a third as much again: the dead reach a
+        // quarter of the buffer just as it fills.
+        let mut points = Vec::with_capacity(p + p / 3 + 1);
+        let mut ends = Vec::with_capacity(e + e / 3 + 1);
         for span in &mut self.spans {
             let n = span.chains as usize;
             let (p, e) = (points.len(), ends.len());
