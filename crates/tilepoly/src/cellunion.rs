@@ -26,7 +26,6 @@
 
 use crate::geom::Point;
 use crate::{Grid, Outlines};
-use std::collections::HashMap;
 
 /// One polygon: outer ring, then holes.
 pub(crate) type Poly = Vec<Vec<Point>>;
@@ -1079,15 +1078,55 @@ pub(crate) fn assign(rings: &Rings, fixed: &Polys, out: &mut Polys) {
             (p.y as i64).div_euclid(BUCKET),
         )
     };
-    let mut buckets: HashMap<(i64, i64), Vec<u32>> = HashMap::new();
-    for (i, &(lo, hi)) in boxes.iter().enumerate() {
-        let ((x0, y0), (x1, y1)) = (key(lo), key(hi));
-        for by in y0..=y1 {
-            for bx in x0..=x1 {
-                buckets.entry((bx, by)).or_default().push(i as u32);
+    // The buckets over the boxes' range, as one list per bucket in a flat
+    // buffer (counted, then filled): no hashing, nothing allocated per bucket.
+    // (None are needed without holes or outer rings: the range is then empty.)
+    let (mut kx0, mut ky0, mut kx1, mut ky1) = (0, 0, -1, -1);
+    if !holes.is_empty() && !boxes.is_empty() {
+        (kx0, ky0, kx1, ky1) = (i64::MAX, i64::MAX, i64::MIN, i64::MIN);
+        for &(lo, hi) in &boxes {
+            let ((x0, y0), (x1, y1)) = (key(lo), key(hi));
+            (kx0, ky0, kx1, ky1) = (kx0.min(x0), ky0.min(y0), kx1.max(x1), ky1.max(y1));
+        }
+    }
+    let nbx = (kx1 - kx0 + 1).max(0) as usize;
+    let nby = (ky1 - ky0 + 1).max(0) as usize;
+    let bucket_of = |bx: i64, by: i64| (by - ky0) as usize * nbx + (bx - kx0) as usize;
+    let mut bucket_starts = vec![0u32; nbx * nby + 1];
+    let mut bucket_items: Vec<u32> = Vec::new();
+    if nbx * nby > 0 {
+        for &(lo, hi) in &boxes {
+            let ((x0, y0), (x1, y1)) = (key(lo), key(hi));
+            for by in y0..=y1 {
+                for bx in x0..=x1 {
+                    bucket_starts[bucket_of(bx, by) + 1] += 1;
+                }
+            }
+        }
+        for b in 1..bucket_starts.len() {
+            bucket_starts[b] += bucket_starts[b - 1];
+        }
+        let mut fill = bucket_starts.clone();
+        bucket_items.resize(bucket_starts[nbx * nby] as usize, 0);
+        for (i, &(lo, hi)) in boxes.iter().enumerate() {
+            let ((x0, y0), (x1, y1)) = (key(lo), key(hi));
+            for by in y0..=y1 {
+                for bx in x0..=x1 {
+                    let b = bucket_of(bx, by);
+                    bucket_items[fill[b] as usize] = i as u32;
+                    fill[b] += 1;
+                }
             }
         }
     }
+    let bucket = |p: Point| -> &[u32] {
+        let (bx, by) = key(p);
+        if bx < kx0 || bx > kx1 || by < ky0 || by > ky1 {
+            return &[];
+        }
+        let b = bucket_of(bx, by);
+        &bucket_items[bucket_starts[b] as usize..bucket_starts[b + 1] as usize]
+    };
     let mut index: Vec<Option<Rows>> = (0..outers.len()).map(|_| None).collect();
     // Each hole's outer ring, as (outer, hole) pairs.
     let mut owner: Vec<(u32, u32)> = Vec::with_capacity(holes.len());
@@ -1095,7 +1134,7 @@ pub(crate) fn assign(rings: &Rings, fixed: &Polys, out: &mut Polys) {
         let h = pts(hr);
         let (lo, hi) = bounds(h);
         let mut best: Option<(i128, usize)> = None;
-        for &i in buckets.get(&key(h[0])).map_or(&[][..], Vec::as_slice) {
+        for &i in bucket(h[0]) {
             let i = i as usize;
             let (olo, ohi) = boxes[i];
             let a = outers[i].0;

@@ -730,6 +730,30 @@ fn partial_cells(grid: &Grid, cells: &[(u32, u32, u32)]) -> Vec<crate::cellunion
         .collect()
 }
 
+/// The indices of `keyed` ordered by (key, `tie`, index), where `tie` must
+/// order by key first too: sorted by key and index (plain integers, cheap to
+/// compare), then only the runs of one key sorted by `tie` (two rings rarely
+/// start at one point).
+fn sorted_by_key(
+    keyed: impl Iterator<Item = (u64, u32)>,
+    tie: impl Fn(u32, u32) -> std::cmp::Ordering,
+) -> Vec<u32> {
+    let mut v: Vec<(u64, u32)> = keyed.collect();
+    v.sort_unstable();
+    let mut i = 0;
+    while i < v.len() {
+        let mut j = i + 1;
+        while j < v.len() && v[j].0 == v[i].0 {
+            j += 1;
+        }
+        if j - i > 1 {
+            v[i..j].sort_unstable_by(|a, b| tie(a.1, b.1).then(a.1.cmp(&b.1)));
+        }
+        i = j;
+    }
+    v.into_iter().map(|t| t.1).collect()
+}
+
 /// The outlines of a cell-by-cell union in canonical order (as
 /// [`assemble`], without owned rings): the kept polygons of `full` (already
 /// in canonical order) scaled to the sub-tile lattice, merged with the made
@@ -773,8 +797,10 @@ fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines 
         mrings[a + 1..b].sort_unstable_by(|&x, &y| by_made(x, y));
     }
     let outer = |p: u32| mrings[made.poly_starts[p as usize] as usize];
-    let mut morder: Vec<u32> = (0..np_made as u32).collect();
-    morder.sort_unstable_by(|&a, &b| by_made(outer(a), outer(b)).then(a.cmp(&b)));
+    let morder = sorted_by_key(
+        (0..np_made as u32).map(|p| (mkey[outer(p) as usize], p)),
+        |a, b| by_made(outer(a), outer(b)),
+    );
     // Output polygons: kept (in `full`'s order) and made, merged; and each
     // one's first slot among all rings (polygon by polygon).
     #[derive(Clone, Copy)]
@@ -832,10 +858,12 @@ fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines 
     let old_rings: Vec<u32> = (0..full.num_rings() as u32)
         .filter(|&r| old_slot[r as usize] != u32::MAX)
         .collect();
-    let mut new_rings: Vec<u32> = (0..nm as u32)
-        .filter(|&r| new_slot[r as usize] != u32::MAX)
-        .collect();
-    new_rings.sort_unstable_by(|&a, &b| by_made(a, b).then(a.cmp(&b)));
+    let new_rings = sorted_by_key(
+        (0..nm as u32)
+            .filter(|&r| new_slot[r as usize] != u32::MAX)
+            .map(|r| (mkey[r as usize], r)),
+        by_made,
+    );
     let mut flat = FlatRings {
         points: Vec::with_capacity(made.points.len() + full.flat.points.len()),
         ring_starts: Vec::with_capacity(n as usize + 1),
