@@ -1069,15 +1069,19 @@ pub(crate) fn assign(rings: &Rings, fixed: &Polys, out: &mut Polys) {
         }
     }
     let boxes: Vec<(Point, Point)> = outers.iter().map(|&(_, r)| bounds(pts(r))).collect();
-    // Outer rings by the buckets (64 × 64 lattice-aligned squares of
-    // `BUCKET` units) their boxes cover; a hole asks the bucket of its first vertex.
-    const BUCKET: i64 = 1 << 22;
-    let key = |p: Point| {
-        (
-            (p.x as i64).div_euclid(BUCKET),
-            (p.y as i64).div_euclid(BUCKET),
-        )
+    // Outer rings by the buckets (squares of `2^shift` lattice units) their
+    // boxes cover; a hole asks the bucket of its first vertex. The size
+    // follows the rings, not the lattice: about as many buckets as outer
+    // rings, and larger while the boxes would fill more than 16 slots per
+    // ring (rings nested many deep each cover most buckets). A fixed size
+    // put every ring of a live map's splice (unit lattice) in one bucket, so
+    // each hole looked at every outer ring.
+    let shift = if holes.is_empty() || boxes.is_empty() {
+        0
+    } else {
+        bucket_shift(&boxes)
     };
+    let key = |p: Point| ((p.x as i64) >> shift, (p.y as i64) >> shift);
     // The buckets over the boxes' range, as one list per bucket in a flat
     // buffer (counted, then filled): no hashing, nothing allocated per bucket.
     // (None are needed without holes or outer rings: the range is then empty.)
@@ -1206,6 +1210,35 @@ pub(crate) fn assign(rings: &Rings, fixed: &Polys, out: &mut Polys) {
         }
         out.poly_starts.push(out.poly_rings.len() as u32);
     }
+}
+
+/// The bucket size (log2, in lattice units) for [`assign`]'s outer rings:
+/// the smallest that gives at most about twice as many buckets over the
+/// boxes' range as there are boxes, and at most 16 bucket slots per box in
+/// all (plus a floor).
+fn bucket_shift(boxes: &[(Point, Point)]) -> u32 {
+    let (mut lo, mut hi) = (boxes[0].0, boxes[0].1);
+    for &(l, h) in boxes {
+        lo = Point::new(lo.x.min(l.x), lo.y.min(l.y));
+        hi = Point::new(hi.x.max(h.x), hi.y.max(h.y));
+    }
+    let n = boxes.len() as i64;
+    let span = |shift: u32, a: i32, b: i32| ((b as i64) >> shift) - ((a as i64) >> shift) + 1;
+    let mut shift = 0;
+    while shift < 32 && span(shift, lo.x, hi.x) * span(shift, lo.y, hi.y) > 2 * n {
+        shift += 1;
+    }
+    while shift < 32 {
+        let slots: i64 = boxes
+            .iter()
+            .map(|&(l, h)| span(shift, l.x, h.x) * span(shift, l.y, h.y))
+            .sum();
+        if slots <= 16 * n + 1024 {
+            break;
+        }
+        shift += 1;
+    }
+    shift
 }
 
 /// The ring without its collinear points, except those `keep` says (where
@@ -1341,5 +1374,45 @@ impl Rows {
             }
         }
         false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn slots(boxes: &[(Point, Point)], shift: u32) -> i64 {
+        let span = |a: i32, b: i32| ((b as i64) >> shift) - ((a as i64) >> shift) + 1;
+        boxes
+            .iter()
+            .map(|&(l, h)| span(l.x, h.x) * span(l.y, h.y))
+            .sum()
+    }
+
+    #[test]
+    fn buckets_follow_the_rings_not_the_lattice() {
+        // 400 unit squares spread over a 400 × 400 unit-lattice map (a live
+        // map's splice): buckets of a few cells, not one for everything.
+        let squares: Vec<(Point, Point)> = (0..400)
+            .map(|i| {
+                let p = Point::new(i % 20 * 20, i / 20 * 20);
+                (p, Point::new(p.x + 1, p.y + 1))
+            })
+            .collect();
+        let shift = bucket_shift(&squares);
+        let buckets = ((399 >> shift) + 1) * ((399 >> shift) + 1);
+        assert!(
+            buckets > 100 && buckets <= 800,
+            "{shift}: {buckets} buckets"
+        );
+        // 2,000 rings nested around one point, each as wide as the map:
+        // larger buckets, so that the slots stay bounded.
+        let nested: Vec<(Point, Point)> = (0..2000)
+            .map(|i| (Point::new(-i, -i), Point::new(i + 1, i + 1)))
+            .collect();
+        let shift = bucket_shift(&nested);
+        assert!(slots(&nested, shift) <= 16 * 2000 + 1024);
+        // And negative coordinates floor like the keys do.
+        assert_eq!(-1i64 >> 3, (-1i64).div_euclid(8));
     }
 }
