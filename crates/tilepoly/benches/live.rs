@@ -6,7 +6,9 @@
 //!   largest printed from every timed toggle;
 //! - `batch/*`: 1,000 random single-cell edits then one `update()` (each
 //!   batch on the map itself: the edits are undone outside the timing), and
-//!   a full re-trace of the same grid beside it;
+//!   a full re-trace of the same grid beside it; printed, what one batch
+//!   re-emits and how long building those changes alone takes (a clone of
+//!   them: a floor for any update that returns them);
 //! - the memory of a live map per cell against a plain `Grid`, printed.
 //!
 //! Run: `cargo bench -p tilepoly --bench live`.
@@ -172,13 +174,25 @@ fn bench(c: &mut Criterion) {
                         .iter()
                         .map(|ch| ch.chains.iter().map(|c| c.points.len()).sum::<usize>())
                         .sum();
+                    // A floor for any update that returns these changes:
+                    // building them alone (allocations and copies), as a
+                    // clone does; the smallest of 21.
+                    let copy = (0..21)
+                        .map(|_| {
+                            let t = Instant::now();
+                            black_box(c.clone());
+                            t.elapsed()
+                        })
+                        .min()
+                        .unwrap_or_default();
                     report.push(format!(
-                        "batch {k}/{name}/{size}: one batch re-emits {} polygons ({} vertices of {} in the map), {} chunks ({} chain points)",
+                        "batch {k}/{name}/{size}: one batch re-emits {} polygons ({} vertices of {} in the map), {} chunks ({} chain points); building those changes alone takes {:.1} µs",
                         c.added.len(),
                         vertices,
                         probe.polygons().map(|(_, p)| p.rings().map(<[_]>::len).sum::<usize>()).sum::<usize>(),
                         c.chunks.len(),
-                        chunk_points
+                        chunk_points,
+                        copy.as_secs_f64() * 1e6
                     ));
                 }
                 // Each timed batch starts from the map itself: its edits are
