@@ -733,3 +733,37 @@ proptest! {
         prop_assert_eq!(check_modes(w, &shapes, &m, conn, &out), Ok(()));
     }
 }
+
+#[test]
+fn a_tracer_reused_across_shaped_maps_of_other_sizes_traces_each_as_a_fresh_one() {
+    // Its union keeps its buffers between traces: a large map, a small one,
+    // a map without shapes, the large one again, in both connectivities.
+    let cells = |n: usize, seed: u8| -> Vec<u8> {
+        (0..n)
+            .map(|i| (i as u8).wrapping_mul(37).wrapping_add(seed) ^ (i / 7) as u8)
+            .collect()
+    };
+    let (large, _) = random_map(40, 30, &cells(1200, 3));
+    let (small, _) = random_map(5, 9, &cells(45, 11));
+    let plain = ShapedGrid::new(testkit::grid("##.\n.##\n")).unwrap();
+    // A slope on a block's outer ring, and a hole no shape meets (the union
+    // keeps such rings whole, in a buffer of their own).
+    let holed = map(
+        "
+        .....a
+        ######
+        ##..##
+        ##..##
+        ######
+        ",
+        &[('a', B::Slope45(BottomRight))],
+    );
+    assert!(large.num_shaped() > 0 && small.num_shaped() > 0);
+    for conn in [Connectivity::Four, Connectivity::Eight] {
+        let opts = four().with_connectivity(conn);
+        let mut tracer = tilepoly::Tracer::new();
+        for m in [&large, &holed, &small, &plain, &large, &holed, &small] {
+            assert_eq!(tracer.shaped_outlines(m, &opts), shaped_outlines(m, &opts));
+        }
+    }
+}
