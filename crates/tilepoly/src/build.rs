@@ -410,24 +410,28 @@ impl Tracer {
             return self.build(shaped.grid(), options);
         }
         let opts = options.outline_options();
-        if options.mode == Mode::Outlines {
-            // The same rings without what the piece modes need (which
-            // polygon each came from, the untouched cells): half the time
-            // on a platformer with slopes.
-            return Geometry::Outlines(self.shaped_outlines(shaped, &opts));
-        }
-        let full = self.outlines(shaped.grid(), &opts);
-        let u = crate::shapes::union(shaped, &full, options.connectivity);
-        let o = &u.outlines;
+        // The piece modes' union also says which polygon each came from,
+        // and which cells no shape touched; outlines need neither (half the
+        // time on a platformer with slopes).
+        let labelled = |tracer: &mut Tracer| {
+            let full = tracer.outlines(shaped.grid(), &opts);
+            crate::shapes::union(shaped, &full, options.connectivity)
+        };
         match options.mode {
-            Mode::Outlines => unreachable!("traced above"),
+            Mode::Outlines => Geometry::Outlines(self.shaped_outlines(shaped, &opts)),
             Mode::Bridged => {
+                let u = labelled(self);
                 let plain = self.bridged(shaped.grid(), &opts);
                 Geometry::Bridged(crate::shapes::bridge_general(&u, &plain))
             }
-            Mode::Triangles => Geometry::Pieces(pieces::triangles(o)),
-            Mode::Convex => Geometry::Pieces(pieces::hertel_mehlhorn(o, options.max_vertices)),
+            Mode::Triangles => Geometry::Pieces(pieces::triangles(&labelled(self).outlines)),
+            Mode::Convex => Geometry::Pieces(pieces::hertel_mehlhorn(
+                &labelled(self).outlines,
+                options.max_vertices,
+            )),
             Mode::Rects | Mode::Slabs => {
+                let u = labelled(self);
+                let o = &u.outlines;
                 let whole = self.outlines(&u.whole, &opts);
                 let cut = match options.mode {
                     Mode::Rects => pieces::rects(&u.whole, &whole).0,
