@@ -66,7 +66,7 @@ impl FlatChains {
 /// past that. So a rebuilt
 /// chunk costs no allocation of its own (it was one per chain and one per
 /// chunk, each freed again at the next rebuild), and the arena holds at
-/// most about half as much again as its live chains. `LiveMap` keeps one
+/// most about a third as much again as its live chains (past a floor). `LiveMap` keeps one
 /// per row of chunks, so that growing or compacting one copies a row's
 /// chains (about 100 KB on a 4096² cave map in chunks of 16), not the
 /// map's.
