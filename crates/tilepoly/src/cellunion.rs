@@ -394,10 +394,15 @@ fn quiet(ring: &[Point], ctx: &Ctx) -> bool {
 }
 
 /// The pieces of a ring `scan` cut as chains (each from a cut to the next,
-/// in ring order), appended to `items` on the sub-tile lattice.
-pub(crate) fn chains(pieces: &[(Point, Point, Piece)], k: u32, items: &mut Items) {
-    let mut head = Vec::new();
-    let mut e = Emit::new(items, &mut head, k);
+/// in ring order), appended to `items` on the sub-tile lattice; `head` is
+/// a buffer for the stretch before the first cut (kept by the caller).
+pub(crate) fn chains(
+    pieces: &[(Point, Point, Piece)],
+    k: u32,
+    head: &mut Vec<Point>,
+    items: &mut Items,
+) {
+    let mut e = Emit::new(items, head, k);
     for &(a, b, kind) in pieces {
         e.piece(a, b, kind);
     }

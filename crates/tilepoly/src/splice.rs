@@ -240,6 +240,8 @@ fn pinch(grid: &Grid, p: Point) -> bool {
 #[derive(Default, Debug)]
 pub(crate) struct Scratch {
     pieces: Vec<(Point, Point, Piece)>,
+    /// A ring's stretch before its first cut (`cellunion::chains`).
+    head: Vec<Point>,
     near: Vec<u32>,
     cuts: Vec<(i32, i32)>,
     moved: Vec<Point>,
@@ -369,7 +371,7 @@ pub(crate) fn splice<'a>(
     for flat in old {
         for ring in flat.rings() {
             if old_pieces(ring, windows, grid, s) {
-                cellunion::chains(&s.pieces, 0, &mut items);
+                cellunion::chains(&s.pieces, 0, &mut s.head, &mut items);
             } else {
                 fixed.points.extend_from_slice(ring);
                 fixed.ring_starts.push(fixed.points.len() as u32);
@@ -393,7 +395,7 @@ pub(crate) fn splice<'a>(
             s.moved
                 .extend(ring.iter().map(|q| Point::new(q.x + x0, q.y + y0)));
             if window_pieces(&s.moved, r, grid, &mut s.pieces) {
-                cellunion::chains(&s.pieces, 0, &mut items);
+                cellunion::chains(&s.pieces, 0, &mut s.head, &mut items);
             } else {
                 fixed.points.extend_from_slice(&s.moved);
                 fixed.ring_starts.push(fixed.points.len() as u32);
