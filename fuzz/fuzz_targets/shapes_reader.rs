@@ -15,11 +15,8 @@ fuzz_target!(|data: &[u8]| {
     let Some((&first, data)) = data.split_first() else {
         return;
     };
-    let (name, format) = if first % 2 == 0 {
-        ("map.tmx", InputFormat::Tiled)
-    } else {
-        ("map.tmj", InputFormat::Tiled)
-    };
+    // The Tiled reader tells XML from JSON by the file's extension.
+    let name = if first % 2 == 0 { "map.tmx" } else { "map.tmj" };
     let mut resources: HashMap<PathBuf, Vec<u8>> = HashMap::new();
     resources.insert(
         PathBuf::from("tilesheet.tsx"),
@@ -30,7 +27,7 @@ fuzz_target!(|data: &[u8]| {
         .with_layers(["*"])
         .with_objects(["*"])
         .with_classes(["solid=shapes".parse().unwrap()]);
-    let Ok(loaded) = format.read(Path::new(name), data, &mut resources, &options) else {
+    let Ok(loaded) = InputFormat::Tiled.read(Path::new(name), data, &mut resources, &options) else {
         return;
     };
     for map in &loaded.maps {
