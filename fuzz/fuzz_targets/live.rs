@@ -9,8 +9,7 @@
 use libfuzzer_sys::fuzz_target;
 use std::collections::{BTreeMap, BTreeSet};
 use tilepoly::{
-    Colliders, Connectivity, Edit, Grid, LiveMap, LiveOptions, Mode, OutlineOptions, Polygon,
-    Rect,
+    Colliders, Connectivity, Edit, Grid, LiveMap, LiveOptions, Mode, OutlineOptions, Polygon, Rect,
 };
 
 fuzz_target!(|data: &[u8]| {
@@ -50,8 +49,11 @@ fuzz_target!(|data: &[u8]| {
     };
     // What a game holds: polygons by id, or chunks by (row, column).
     let first = live.snapshot();
-    let mut polygons: BTreeMap<u64, Polygon> =
-        first.added.into_iter().map(|(id, p)| (id.get(), p)).collect();
+    let mut polygons: BTreeMap<u64, Polygon> = first
+        .added
+        .into_iter()
+        .map(|(id, p)| (id.get(), p))
+        .collect();
     let mut chunks: BTreeMap<(u32, u32), tilepoly::ChunkColliders> = first
         .chunks
         .into_iter()
@@ -80,7 +82,10 @@ fuzz_target!(|data: &[u8]| {
         }
         let changes = live.update();
         for id in &changes.removed {
-            assert!(polygons.remove(&id.get()).is_some(), "removed {id:?}, not live");
+            assert!(
+                polygons.remove(&id.get()).is_some(),
+                "removed {id:?}, not live"
+            );
         }
         for (id, p) in changes.added {
             assert!(ever.insert(id.get()), "id {id:?} used twice");
@@ -107,7 +112,11 @@ fuzz_target!(|data: &[u8]| {
                 &OutlineOptions::default().with_connectivity(conn),
             )
             .to_polygons();
-            assert_eq!(got, traced.iter().collect::<Vec<_>>(), "polygons after an update");
+            assert_eq!(
+                got,
+                traced.iter().collect::<Vec<_>>(),
+                "polygons after an update"
+            );
         }
     }
 });

@@ -27,7 +27,8 @@ fuzz_target!(|data: &[u8]| {
         .with_layers(["*"])
         .with_objects(["*"])
         .with_classes(["solid=shapes".parse().unwrap()]);
-    let Ok(loaded) = InputFormat::Tiled.read(Path::new(name), data, &mut resources, &options) else {
+    let Ok(loaded) = InputFormat::Tiled.read(Path::new(name), data, &mut resources, &options)
+    else {
         return;
     };
     for map in &loaded.maps {
@@ -53,12 +54,21 @@ fuzz_target!(|data: &[u8]| {
                     area += signed_area2(hole);
                 }
             }
-            for mode in [Mode::Bridged, Mode::Triangles, Mode::Convex, Mode::Rects, Mode::Slabs] {
+            for mode in [
+                Mode::Bridged,
+                Mode::Triangles,
+                Mode::Convex,
+                Mode::Rects,
+                Mode::Slabs,
+            ] {
                 let g = build_shaped(&shaped, &opts.with_mode(mode));
                 let got: i128 = g.rings().map(signed_area2).sum();
                 assert_eq!(got, area, "{mode:?} covers another area than the outlines");
                 if let Geometry::Pieces(p) = &g {
-                    assert!(p.pieces().all(|r| signed_area2(r) > 0), "{mode:?}: a piece winds the other way");
+                    assert!(
+                        p.pieces().all(|r| signed_area2(r) > 0),
+                        "{mode:?}: a piece winds the other way"
+                    );
                 }
             }
         }
