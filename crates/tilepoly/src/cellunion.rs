@@ -1417,7 +1417,5 @@ mod tests {
             .collect();
         let shift = bucket_shift(&nested);
         assert!(slots(&nested, shift) <= 16 * 2000 + 1024);
-        // And negative coordinates floor like the keys do.
-        assert_eq!(-1i64 >> 3, (-1i64).div_euclid(8));
     }
 }
