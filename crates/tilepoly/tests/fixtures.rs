@@ -131,6 +131,32 @@ fn sides_of_a_million_cells() {
     }
 }
 
+/// A 4096² map is traced on one thread with its rings walked in windows as
+/// the sweep goes (`outline/window.rs`; smaller maps, and maps with more
+/// nodes than cells, take the plain walk): the output must be the banded
+/// trace's on two threads (itself tested to be the plain walk's). Noise with
+/// holes and pinches, a frame round the map and tall bars (rings that reach
+/// past the windows, left to the join and merged in), both connectivities.
+#[test]
+fn windows_on_a_large_map_trace_as_bands_do() {
+    let side = 4096u32;
+    let g = Grid::from_fn(side, side, |x, y| {
+        let h =
+            (x.wrapping_mul(0x9E37_79B1) ^ y.wrapping_mul(0x85EB_CA77)).wrapping_mul(0xC2B2_AE3D);
+        let frame = x == 0 || y == 0 || x == side - 1 || y == side - 1;
+        frame || x % 1024 < 2 || (h >> 24) % 100 < 45
+    })
+    .unwrap();
+    for conn in [Connectivity::Four, Connectivity::Eight] {
+        let opts = OutlineOptions::default().with_connectivity(conn);
+        let windows = Tracer::new().outlines(&g, &opts);
+        let bands = Tracer::new().with_threads(2).outlines(&g, &opts);
+        assert!(windows == bands, "{conn:?}");
+        let area: i64 = windows.polygons().map(|p| p.area()).sum();
+        assert_eq!(area, g.count_solid() as i64);
+    }
+}
+
 /// A staircase of one-cell holes under a solid block: every hole's up-left
 /// stack reaches the top row, the case that made bridging quadratic before
 /// both sides were climbed in step. Correctness only (speed is for benches).

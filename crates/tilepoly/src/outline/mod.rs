@@ -3,6 +3,7 @@
 pub(crate) mod assemble;
 mod par;
 pub(crate) mod scan;
+mod window;
 
 use crate::geom::Source;
 use crate::{Bridged, Grid, Outlines};
@@ -84,9 +85,14 @@ pub struct Tracer {
     /// Threads for [`Tracer::outlines`]; 0 and 1 are one.
     threads: usize,
     par: par::Scratch,
+    window: window::Scratch,
     /// Tests trace small grids in bands too (default: [`par::MIN_CELLS`]).
     #[cfg(test)]
     pub(crate) min_cells: Option<u64>,
+    /// Tests trace grids of at least this many cells in windows, dense or
+    /// not (default: where [`window::pays`]).
+    #[cfg(test)]
+    pub(crate) window_cells: Option<u64>,
 }
 
 impl Tracer {
@@ -142,8 +148,9 @@ impl Tracer {
         let min_cells = self.min_cells.unwrap_or(par::MIN_CELLS);
         #[cfg(not(test))]
         let min_cells = par::MIN_CELLS;
-        // Bands only on several threads: run one after another on one thread
-        // they measured slower than the plain sweep and walk.
+        // A band per thread only on several threads: run one after another
+        // on one thread they measured slower than the plain sweep and walk
+        // (one thread walks large grids in windows instead, below).
         if self.threads > 1 && grid.width() as u64 * grid.height() as u64 >= min_cells {
             let t = &mut self.trace;
             let (pos, next, pinch) = (&mut t.pos, &mut t.next, &mut t.pinch);
@@ -155,6 +162,25 @@ impl Tracer {
                 Connectivity::Eight => {
                     par::outlines::<false>(grid, n, pos, next, pinch, rings, s, out)
                 }
+            };
+            if done {
+                return;
+            }
+        }
+        // Large grids on one thread: rings walked in windows as the sweep
+        // goes (`window.rs`), where that measured faster.
+        #[cfg(test)]
+        let windows = match self.window_cells {
+            Some(min) => grid.width() as u64 * grid.height() as u64 >= min,
+            None => window::pays(grid),
+        };
+        #[cfg(not(test))]
+        let windows = window::pays(grid);
+        if windows {
+            let (t, r, s) = (&mut self.trace, &mut self.rings, &mut self.window);
+            let done = match options.connectivity {
+                Connectivity::Four => window::outlines::<true>(grid, t, r, s, out),
+                Connectivity::Eight => window::outlines::<false>(grid, t, r, s, out),
             };
             if done {
                 return;

@@ -48,7 +48,7 @@ pub(crate) struct Trace {
     open: Vec<u32>,
     zero_row: Vec<u64>,
     /// What a band sweep defers (empty for a whole-grid sweep).
-    links: BandLinks,
+    pub links: BandLinks,
 }
 
 /// What a sweep of a band of lattice rows (`super::par`) cannot resolve
@@ -74,7 +74,20 @@ impl Trace {
     /// each solid cell, which the ring walk corrects where a ring would touch
     /// itself (see `assemble::walk`); otherwise 8-connectivity (around each empty cell).
     pub fn scan<const FOUR: bool>(&mut self, grid: &Grid) {
+        self.scan_rows::<FOUR, false>(grid, |_, _| {});
+    }
+
+    /// As [`Trace::scan`], calling `after(self, y)` once lattice row y is
+    /// swept (not for rows skipped as equal to the one above). `TOPS`: also
+    /// list in `links.tops` the nodes a ring can start at (as a band sweep
+    /// does; the edges up are all linked here, so nothing dangles).
+    pub fn scan_rows<const FOUR: bool, const TOPS: bool>(
+        &mut self,
+        grid: &Grid,
+        mut after: impl FnMut(&mut Trace, u32),
+    ) {
         let (w, h) = (grid.width(), grid.height());
+        self.links.tops.clear();
         let wpr = grid.words_per_row();
         // Lattice points 0..=w need one more bit than the cells.
         let nwords = w as usize / 64 + 1;
@@ -135,7 +148,7 @@ impl Trace {
                 y,
                 below,
                 base: 0,
-                band: false,
+                band: TOPS,
                 pos: &mut self.pos[..],
                 next: &mut self.next[..],
                 pinch: &mut self.pinch[..],
@@ -147,6 +160,7 @@ impl Trace {
             };
             sweep_row::<FOUR>(&mut cx, above, below, nwords);
             self.len = cx.len as usize;
+            after(self, y);
         }
         self.row_start.push(self.len as u32);
         self.zero_row = zero_row;
@@ -288,6 +302,11 @@ impl Ctx<'_> {
     fn new_node(&mut self, x: u32) -> u32 {
         let n = self.len;
         self.pos[(n - self.base) as usize] = Point::new(x as i32, self.y as i32);
+        if self.band {
+            // Until linked: a band walk may reach the node before the sweep
+            // links its edge down, and must see that the edge leaves.
+            self.next[(n - self.base) as usize] = NONE;
+        }
         self.len += 1;
         n
     }

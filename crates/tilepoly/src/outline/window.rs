@@ -1,0 +1,525 @@
+//! The one-thread trace of large grids: rings walked while their nodes are
+//! still in cache.
+//!
+//! The plain walk ([`super::assemble::walk`]) runs after the whole sweep and
+//! follows successors through nodes written long before, so on a large map
+//! about every step misses the cache. Here the sweep is cut into bands of
+//! about [`WINDOW_NODES`] nodes, and once band k is swept the rings whose
+//! first node is in band k - 1 are walked, from the band's tops (the nodes a
+//! ring can start at, ascending) as the plain walk would meet them. A walk
+//! that reaches a node outside `t..end` (t its top, `end` the nodes swept
+//! so far) stops and puts the links back: either the ring reaches rows not
+//! swept yet (an edge not linked yet is [`NONE`]), or t is not the ring's
+//! smallest node (whose own walk stopped). Such tops are left to one join
+//! walk over the whole graph at the end, which meets each left ring at its
+//! smallest node.
+//!
+//! The bands' rings are written straight into the output, in canonical
+//! order; the join's rings are merged in afterwards (moving the band rings
+//! after each up), and polygons numbered in the merged order. The output is
+//! the plain walk's, byte for byte: the same rings, split at the same pinch
+//! points (a split swaps two successors, whichever node a walk started at),
+//! in the same order.
+
+use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
+use super::scan::{count_row, Trace, NONE};
+use crate::{Grid, Outlines, Point};
+
+/// A band ends once it holds this many nodes: two bands' nodes (12 bytes
+/// each) stay within a core's L2 cache.
+#[cfg(not(test))]
+const WINDOW_NODES: u32 = 1 << 16;
+/// Tests cut every grid into many bands.
+#[cfg(test)]
+const WINDOW_NODES: u32 = 5;
+
+/// Nor fewer lattice rows than this: on a wide map a band of
+/// [`WINDOW_NODES`] would be a few rows, and most rings would reach past
+/// LAG bands (16384² noise: 5 rows, and windows measured 13 % slower than
+/// the plain walk; 3 % faster in bands of 16 rows).
+#[cfg(not(test))]
+const MIN_ROWS: u32 = 16;
+#[cfg(test)]
+const MIN_ROWS: u32 = 1;
+
+/// Band k - LAG is walked once band k is swept: its rings may reach LAG
+/// bands down (as far as most rings reach, measured on 4096² caves and
+/// noise: with one band, 15 % of noise's vertices were left to the join).
+const LAG: usize = 2;
+
+/// Marks a node walked by the join (its slot is in the join's buffer).
+const JOINED: u32 = 1 << 30;
+
+/// The rings of one walk (the bands' or the join's), in the order met.
+#[derive(Default, Debug)]
+struct Walked {
+    /// Each ring's first node.
+    start: Vec<u32>,
+    /// [`NONE`] for an outer ring; for a hole, its witness node.
+    witness: Vec<u32>,
+    /// The bands' walk: for a hole whose witness ring a band walk met
+    /// before it, that ring (an index into the bands' rings), else [`NONE`].
+    witness_ring: Vec<u32>,
+    /// The polygon of each ring (filled by the merge).
+    polygon: Vec<u32>,
+}
+
+impl Walked {
+    fn clear(&mut self) {
+        self.start.clear();
+        self.witness.clear();
+        self.witness_ring.clear();
+        self.polygon.clear();
+    }
+}
+
+/// The buffers of a windowed trace, kept by the tracer between calls.
+#[derive(Default, Debug)]
+pub(crate) struct Scratch {
+    bands: Walked,
+    join: Walked,
+    /// The join's points and ring ends.
+    join_points: Vec<Point>,
+    join_starts: Vec<u32>,
+    /// Tops whose walk stopped, ascending.
+    left: Vec<u32>,
+    /// The nodes of the ring being walked.
+    stack: Vec<u32>,
+}
+
+/// The outlines of `grid` into `out`, as the plain sweep and walk give them.
+/// Returns false (doing nothing) if the grid could make more nodes than
+/// [`JOINED`] leaves room for.
+pub(crate) fn outlines<const FOUR: bool>(
+    grid: &Grid,
+    trace: &mut Trace,
+    rings: &mut Rings,
+    s: &mut Scratch,
+    out: &mut Outlines,
+) -> bool {
+    // At most two nodes per lattice point.
+    let points = (grid.width() as u64 + 1) * (grid.height() as u64 + 1);
+    if 2 * points >= JOINED as u64 {
+        return false;
+    }
+    s.bands.clear();
+    s.join.clear();
+    s.left.clear();
+    let flat = &mut out.flat;
+    flat.ring_starts.clear();
+    flat.ring_starts.push(0);
+    let mut k = 0usize;
+    let mut cand = 0usize;
+    let mut walk_band = |t: &mut Trace, from: usize, to: usize| {
+        let len = t.len;
+        if flat.points.len() < len {
+            // As far as the sweep's own buffers (which grow to the exact
+            // count on large grids): a point per node.
+            flat.points.resize(t.pos.len(), Point::default());
+        }
+        // A pinch's partner test reads the node after the last one.
+        t.pos[len] = Point::new(-1, -1);
+        for i in from..to {
+            let top = t.links.tops[i];
+            k = walk_top::<FOUR>(t, top, len as u32, k, &mut cand, s, flat);
+        }
+    };
+    // The first top of each of the last LAG bands and of the band being
+    // swept (0 for bands before the first).
+    let mut firsts = [0usize; LAG + 1];
+    let (mut bands, mut band_start, mut band_y) = (0usize, 0u32, 0u32);
+    trace.scan_rows::<FOUR, true>(grid, |t, y| {
+        if (t.len as u32) - band_start < WINDOW_NODES || y - band_y < MIN_ROWS {
+            return;
+        }
+        (band_start, band_y) = (t.len as u32, y);
+        bands += 1;
+        let tops = t.links.tops.len();
+        if bands > LAG {
+            // The band LAG before this one.
+            walk_band(t, firsts[0], firsts[1]);
+        }
+        firsts.copy_within(1.., 0);
+        firsts[LAG] = tops;
+    });
+    // The bands not walked yet (from the first top of the last LAG bands').
+    let tops = trace.links.tops.len();
+    walk_band(trace, firsts[0], tops);
+    flat.points.truncate(k);
+    join::<FOUR>(trace, s);
+    merge(trace, s, rings, out);
+    true
+}
+
+/// Grids smaller than this are traced by the plain sweep and walk: their
+/// nodes fit the last-level cache (about), and windows measured 1–6 %
+/// slower on 2048² caves and noise, 13–31 % faster at 4096².
+const MIN_CELLS: u64 = 1 << 24;
+
+/// Whether windows pay on `grid`: a large grid, not [`dense`].
+pub(crate) fn pays(grid: &Grid) -> bool {
+    grid.width() as u64 * grid.height() as u64 >= MIN_CELLS && !dense(grid)
+}
+
+/// Whether `grid` looks to have more nodes than cells, from a count of
+/// [`SAMPLES`] lattice rows spread over it. There the plain walk does as
+/// well or better: rings are small and meet few rows (a checkerboard's
+/// take two), so its steps hit the cache anyway, and the bands' bookkeeping
+/// only costs (a 4096² checkerboard measured about 25 % slower in windows).
+fn dense(grid: &Grid) -> bool {
+    let (w, h) = (grid.width(), grid.height());
+    let nwords = w as usize / 64 + 1;
+    let n: u64 = (0..SAMPLES.min(h))
+        .map(|j| {
+            let y = 1 + (j as u64 * h as u64 / SAMPLES.min(h) as u64) as u32;
+            if y >= h {
+                return 0;
+            }
+            count_row(grid.row(y - 1), grid.row(y), nwords) as u64
+        })
+        .sum();
+    n > SAMPLES.min(h) as u64 * w as u64
+}
+
+/// Rows counted by [`dense`].
+const SAMPLES: u32 = 32;
+
+/// Walks the ring of `top` (in a band) into `flat` from point k if it lies
+/// in `top..end`; else puts its links back and leaves `top` to the join.
+/// Returns the point index after the ring.
+#[inline(always)]
+fn walk_top<const FOUR: bool>(
+    t: &mut Trace,
+    top: u32,
+    end: u32,
+    mut k: usize,
+    cand: &mut usize,
+    s: &mut Scratch,
+    flat: &mut crate::geom::FlatRings,
+) -> usize {
+    let (pos, next, pinch) = (&t.pos[..], &mut t.next[..], &t.pinch[..]);
+    let nt = next[top as usize];
+    if nt == NONE {
+        // Its edge down is not linked yet.
+        s.left.push(top);
+        return k;
+    }
+    if nt & VISITED != 0 {
+        return k;
+    }
+    let is_outer = pos[nt as usize].y == pos[top as usize].y;
+    let witness = if is_outer {
+        NONE
+    } else {
+        // Tops come ascending across bands, and so do candidates.
+        let cands = &t.cands;
+        while cands[*cand].0 < top {
+            *cand += 1;
+        }
+        debug_assert_eq!(cands[*cand].0, top, "a hole starts at a candidate");
+        cands[*cand].1
+    };
+    let ring_start = k;
+    let stack = &mut s.stack;
+    stack.clear();
+    let span = end - top;
+    let points = &mut flat.points[..];
+    let mut i = top;
+    let left = loop {
+        // Outside the swept nodes (NONE included) or before the top.
+        if i.wrapping_sub(top) >= span {
+            break true;
+        }
+        let li = i as usize;
+        if FOUR && pinch[li / 64] >> (li % 64) & 1 == 1 {
+            // The other node of i's pinch: its neighbour at the same point.
+            let partner = if pos[li + 1] == pos[li] {
+                li + 1
+            } else {
+                li - 1
+            };
+            let np = next[partner];
+            if np != NONE && np & VISITED != 0 && (np & !VISITED) as usize >= ring_start {
+                // Second pass through this point on this ring: split it
+                // here, unless i's edge out is not linked yet (the sweep
+                // will link it from i, not from the partner the split
+                // would give it to).
+                let rest = next[li];
+                if rest == NONE {
+                    break true;
+                }
+                let at = (np & !VISITED) as usize;
+                let stretch = &stack[at + 1 - ring_start..];
+                for w in stretch.windows(2) {
+                    next[w[0] as usize] = w[1];
+                }
+                next[*stretch.last().expect("a stretch") as usize] = i;
+                next[li] = stretch[0];
+                k = at + 1;
+                stack.truncate(k - ring_start);
+                i = rest;
+                if i == top {
+                    break false;
+                }
+                continue;
+            }
+        }
+        stack.push(i);
+        points[k] = pos[li];
+        let n = next[li];
+        next[li] = VISITED | k as u32;
+        k += 1;
+        i = n;
+        if i == top {
+            break false;
+        }
+    };
+    if left {
+        // Links back as they were (with any split made).
+        for (j, &n) in stack.iter().enumerate() {
+            next[n as usize] = stack.get(j + 1).copied().unwrap_or(i);
+        }
+        s.left.push(top);
+        return ring_start;
+    }
+    // The witness's ring, if a band walk has walked it: most often a ring
+    // met a little before (its node is still in cache), so searched from
+    // the last ring back.
+    let witness_ring = match next.get(witness as usize) {
+        Some(&v) if v != NONE && v & VISITED != 0 => {
+            recent_ring_of(&flat.ring_starts, v & !VISITED)
+        }
+        _ => NONE,
+    };
+    flat.ring_starts.push(k as u32);
+    s.bands.start.push(top);
+    s.bands.witness.push(witness);
+    s.bands.witness_ring.push(witness_ring);
+    k
+}
+
+/// As [`ring_of`], searching from the last ring back (doubling steps).
+fn recent_ring_of(ring_starts: &[u32], slot: u32) -> u32 {
+    let n = ring_starts.len();
+    let mut step = 1;
+    let mut hi = n;
+    // Find lo with ring_starts[lo] <= slot, doubling the step back.
+    let lo = loop {
+        let lo = n.saturating_sub(step);
+        if ring_starts[lo] <= slot {
+            break lo;
+        }
+        hi = lo;
+        step *= 2;
+    };
+    (lo + ring_starts[lo..hi].partition_point(|&s| s <= slot) - 1) as u32
+}
+
+/// Walks the rings of the left tops over the whole graph into the join's
+/// buffer, as the plain walk does (their points are all linked now).
+fn join<const FOUR: bool>(t: &mut Trace, s: &mut Scratch) {
+    let (pos, next, pinch, cands) = (&t.pos[..], &mut t.next[..], &t.pinch[..], &t.cands);
+    s.join_points.clear();
+    s.join_starts.clear();
+    s.join_starts.push(0);
+    let stack = &mut s.stack;
+    for &top in &s.left {
+        let nt = next[top as usize];
+        if nt & VISITED != 0 {
+            continue;
+        }
+        let is_outer = pos[nt as usize].y == pos[top as usize].y;
+        let witness = if is_outer {
+            NONE
+        } else {
+            let c = cands.partition_point(|c| c.0 < top);
+            debug_assert_eq!(cands[c].0, top, "a hole starts at a candidate");
+            cands[c].1
+        };
+        let ring_start = s.join_points.len();
+        stack.clear();
+        let mut i = top as usize;
+        loop {
+            if FOUR && pinch[i / 64] >> (i % 64) & 1 == 1 {
+                let partner = if pos[i + 1] == pos[i] { i + 1 } else { i - 1 };
+                let np = next[partner];
+                let slot = (np & !(VISITED | JOINED)) as usize;
+                if np & VISITED != 0 && np & JOINED != 0 && slot >= ring_start {
+                    // Second pass through this point on this ring: split it here.
+                    let rest = next[i];
+                    let stretch = &stack[slot + 1 - ring_start..];
+                    for w in stretch.windows(2) {
+                        next[w[0] as usize] = w[1];
+                    }
+                    next[*stretch.last().expect("a stretch") as usize] = i as u32;
+                    next[i] = stretch[0];
+                    s.join_points.truncate(slot + 1);
+                    stack.truncate(slot + 1 - ring_start);
+                    i = rest as usize;
+                    if i == top as usize {
+                        break;
+                    }
+                    continue;
+                }
+            }
+            stack.push(i as u32);
+            let slot = s.join_points.len() as u32;
+            s.join_points.push(pos[i]);
+            let n = next[i] as usize;
+            next[i] = VISITED | JOINED | slot;
+            i = n;
+            if i == top as usize {
+                break;
+            }
+        }
+        s.join_starts.push(s.join_points.len() as u32);
+        s.join.start.push(top);
+        s.join.witness.push(witness);
+    }
+}
+
+/// Merges the join's rings into the bands' (already in `out`) by first
+/// node, and numbers polygons in that order, each hole taking its
+/// witness's (a ring earlier in that order).
+fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
+    let next = &t.next;
+    let flat = &mut out.flat;
+    let (nb, nj) = (s.bands.start.len(), s.join.start.len());
+    rings.polygon.clear();
+    rings.holes.clear();
+    rings.num_polygons = 0;
+    // Polygons, in the merged order.
+    let (mut b, mut j) = (0usize, 0usize);
+    while b < nb || j < nj {
+        let from_join = j < nj && (b == nb || s.join.start[j] < s.bands.start[b]);
+        let (walk, i) = if from_join {
+            (&s.join, j)
+        } else {
+            (&s.bands, b)
+        };
+        let witness = walk.witness[i];
+        let polygon = if witness == NONE {
+            rings.num_polygons += 1;
+            rings.num_polygons - 1
+        } else {
+            rings.holes.push(rings.polygon.len() as u32);
+            let known = if from_join {
+                NONE
+            } else {
+                s.bands.witness_ring[i]
+            };
+            let v = if known != NONE {
+                VISITED
+            } else {
+                next[witness as usize]
+            };
+            debug_assert!(v & VISITED != 0, "the witness ring was walked");
+            let slot = v & !(VISITED | JOINED);
+            let (src, r) = if known != NONE {
+                (&s.bands, known as usize)
+            } else if v & JOINED != 0 {
+                (&s.join, ring_of(&s.join_starts, slot) as usize)
+            } else {
+                (&s.bands, ring_of(&flat.ring_starts, slot) as usize)
+            };
+            debug_assert!(r < src.polygon.len(), "the witness ring comes first");
+            src.polygon[r]
+        };
+        rings.polygon.push(polygon);
+        if from_join {
+            s.join.polygon.push(polygon);
+            j += 1;
+        } else {
+            s.bands.polygon.push(polygon);
+            b += 1;
+        }
+    }
+    if nj > 0 {
+        // Points and ring ends, from the back: each run of band rings moves
+        // up by the join points merged in before it.
+        let band_points = flat.points.len();
+        let total = band_points + s.join_points.len();
+        flat.points.resize(total, Point::default());
+        let band_starts = std::mem::take(&mut flat.ring_starts);
+        flat.ring_starts.resize(nb + nj + 1, 0);
+        let (mut b, mut j, mut at) = (nb, nj, total);
+        while b > 0 || j > 0 {
+            let from_join = j > 0 && (b == 0 || s.join.start[j - 1] > s.bands.start[b - 1]);
+            if from_join {
+                let (a, e) = (s.join_starts[j - 1] as usize, s.join_starts[j] as usize);
+                at -= e - a;
+                flat.points[at..at + e - a].copy_from_slice(&s.join_points[a..e]);
+                j -= 1;
+            } else {
+                // The band rings after the next join ring, at once.
+                let bound = if j > 0 { s.join.start[j - 1] } else { 0 };
+                let first = if j > 0 {
+                    s.bands.start[..b].partition_point(|&f| f < bound)
+                } else {
+                    0
+                };
+                let (a, e) = (band_starts[first] as usize, band_starts[b] as usize);
+                at -= e - a;
+                flat.points.copy_within(a..e, at);
+                for r in first..b {
+                    flat.ring_starts[r + j + 1] = band_starts[r + 1] - a as u32 + at as u32;
+                }
+                b = first;
+            }
+            if from_join {
+                flat.ring_starts[b + j + 1] =
+                    (at + s.join_starts[j + 1] as usize - s.join_starts[j] as usize) as u32;
+            }
+        }
+        flat.ring_starts[0] = 0;
+    }
+    group_by_polygon(rings, out);
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Connectivity, Grid, OutlineOptions, Tracer};
+    use proptest::prelude::*;
+
+    /// Windows (of a few nodes, in tests) give the plain sweep and walk's output.
+    fn same(grid: &Grid) {
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            let opts = OutlineOptions::default().with_connectivity(conn);
+            let mut plain = Tracer::new();
+            plain.window_cells = Some(u64::MAX);
+            let mut windowed = Tracer::new();
+            windowed.window_cells = Some(0);
+            let want = plain.outlines(grid, &opts);
+            assert_eq!(windowed.outlines(grid, &opts), want, "{conn:?}, {grid:?}");
+            // Again, reusing the windowed tracer's buffers.
+            assert_eq!(windowed.outlines(grid, &opts), want, "{conn:?}, reused");
+        }
+    }
+
+    #[test]
+    fn windows_trace_as_the_plain_walk_does() {
+        for kind in testkit::MapKind::ALL {
+            for size in [1, 2, 7, 64, 65, 200] {
+                // (testkit's Grid is another build of this crate's.)
+                let g = kind.generate(size, size.max(3) - 2, 7);
+                same(&Grid::from_fn(g.width(), g.height(), |x, y| g.get(x, y)).unwrap());
+            }
+        }
+        same(&Grid::new(0, 0).unwrap());
+        same(&Grid::new(5, 0).unwrap());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(500))]
+        #[test]
+        fn random_grids_trace_in_windows_as_in_one_walk(
+            (w, h, cells) in (1u32..40, 1u32..40).prop_flat_map(|(w, h)| {
+                (Just(w), Just(h), proptest::collection::vec(0u8..4, (w * h) as usize))
+            }),
+            density in 1u8..4,
+        ) {
+            let bits: Vec<bool> = cells.iter().map(|&c| c < density).collect();
+            same(&Grid::from_bools(w, h, &bits).unwrap());
+        }
+    }
+}
