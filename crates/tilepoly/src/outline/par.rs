@@ -10,22 +10,26 @@
 //! 2. Each band sweeps its rows with the real cell rows around them, so it
 //!    makes exactly the nodes and links one sweep makes there, except those
 //!    that need an earlier band: edges up into it (`dangling`) and hole
-//!    witnesses in it (`deferred`). Joining the bands in order resolves them
-//!    from the nodes each band leaves open at its bottom. The node graph is
-//!    then the one-thread sweep's.
-//! 3. Each band walks the rings that lie inside it, from its tops (the only
-//!    nodes a ring can start at), exactly as the one-thread walk does,
-//!    splitting rings at points they pass twice (4-connectivity). A walk that
-//!    steps out of the band puts its links back, marks its nodes, and leaves
-//!    the ring to the join. A ring inside a band is met there at its smallest
-//!    node, which is a top of that band.
-//! 4. One thread walks what is left (rings that cross a band border, and
-//!    stretches split off them), merges all rings by their first node (the
-//!    canonical order), gives holes their polygon through their witness (a
-//!    ring earlier in that order), and copies the points into place.
+//!    witnesses in it (`deferred`). As it goes, it walks the rings that lie
+//!    inside it, in windows while their nodes are in cache, exactly as the
+//!    one-thread walk does (`window.rs`): from its tops (the only nodes a
+//!    ring can start at), splitting rings at points they pass twice
+//!    (4-connectivity). A walk that steps out of the band's swept nodes (an
+//!    edge not linked yet) or below its top (not the ring's smallest node)
+//!    puts its links back and leaves the ring to the join; so does a hole
+//!    whose witness is in an earlier band. A ring inside a band is met there
+//!    at its smallest node, which is a top of that band.
+//! 3. Joining the bands in order resolves the links they deferred from the
+//!    nodes each band leaves open at its bottom; the node graph is then the
+//!    one-thread sweep's. One thread walks what is left (rings that cross a
+//!    band border, and stretches split off them), merges all rings by their
+//!    first node (the canonical order), gives holes their polygon through
+//!    their witness (a ring earlier in that order), and copies the points
+//!    into place.
 
 use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
 use super::scan::{count_row, sweep_row, BandLinks, Ctx, NONE};
+use super::window::{walk_top, Sink, View, LAG, MIN_ROWS, WINDOW_NODES};
 use crate::{Grid, Outlines, Point};
 
 /// Marks a node walked in the join (its slot is in the join's buffer).
@@ -74,8 +78,6 @@ struct Band {
     open: Vec<u32>,
     /// First node of each of the band's lattice rows.
     row_start: Vec<u32>,
-    /// The nodes of rings its walk left to the join (a bit per node).
-    marks: Vec<u64>,
 }
 
 /// The rings one walk made, in the order it met them (ascending first node).
@@ -188,26 +190,29 @@ pub(crate) fn outlines<const FOUR: bool>(
         if y == h || (acc >= share && nb + 1 < threads) {
             let band = &mut bands[nb];
             (band.y0, band.y1, band.base, band.len) = (y0, y + 1, base, acc as u32);
-            base = (base + acc as u32).next_multiple_of(64);
+            // At least one slot after the band's nodes in its share: a
+            // pinch's partner test reads the node after the last.
+            base = (base + acc as u32 + 1).next_multiple_of(64);
             (nb, y0, acc) = (nb + 1, y + 1, 0);
         }
     }
     bands.truncate(nb);
     // Every node's slots are written by the sweep; the gaps between bands
-    // (and one past the end) hold no point, so no pinch partner is found there.
+    // hold no point, so no pinch partner is found there.
     let slots = base as usize + 64;
     if pos.len() < slots + 1 {
         pos.resize(slots + 1, Point::new(-1, -1));
         next.resize(slots + 1, NONE);
     }
     for b in bands.iter() {
-        pos[(b.base + b.len) as usize..(b.base + b.len).next_multiple_of(64) as usize + 1]
+        pos[(b.base + b.len) as usize..(b.base + b.len + 1).next_multiple_of(64) as usize]
             .fill(Point::new(-1, -1));
     }
     pinch.clear();
     pinch.resize(slots / 64 + 2, 0);
 
-    // 2. Sweep the bands, then join their links.
+    // 2. Sweep the bands (walking their inner rings as they go), then join
+    // their links.
     // Each band's share of the node arrays: its nodes and the gap after them
     // (and of the pinch bitmap, the words of those nodes: bases are multiples of 64).
     let lens: Vec<usize> = bands
@@ -216,16 +221,20 @@ pub(crate) fn outlines<const FOUR: bool>(
         .chain([usize::MAX])
         .collect();
     let words: Vec<usize> = lens.iter().map(|l| l / 64).collect();
+    let walked = &mut scratch.walked;
+    walked.resize_with(bands.len() + 1, Walked::default);
+    walked.truncate(bands.len() + 1);
     {
         let jobs: Vec<_> = bands
             .iter_mut()
             .zip(split_by(pos, &lens))
             .zip(split_by(next, &lens))
             .zip(split_by(pinch, &words))
-            .map(|(((band, pos), next), pinch)| (band, pos, next, pinch))
+            .zip(walked.iter_mut())
+            .map(|((((band, pos), next), pinch), walked)| (band, pos, next, pinch, walked))
             .collect();
-        run_all(jobs, |(band, pos, next, pinch)| {
-            sweep_band::<FOUR>(grid, band, pos, next, pinch, nwords)
+        run_all(jobs, |(band, pos, next, pinch, walked)| {
+            sweep_band::<FOUR>(grid, band, pos, next, pinch, nwords, walked)
         });
     }
     let open = &mut scratch.open;
@@ -256,46 +265,7 @@ pub(crate) fn outlines<const FOUR: bool>(
     }
 
     let bands_base: Vec<u32> = bands.iter().map(|b| b.base).collect();
-    // 3. Walk each band's inner rings.
-    let walked = &mut scratch.walked;
-    walked.resize_with(bands.len() + 1, Walked::default);
-    walked.truncate(bands.len() + 1);
-    {
-        let pos: &[Point] = pos;
-        let jobs: Vec<_> = bands
-            .iter_mut()
-            .zip(split_by(next, &lens))
-            .zip(split_by(pinch, &words))
-            .zip(walked.iter_mut())
-            .map(|(((band, next), pinch), walked)| (band, next, pinch, walked))
-            .collect();
-        run_all(jobs, |(band, next, pinch, walked)| {
-            walked.clear();
-            walked.points.reserve(band.len as usize);
-            band.marks.clear();
-            band.marks.resize(next.len().div_ceil(64), 0);
-            let Band {
-                links,
-                cands,
-                marks,
-                base,
-                ..
-            } = band;
-            walk::<FOUR, true>(
-                &links.tops,
-                cands,
-                *base,
-                pos,
-                next,
-                pinch,
-                marks,
-                0,
-                walked,
-            )
-        });
-    }
-
-    // 4. The rest, on this thread; then merge.
+    // 3. The rest, on this thread; then merge.
     let (tops, cands) = (&mut scratch.tops, &mut scratch.cands);
     tops.clear();
     cands.clear();
@@ -306,7 +276,7 @@ pub(crate) fn outlines<const FOUR: bool>(
     let nb = bands.len();
     let join = &mut walked[nb];
     join.clear();
-    walk::<FOUR, false>(tops, cands, 0, pos, next, pinch, &mut [], JOINED, join);
+    walk::<FOUR>(tops, cands, pos, next, pinch, join);
     merge(walked, &bands_base, next, rings, out);
     true
 }
@@ -329,7 +299,12 @@ fn split_by<'a, T>(all: &'a mut [T], lens: &[usize]) -> Vec<&'a mut [T]> {
     out
 }
 
-/// Sweeps the band's lattice rows into its slices (node `base + i` at `i`).
+/// Sweeps the band's lattice rows into its slices (node `base + i` at `i`),
+/// walking the rings that lie inside the band into `walked` as it goes, in
+/// windows (`window.rs`: band k - LAG's once band k is swept, while their
+/// nodes are in cache). Rings that leave the band (or whose hole's witness
+/// is in an earlier band) are left to the join.
+#[allow(clippy::too_many_arguments)]
 fn sweep_band<const FOUR: bool>(
     grid: &Grid,
     band: &mut Band,
@@ -337,6 +312,7 @@ fn sweep_band<const FOUR: bool>(
     next: &mut [u32],
     pinch: &mut [u64],
     nwords: usize,
+    walked: &mut Walked,
 ) {
     let (w, h) = (grid.width(), grid.height());
     let zero = vec![0u64; grid.words_per_row()];
@@ -347,7 +323,50 @@ fn sweep_band<const FOUR: bool>(
     band.links.tops.clear();
     band.cands.clear();
     band.row_start.clear();
-    let mut len = band.base;
+    walked.clear();
+    walked.ring_starts.push(0);
+    if walked.points.len() < band.len as usize {
+        walked.points.resize(band.len as usize, Point::default());
+    }
+    let mut stack = std::mem::take(&mut walked.stack);
+    let (mut k, mut cand) = (0usize, 0usize);
+    let base = band.base;
+    // Walks the band's tops `from..to` over the nodes swept so far.
+    let mut walk_tops = |band: &mut Band,
+                         pos: &mut [Point],
+                         next: &mut [u32],
+                         pinch: &[u64],
+                         len: u32,
+                         from: usize,
+                         to: usize| {
+        // A pinch's partner test reads the node after the last one (the
+        // band's share has a slot past its nodes).
+        pos[(len - base) as usize] = Point::new(-1, -1);
+        let mut view = View {
+            base,
+            pos,
+            next,
+            pinch,
+            cands: &band.cands,
+        };
+        let mut sink = Sink {
+            points: &mut walked.points,
+            ring_starts: &mut walked.ring_starts,
+            start: &mut walked.start,
+            witness: &mut walked.witness,
+            witness_ring: &mut walked.witness_ring,
+            left: &mut walked.left,
+            stack: &mut stack,
+        };
+        for &top in &band.links.tops[from..to] {
+            k = walk_top::<FOUR>(&mut view, top, len, k, &mut cand, &mut sink);
+        }
+    };
+    // The first top of each of the last LAG windows and of the one being
+    // swept (0 before the first).
+    let mut firsts = [0usize; LAG + 1];
+    let (mut windows, mut window_start, mut window_y) = (0usize, base, band.y0);
+    let mut len = base;
     for y in band.y0..band.y1 {
         band.row_start.push(len);
         let quiet = y > band.y0 && band.row_start[band.row_start.len() - 2] == len;
@@ -359,7 +378,7 @@ fn sweep_band<const FOUR: bool>(
         let mut cx = Ctx {
             y,
             below,
-            base: band.base,
+            base,
             band: true,
             pos: &mut pos[..],
             next: &mut next[..],
@@ -372,90 +391,77 @@ fn sweep_band<const FOUR: bool>(
         };
         sweep_row::<FOUR>(&mut cx, above, below, nwords);
         len = cx.len;
+        if len - window_start < WINDOW_NODES || y - window_y < MIN_ROWS {
+            continue;
+        }
+        (window_start, window_y) = (len, y);
+        windows += 1;
+        let tops = band.links.tops.len();
+        if windows > LAG {
+            walk_tops(band, pos, next, pinch, len, firsts[0], firsts[1]);
+        }
+        firsts.copy_within(1.., 0);
+        firsts[LAG] = tops;
     }
     debug_assert_eq!(len - band.base, band.len, "the count pass agrees");
+    let tops = band.links.tops.len();
+    walk_tops(band, pos, next, pinch, len, firsts[0], tops);
+    walked.points.truncate(k);
+    walked.stack = stack;
 }
 
-/// Walks the rings starting at `tops` (ascending) whose nodes are all in
-/// `next` (node `base + i` at `i`) into `walked`, marking nodes
-/// `VISITED | flag | slot`. A band's walk (`BAND`) that steps out of
-/// `next`'s range or onto a node in `marks` puts its links back (with any
-/// split it made) and marks its nodes in `marks` instead; the join's walk
-/// (not `BAND`) has every ring inside.
-#[allow(clippy::too_many_arguments)]
-fn walk<const FOUR: bool, const BAND: bool>(
+/// The join: walks the rings starting at `tops` (ascending: the tops the
+/// bands left) over the whole node graph into `walked`, marking nodes
+/// `VISITED | JOINED | slot`, as the plain walk does.
+fn walk<const FOUR: bool>(
     tops: &[u32],
     cands: &[(u32, u32)],
-    base: u32,
     pos: &[Point],
     next: &mut [u32],
     pinch: &[u64],
-    marks: &mut [u64],
-    flag: u32,
     walked: &mut Walked,
 ) {
-    let len = next.len();
     let bit = |bits: &[u64], i: usize| bits[i / 64] >> (i % 64) & 1 == 1;
-    // Outside the band (a wrapped difference past its length), or left to the join.
-    let out_of_band = |i: u32, marks: &[u64]| {
-        BAND && (i.wrapping_sub(base) as usize >= len || bit(marks, (i - base) as usize))
-    };
     walked.ring_starts.push(0);
     let mut stack = std::mem::take(&mut walked.stack);
-    let mut cand = 0usize;
     for &t in tops {
-        let lt = (t - base) as usize;
+        let lt = t as usize;
         if next[lt] & VISITED != 0 {
             continue;
         }
-        if BAND && bit(marks, lt) {
-            walked.left.push(t);
-            continue;
-        }
-        let first = pos[t as usize];
+        let first = pos[lt];
         let is_outer = pos[next[lt] as usize].y == first.y;
         let witness = if is_outer {
             NONE
         } else {
-            if BAND {
-                while cands[cand].0 < t {
-                    cand += 1;
-                }
-            } else {
-                // The join meets few rings: a search each.
-                cand = cands.partition_point(|c| c.0 < t);
-            }
+            // The join meets few rings: a search each.
+            let cand = cands.partition_point(|c| c.0 < t);
             debug_assert_eq!(cands[cand].0, t, "a hole starts at a candidate");
             cands[cand].1
         };
         let ring_start = walked.points.len();
         stack.clear();
         let mut i = t;
-        let mut left = false;
         loop {
-            if out_of_band(i, marks) {
-                left = true;
-                break;
-            }
-            let li = (i - base) as usize;
+            let li = i as usize;
             if FOUR && bit(pinch, li) {
                 // The other node of i's pinch: its neighbour at the same point.
-                let partner = if pos[i as usize + 1] == pos[i as usize] {
+                let partner = if pos[li + 1] == pos[li] {
                     li + 1
                 } else {
                     li - 1
                 };
                 let np = next[partner];
                 let slot = (np & !(VISITED | JOINED)) as usize;
-                if np & VISITED != 0 && np & JOINED == flag && slot >= ring_start {
+                if np & VISITED != 0 && np & JOINED != 0 && slot >= ring_start {
                     // Second pass through this point on this ring: split it here.
                     let at = slot - ring_start;
                     let rest = next[li];
                     let stretch = &stack[at + 1..];
                     for s in stretch.windows(2) {
-                        next[(s[0] - base) as usize] = s[1];
+                        next[s[0] as usize] = s[1];
                     }
-                    next[(*stretch.last().expect("a stretch") - base) as usize] = i;
+                    next[*stretch.last().expect("a stretch") as usize] = i;
                     next[li] = stretch[0];
                     stack.truncate(at + 1);
                     walked.points.truncate(ring_start + at + 1);
@@ -468,31 +474,18 @@ fn walk<const FOUR: bool, const BAND: bool>(
             }
             let k = walked.points.len() as u32;
             stack.push(i);
-            walked.points.push(pos[i as usize]);
+            walked.points.push(pos[li]);
             let n = next[li];
-            next[li] = VISITED | flag | k;
+            next[li] = VISITED | JOINED | k;
             i = n;
             if i == t {
                 break;
             }
         }
-        if left {
-            // Links back as they were (with any split made), nodes marked.
-            for (j, &s) in stack.iter().enumerate() {
-                let ls = (s - base) as usize;
-                next[ls] = stack.get(j + 1).copied().unwrap_or(i);
-                marks[ls / 64] |= 1 << (ls % 64);
-            }
-            walked.points.truncate(ring_start);
-            walked.left.push(t);
-            continue;
-        }
-        // The witness's ring, if this walk has walked it: its node is in
-        // range and marked with this walk's flag (rings are met in order,
-        // so the witness's ring, earlier, is done).
-        let lw = witness.wrapping_sub(base) as usize;
-        let witness_ring = match next.get(lw) {
-            Some(&v) if witness != NONE && v & VISITED != 0 && v & JOINED == flag => {
+        // The witness's ring, if the join has walked it (rings are met in
+        // order, so the witness's ring, earlier, is done).
+        let witness_ring = match next.get(witness as usize) {
+            Some(&v) if witness != NONE && v & VISITED != 0 && v & JOINED != 0 => {
                 ring_of(&walked.ring_starts, v & !(VISITED | JOINED))
             }
             _ => NONE,

@@ -28,24 +28,24 @@ use crate::{Grid, Outlines, Point};
 /// A band ends once it holds this many nodes: two bands' nodes (12 bytes
 /// each) stay within a core's L2 cache.
 #[cfg(not(test))]
-const WINDOW_NODES: u32 = 1 << 16;
+pub(super) const WINDOW_NODES: u32 = 1 << 16;
 /// Tests cut every grid into many bands.
 #[cfg(test)]
-const WINDOW_NODES: u32 = 5;
+pub(super) const WINDOW_NODES: u32 = 5;
 
 /// Nor fewer lattice rows than this: on a wide map a band of
 /// [`WINDOW_NODES`] would be a few rows, and most rings would reach past
 /// LAG bands (16384² noise: 5 rows, and windows measured 13 % slower than
 /// the plain walk; 3 % faster in bands of 16 rows).
 #[cfg(not(test))]
-const MIN_ROWS: u32 = 16;
+pub(super) const MIN_ROWS: u32 = 16;
 #[cfg(test)]
-const MIN_ROWS: u32 = 1;
+pub(super) const MIN_ROWS: u32 = 1;
 
 /// Band k - LAG is walked once band k is swept: its rings may reach LAG
 /// bands down (as far as most rings reach, measured on 4096² caves and
 /// noise: with one band, 15 % of noise's vertices were left to the join).
-const LAG: usize = 2;
+pub(super) const LAG: usize = 2;
 
 /// Marks a node walked by the join (its slot is in the join's buffer).
 const JOINED: u32 = 1 << 30;
@@ -119,9 +119,24 @@ pub(crate) fn outlines<const FOUR: bool>(
         }
         // A pinch's partner test reads the node after the last one.
         t.pos[len] = Point::new(-1, -1);
-        for i in from..to {
-            let top = t.links.tops[i];
-            k = walk_top::<FOUR>(t, top, len as u32, k, &mut cand, s, flat);
+        let mut view = View {
+            base: 0,
+            pos: &t.pos,
+            next: &mut t.next,
+            pinch: &t.pinch,
+            cands: &t.cands,
+        };
+        let mut sink = Sink {
+            points: &mut flat.points,
+            ring_starts: &mut flat.ring_starts,
+            start: &mut s.bands.start,
+            witness: &mut s.bands.witness,
+            witness_ring: &mut s.bands.witness_ring,
+            left: &mut s.left,
+            stack: &mut s.stack,
+        };
+        for &top in &t.links.tops[from..to] {
+            k = walk_top::<FOUR>(&mut view, top, len as u32, k, &mut cand, &mut sink);
         }
     };
     // The first top of each of the last LAG bands and of the band being
@@ -184,53 +199,91 @@ fn dense(grid: &Grid) -> bool {
 /// Rows counted by [`dense`].
 const SAMPLES: u32 = 32;
 
-/// Walks the ring of `top` (in a band) into `flat` from point k if it lies
-/// in `top..end`; else puts its links back and leaves `top` to the join.
-/// Returns the point index after the ring.
+/// The nodes a window walk sees: node `base + i` at `i` of `pos`, `next`
+/// and `pinch` (bit i; `base` a multiple of 64), and the hole candidates
+/// from the first one at or after the window's tops.
+pub(super) struct View<'a> {
+    pub base: u32,
+    pub pos: &'a [Point],
+    pub next: &'a mut [u32],
+    pub pinch: &'a [u64],
+    pub cands: &'a [(u32, u32)],
+}
+
+/// Where a window walk puts its rings (as [`super::par`]'s bands do).
+pub(super) struct Sink<'a> {
+    /// Written by index; long enough for every node.
+    pub points: &'a mut [Point],
+    pub ring_starts: &'a mut Vec<u32>,
+    /// Each ring's first node.
+    pub start: &'a mut Vec<u32>,
+    /// [`NONE`] for an outer ring; for a hole, its witness node.
+    pub witness: &'a mut Vec<u32>,
+    /// For a hole whose witness ring this walk met before, that ring (an
+    /// index into its rings), else [`NONE`].
+    pub witness_ring: &'a mut Vec<u32>,
+    /// Tops whose walk stopped, ascending.
+    pub left: &'a mut Vec<u32>,
+    /// The nodes of the ring being walked.
+    pub stack: &'a mut Vec<u32>,
+}
+
+/// Walks the ring of `top` into `sink` from point k if it lies in
+/// `top..end` (with its witness known, for a hole); else puts its links
+/// back and leaves `top` to the join. `cand` is a cursor into the view's
+/// candidates (tops come ascending). Returns the point index after the ring.
 #[inline(always)]
-fn walk_top<const FOUR: bool>(
-    t: &mut Trace,
+pub(super) fn walk_top<const FOUR: bool>(
+    v: &mut View,
     top: u32,
     end: u32,
     mut k: usize,
     cand: &mut usize,
-    s: &mut Scratch,
-    flat: &mut crate::geom::FlatRings,
+    sink: &mut Sink,
 ) -> usize {
-    let (pos, next, pinch) = (&t.pos[..], &mut t.next[..], &t.pinch[..]);
-    let nt = next[top as usize];
+    let (base, pos, pinch) = (v.base, v.pos, v.pinch);
+    let next = &mut *v.next;
+    let lt = (top - base) as usize;
+    let nt = next[lt];
     if nt == NONE {
         // Its edge down is not linked yet.
-        s.left.push(top);
+        sink.left.push(top);
         return k;
     }
     if nt & VISITED != 0 {
         return k;
     }
-    let is_outer = pos[nt as usize].y == pos[top as usize].y;
+    // An outer ring leaves its first node to the right (a node of the same
+    // lattice row, in the view); a hole leaves it downward.
+    let ln = nt.wrapping_sub(base) as usize;
+    let is_outer = ln < pos.len() && pos[ln].y == pos[lt].y;
     let witness = if is_outer {
         NONE
     } else {
-        // Tops come ascending across bands, and so do candidates.
-        let cands = &t.cands;
+        let cands = v.cands;
         while cands[*cand].0 < top {
             *cand += 1;
         }
         debug_assert_eq!(cands[*cand].0, top, "a hole starts at a candidate");
         cands[*cand].1
     };
+    if !is_outer && witness == NONE {
+        // A band's hole whose witness is in an earlier band, found by the join.
+        sink.left.push(top);
+        return k;
+    }
     let ring_start = k;
-    let stack = &mut s.stack;
+    let stack = &mut *sink.stack;
     stack.clear();
     let span = end - top;
-    let points = &mut flat.points[..];
+    let points = &mut *sink.points;
     let mut i = top;
     let left = loop {
         // Outside the swept nodes (NONE included) or before the top.
         if i.wrapping_sub(top) >= span {
             break true;
         }
-        let li = i as usize;
+        let li = (i - base) as usize;
         if FOUR && pinch[li / 64] >> (li % 64) & 1 == 1 {
             // The other node of i's pinch: its neighbour at the same point.
             let partner = if pos[li + 1] == pos[li] {
@@ -251,9 +304,9 @@ fn walk_top<const FOUR: bool>(
                 let at = (np & !VISITED) as usize;
                 let stretch = &stack[at + 1 - ring_start..];
                 for w in stretch.windows(2) {
-                    next[w[0] as usize] = w[1];
+                    next[(w[0] - base) as usize] = w[1];
                 }
-                next[*stretch.last().expect("a stretch") as usize] = i;
+                next[(*stretch.last().expect("a stretch") - base) as usize] = i;
                 next[li] = stretch[0];
                 k = at + 1;
                 stack.truncate(k - ring_start);
@@ -277,24 +330,22 @@ fn walk_top<const FOUR: bool>(
     if left {
         // Links back as they were (with any split made).
         for (j, &n) in stack.iter().enumerate() {
-            next[n as usize] = stack.get(j + 1).copied().unwrap_or(i);
+            next[(n - base) as usize] = stack.get(j + 1).copied().unwrap_or(i);
         }
-        s.left.push(top);
+        sink.left.push(top);
         return ring_start;
     }
-    // The witness's ring, if a band walk has walked it: most often a ring
-    // met a little before (its node is still in cache), so searched from
-    // the last ring back.
-    let witness_ring = match next.get(witness as usize) {
-        Some(&v) if v != NONE && v & VISITED != 0 => {
-            recent_ring_of(&flat.ring_starts, v & !VISITED)
-        }
+    // The witness's ring, if this walk has walked it: most often a ring met
+    // a little before (its node is still in cache), so searched from the
+    // last ring back.
+    let witness_ring = match next.get(witness.wrapping_sub(base) as usize) {
+        Some(&w) if w != NONE && w & VISITED != 0 => recent_ring_of(sink.ring_starts, w & !VISITED),
         _ => NONE,
     };
-    flat.ring_starts.push(k as u32);
-    s.bands.start.push(top);
-    s.bands.witness.push(witness);
-    s.bands.witness_ring.push(witness_ring);
+    sink.ring_starts.push(k as u32);
+    sink.start.push(top);
+    sink.witness.push(witness);
+    sink.witness_ring.push(witness_ring);
     k
 }
 
