@@ -83,6 +83,8 @@ pub(crate) struct Scratch {
     join_starts: Vec<u32>,
     /// Tops whose walk stopped, ascending.
     left: Vec<u32>,
+    /// The merge: the bands' ring ends while the join's are merged in.
+    band_starts: Vec<u32>,
     /// The nodes of the ring being walked.
     stack: Vec<u32>,
 }
@@ -491,7 +493,11 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
         let band_points = flat.points.len();
         let total = band_points + s.join_points.len();
         flat.points.resize(total, Point::default());
-        let band_starts = std::mem::take(&mut flat.ring_starts);
+        // The bands' ring ends move to the scratch (and its old buffer,
+        // reused, becomes the merged ends).
+        std::mem::swap(&mut flat.ring_starts, &mut s.band_starts);
+        let band_starts = &s.band_starts;
+        flat.ring_starts.clear();
         flat.ring_starts.resize(nb + nj + 1, 0);
         let (mut b, mut j, mut at) = (nb, nj, total);
         while b > 0 || j > 0 {
