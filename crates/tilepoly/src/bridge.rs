@@ -24,14 +24,14 @@
 //! itself. The ring of a polygon is then written by a depth-first walk over
 //! the attachment tree that copies runs of the outline buffer.
 
-use crate::outline::assemble::{ring_of, VISITED};
-use crate::{Bridged, Grid, OutlineOptions, Outlines, Point, Tracer};
+use crate::outline::assemble::ring_of;
+use crate::{Bridged, Grid, Outlines, Point, Tracer};
 use std::cmp::Ordering;
 
 /// Scratch buffers of the bridge stage, kept by [`crate::Tracer`].
 #[derive(Default, Debug)]
 pub(crate) struct Scratch {
-    outlines: Outlines,
+    pub(crate) outlines: Outlines,
     attach: Vec<Attach>,
     /// Where each polygon with holes starts in `polygon_rings`.
     expand: Vec<u32>,
@@ -272,15 +272,9 @@ fn arms(pts: &[Point], start: u32, end: u32, j: u32) -> ((i64, i64), (i64, i64))
 }
 
 /// Bridges the swept nodes of `tracer` (from `grid`) into `out`.
-pub(crate) fn bridge(
-    grid: &Grid,
-    tracer: &mut Tracer,
-    options: &OutlineOptions,
-    out: &mut Bridged,
-) {
-    let mut o = std::mem::take(&mut tracer.parts().2.outlines);
-    tracer.walk(options, &mut o);
-    let (trace, rings, s) = tracer.parts();
+pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, o: &Outlines, out: &mut Bridged) {
+    let (trace, rings, slots, s) = tracer.parts();
+    let slot = |n: usize| slots.point_of(o, n);
     let pts = &o.flat.points[..];
     let starts = &o.flat.ring_starts[..];
     let nr = starts.len() - 1;
@@ -326,8 +320,7 @@ pub(crate) fn bridge(
             trace.row_start[v.y as usize] as usize..trace.row_start[v.y as usize + 1] as usize;
         let first = find_x(&trace.pos, row, v.x);
         debug_assert_eq!(trace.pos[first], v, "the target is a vertex");
-        // After the walk a node's link holds where its point went.
-        let slot = |n: usize| trace.next[n] & !VISITED;
+
         let code_v = code(grid, v.x as i64, v.y as i64);
         let best = if code_v != 0b0110 && code_v != 0b1001 {
             // One node, whose wedge holds every direction into the solid.
@@ -426,7 +419,6 @@ pub(crate) fn bridge(
             next_hole += 1;
         }
     }
-    tracer.parts().2.outlines = o;
 }
 
 /// Appends what to write for ring `r` to `s.items`: its points from its entry

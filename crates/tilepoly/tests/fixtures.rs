@@ -154,6 +154,14 @@ fn windows_on_a_large_map_trace_as_bands_do() {
         assert!(windows == bands, "{conn:?}");
         let area: i64 = windows.polygons().map(|p| p.area()).sum();
         assert_eq!(area, g.count_solid() as i64);
+        // Bridged, walked in windows too (the unit tests compare it with
+        // the plain walk's, byte for byte): a ring per polygon with the
+        // polygon's area.
+        let bridged = Tracer::new().bridged(&g, &opts);
+        assert_eq!(bridged.num_rings(), windows.num_polygons());
+        for (ring, polygon) in bridged.rings().zip(windows.polygons()) {
+            assert_eq!(tilepoly::signed_area2(ring), 2 * polygon.area() as i128);
+        }
     }
 }
 

@@ -192,6 +192,7 @@ impl Tracer {
 
     /// Walks the swept rings (see [`assemble::walk`]).
     pub(crate) fn walk(&mut self, options: &OutlineOptions, out: &mut Outlines) {
+        self.window.used = false;
         let (t, r, st) = (&mut self.trace, &mut self.rings, &mut self.stack);
         match options.connectivity {
             Connectivity::Four => assemble::walk::<true>(t, r, out, st),
@@ -208,8 +209,29 @@ impl Tracer {
 
     /// As [`bridged`], writing into `out` (its buffers are reused).
     pub fn bridged_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Bridged) {
-        self.sweep(grid, options);
-        crate::bridge::bridge(grid, self, options, out);
+        let mut o = std::mem::take(&mut self.bridge.outlines);
+        // The outlines, walked in windows where that pays (as
+        // `outlines_into` on one thread); the bridge stage reads the nodes
+        // and where each one's point went.
+        #[cfg(test)]
+        let windows = match self.window_cells {
+            Some(min) => grid.width() as u64 * grid.height() as u64 >= min,
+            None => window::pays(grid),
+        };
+        #[cfg(not(test))]
+        let windows = window::pays(grid);
+        let (t, r, s) = (&mut self.trace, &mut self.rings, &mut self.window);
+        let done = windows
+            && match options.connectivity {
+                Connectivity::Four => window::outlines::<true>(grid, t, r, s, &mut o),
+                Connectivity::Eight => window::outlines::<false>(grid, t, r, s, &mut o),
+            };
+        if !done {
+            self.sweep(grid, options);
+            self.walk(options, &mut o);
+        }
+        crate::bridge::bridge(grid, self, &o, out);
+        self.bridge.outlines = o;
         out.source = Source::of(grid, options.connectivity);
     }
 
@@ -220,9 +242,33 @@ impl Tracer {
         }
     }
 
-    /// The swept (and walked) nodes, the rings, and the bridge stage's scratch.
-    pub(crate) fn parts(&mut self) -> (&Trace, &Rings, &mut crate::bridge::Scratch) {
-        (&self.trace, &self.rings, &mut self.bridge)
+    /// The swept (and walked) nodes, the rings, where each node's point
+    /// went, and the bridge stage's scratch.
+    pub(crate) fn parts(&mut self) -> (&Trace, &Rings, Slots<'_>, &mut crate::bridge::Scratch) {
+        let window = self.window.used.then_some(&self.window);
+        let slots = Slots {
+            next: &self.trace.next,
+            window,
+        };
+        (&self.trace, &self.rings, slots, &mut self.bridge)
+    }
+}
+
+/// Where each node's point went in the outlines of the tracer's last walk.
+pub(crate) struct Slots<'a> {
+    next: &'a [u32],
+    /// Set if that walk was in windows.
+    window: Option<&'a window::Scratch>,
+}
+
+impl Slots<'_> {
+    /// The index in `out` (the last walk's outlines) of node n's point.
+    pub(crate) fn point_of(&self, out: &Outlines, n: usize) -> u32 {
+        match self.window {
+            Some(w) => window::point_of(w, self.next, out, n),
+            // After the plain walk a node's link holds where its point went.
+            None => self.next[n] & !assemble::VISITED,
+        }
     }
 }
 

@@ -85,6 +85,8 @@ pub(crate) struct Scratch {
     left: Vec<u32>,
     /// The merge: the bands' ring ends while the join's are merged in.
     band_starts: Vec<u32>,
+    /// Whether the tracer's last walk was this one (see [`point_of`]).
+    pub used: bool,
     /// The nodes of the ring being walked.
     stack: Vec<u32>,
 }
@@ -104,6 +106,7 @@ pub(crate) fn outlines<const FOUR: bool>(
     if 2 * points >= JOINED as u64 {
         return false;
     }
+    s.used = true;
     s.bands.clear();
     s.join.clear();
     s.left.clear();
@@ -351,6 +354,29 @@ pub(super) fn walk_top<const FOUR: bool>(
     k
 }
 
+/// The index in `out` of node n's point after a windowed trace into `out`
+/// (its link holds where the point went in the bands' or the join's buffer,
+/// which the merge moved): the bridge stage finds channel ends by it.
+pub(crate) fn point_of(s: &Scratch, next: &[u32], out: &Outlines, n: usize) -> u32 {
+    let v = next[n];
+    debug_assert!(v & VISITED != 0, "a walked node");
+    let slot = v & !(VISITED | JOINED);
+    if s.join.start.is_empty() {
+        return slot;
+    }
+    let (r, m, from) = if v & JOINED != 0 {
+        let r = ring_of(&s.join_starts, slot) as usize;
+        let before = s.bands.start.partition_point(|&f| f < s.join.start[r]);
+        (r, r + before, s.join_starts[r])
+    } else {
+        let r = ring_of(&s.band_starts, slot) as usize;
+        let before = s.join.start.partition_point(|&f| f < s.bands.start[r]);
+        (r, r + before, s.band_starts[r])
+    };
+    debug_assert!(r < m + 1);
+    out.flat.ring_starts[m] + (slot - from)
+}
+
 /// As [`ring_of`], searching from the last ring back (doubling steps).
 fn recent_ring_of(ring_starts: &[u32], slot: u32) -> u32 {
     let n = ring_starts.len();
@@ -550,6 +576,10 @@ mod tests {
             assert_eq!(windowed.outlines(grid, &opts), want, "{conn:?}, {grid:?}");
             // Again, reusing the windowed tracer's buffers.
             assert_eq!(windowed.outlines(grid, &opts), want, "{conn:?}, reused");
+            // Bridged from a windowed walk: channel ends found through
+            // where the merge moved each node's point.
+            let bridged = plain.bridged(grid, &opts);
+            assert_eq!(windowed.bridged(grid, &opts), bridged, "{conn:?}, bridged");
         }
     }
 
