@@ -167,8 +167,16 @@ impl Tracer {
                 return;
             }
         }
-        // Large grids on one thread: rings walked in windows as the sweep
-        // goes (`window.rs`), where that measured faster.
+        if !self.windowed(grid, options, out) {
+            self.sweep(grid, options);
+            self.walk(options, out);
+        }
+    }
+
+    /// Large grids on one thread: sweeps and walks the rings in windows as
+    /// the sweep goes (`window.rs`) into `out`, where that measured faster
+    /// than the plain sweep and walk; returns whether it did.
+    fn windowed(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Outlines) -> bool {
         #[cfg(test)]
         let windows = match self.window_cells {
             Some(min) => grid.width() as u64 * grid.height() as u64 >= min,
@@ -176,18 +184,12 @@ impl Tracer {
         };
         #[cfg(not(test))]
         let windows = window::pays(grid);
-        if windows {
-            let (t, r, s) = (&mut self.trace, &mut self.rings, &mut self.window);
-            let done = match options.connectivity {
+        let (t, r, s) = (&mut self.trace, &mut self.rings, &mut self.window);
+        windows
+            && match options.connectivity {
                 Connectivity::Four => window::outlines::<true>(grid, t, r, s, out),
                 Connectivity::Eight => window::outlines::<false>(grid, t, r, s, out),
-            };
-            if done {
-                return;
             }
-        }
-        self.sweep(grid, options);
-        self.walk(options, out);
     }
 
     /// Walks the swept rings (see [`assemble::walk`]).
@@ -213,20 +215,7 @@ impl Tracer {
         // The outlines, walked in windows where that pays (as
         // `outlines_into` on one thread); the bridge stage reads the nodes
         // and where each one's point went.
-        #[cfg(test)]
-        let windows = match self.window_cells {
-            Some(min) => grid.width() as u64 * grid.height() as u64 >= min,
-            None => window::pays(grid),
-        };
-        #[cfg(not(test))]
-        let windows = window::pays(grid);
-        let (t, r, s) = (&mut self.trace, &mut self.rings, &mut self.window);
-        let done = windows
-            && match options.connectivity {
-                Connectivity::Four => window::outlines::<true>(grid, t, r, s, &mut o),
-                Connectivity::Eight => window::outlines::<false>(grid, t, r, s, &mut o),
-            };
-        if !done {
+        if !self.windowed(grid, options, &mut o) {
             self.sweep(grid, options);
             self.walk(options, &mut o);
         }

@@ -47,7 +47,8 @@ pub(crate) struct Trace {
     pub cands: Vec<(u32, u32)>,
     open: Vec<u32>,
     zero_row: Vec<u64>,
-    /// What a band sweep defers (empty for a whole-grid sweep).
+    /// What a band sweep defers (nothing for a whole-grid sweep), and the
+    /// tops a windowed walk starts rings at ([`Trace::scan_rows`]).
     pub links: BandLinks,
 }
 
