@@ -5,8 +5,8 @@
 //! follows successors through nodes written long before, so on a large map
 //! about every step misses the cache. Here the sweep is cut into bands of
 //! about [`WINDOW_NODES`] nodes, and once band k is swept the rings whose
-//! first node is in band k - 1 are walked, from the band's tops (the nodes a
-//! ring can start at, ascending) as the plain walk would meet them. A walk
+//! first node is in band k - [`LAG`] are walked, from that band's tops (the
+//! nodes a ring can start at, ascending) as the plain walk would meet them. A walk
 //! that reaches a node outside `t..end` (t its top, `end` the nodes swept
 //! so far) stops and puts the links back: either the ring reaches rows not
 //! swept yet (an edge not linked yet is [`NONE`]), or t is not the ring's
@@ -25,8 +25,10 @@ use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
 use super::scan::{count_row, Trace, NONE};
 use crate::{Grid, Outlines, Point};
 
-/// A band ends once it holds this many nodes: two bands' nodes (12 bytes
-/// each) stay within a core's L2 cache.
+/// A band ends once it holds this many nodes (12 bytes each: about 0.8 MB,
+/// so the bands walked over stay in the core's L2 and the shared L3 cache).
+/// Measured on 4096² caves and noise against 2^14, 2^15 and 2^17 (with
+/// [`LAG`] 1–3): 2^16 with a lag of 2 was as fast as any on both.
 #[cfg(not(test))]
 pub(super) const WINDOW_NODES: u32 = 1 << 16;
 /// Tests cut every grid into many bands.
@@ -43,8 +45,9 @@ pub(super) const MIN_ROWS: u32 = 16;
 pub(super) const MIN_ROWS: u32 = 1;
 
 /// Band k - LAG is walked once band k is swept: its rings may reach LAG
-/// bands down (as far as most rings reach, measured on 4096² caves and
-/// noise: with one band, 15 % of noise's vertices were left to the join).
+/// bands down. On 4096² noise in bands of 2^16 nodes, a lag of 1 left 2.4 %
+/// of the vertices to the join, 2 left 0.13 % (and was 5 % faster), 3 left
+/// almost none but walked colder nodes.
 pub(super) const LAG: usize = 2;
 
 /// Marks a node walked by the join (its slot is in the join's buffer).
@@ -185,7 +188,7 @@ pub(crate) fn pays(grid: &Grid) -> bool {
 /// [`SAMPLES`] lattice rows spread over it. There the plain walk does as
 /// well or better: rings are small and meet few rows (a checkerboard's
 /// take two), so its steps hit the cache anyway, and the bands' bookkeeping
-/// only costs (a 4096² checkerboard measured about 25 % slower in windows).
+/// only costs (a 4096² checkerboard measured 20–28 % slower in windows).
 fn dense(grid: &Grid) -> bool {
     let (w, h) = (grid.width(), grid.height());
     let nwords = w as usize / 64 + 1;
