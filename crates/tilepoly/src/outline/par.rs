@@ -29,11 +29,8 @@
 
 use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
 use super::scan::{count_row, sweep_row, BandLinks, Ctx, NONE};
-use super::window::{walk_top, Sink, View, LAG, MIN_ROWS, WINDOW_NODES};
+use super::window::{join_walk, walk_top, Sink, View, Walked, JOINED, LAG, MIN_ROWS, WINDOW_NODES};
 use crate::{Grid, Outlines, Point};
-
-/// Marks a node walked in the join (its slot is in the join's buffer).
-const JOINED: u32 = 1 << 30;
 
 /// Below this many cells a grid is traced on one thread: splitting costs
 /// more than it saves.
@@ -78,43 +75,6 @@ struct Band {
     open: Vec<u32>,
     /// First node of each of the band's lattice rows.
     row_start: Vec<u32>,
-}
-
-/// The rings one walk made, in the order it met them (ascending first node).
-/// (Aligned to its own cache lines, as [`Band`].)
-#[derive(Default, Debug)]
-#[repr(align(128))]
-struct Walked {
-    points: Vec<Point>,
-    ring_starts: Vec<u32>,
-    /// Each ring's first node.
-    start: Vec<u32>,
-    /// [`NONE`] for an outer ring; for a hole, its witness node.
-    witness: Vec<u32>,
-    /// For a hole whose witness this walk met first, the witness's ring
-    /// (an index into this walk's rings), else [`NONE`]: found on the
-    /// walk's own thread, so the merge (on one thread) need not look the
-    /// witness up.
-    witness_ring: Vec<u32>,
-    /// The polygon of each ring (filled by the merge).
-    polygon: Vec<u32>,
-    /// The nodes of the ring being walked.
-    stack: Vec<u32>,
-    /// A band's walk: the tops it left to the join (on a ring that leaves
-    /// the band), ascending. Every top of a ring the join must walk is here.
-    left: Vec<u32>,
-}
-
-impl Walked {
-    fn clear(&mut self) {
-        self.points.clear();
-        self.ring_starts.clear();
-        self.start.clear();
-        self.witness.clear();
-        self.witness_ring.clear();
-        self.polygon.clear();
-        self.left.clear();
-    }
 }
 
 /// The buffers of a banded trace, kept by the tracer between calls.
@@ -276,7 +236,7 @@ pub(crate) fn outlines<const FOUR: bool>(
     let nb = bands.len();
     let join = &mut walked[nb];
     join.clear();
-    walk::<FOUR>(tops, cands, pos, next, pinch, join);
+    join_walk::<FOUR>(tops, cands, pos, next, pinch, join);
     merge(walked, &bands_base, next, rings, out);
     true
 }
@@ -410,94 +370,6 @@ fn sweep_band<const FOUR: bool>(
     walked.stack = stack;
 }
 
-/// The join: walks the rings starting at `tops` (ascending: the tops the
-/// bands left) over the whole node graph into `walked`, marking nodes
-/// `VISITED | JOINED | slot`, as the plain walk does.
-fn walk<const FOUR: bool>(
-    tops: &[u32],
-    cands: &[(u32, u32)],
-    pos: &[Point],
-    next: &mut [u32],
-    pinch: &[u64],
-    walked: &mut Walked,
-) {
-    let bit = |bits: &[u64], i: usize| bits[i / 64] >> (i % 64) & 1 == 1;
-    walked.ring_starts.push(0);
-    let mut stack = std::mem::take(&mut walked.stack);
-    for &t in tops {
-        let lt = t as usize;
-        if next[lt] & VISITED != 0 {
-            continue;
-        }
-        let first = pos[lt];
-        let is_outer = pos[next[lt] as usize].y == first.y;
-        let witness = if is_outer {
-            NONE
-        } else {
-            // The join meets few rings: a search each.
-            let cand = cands.partition_point(|c| c.0 < t);
-            debug_assert_eq!(cands[cand].0, t, "a hole starts at a candidate");
-            cands[cand].1
-        };
-        let ring_start = walked.points.len();
-        stack.clear();
-        let mut i = t;
-        loop {
-            let li = i as usize;
-            if FOUR && bit(pinch, li) {
-                // The other node of i's pinch: its neighbour at the same point.
-                let partner = if pos[li + 1] == pos[li] {
-                    li + 1
-                } else {
-                    li - 1
-                };
-                let np = next[partner];
-                let slot = (np & !(VISITED | JOINED)) as usize;
-                if np & VISITED != 0 && np & JOINED != 0 && slot >= ring_start {
-                    // Second pass through this point on this ring: split it here.
-                    let at = slot - ring_start;
-                    let rest = next[li];
-                    let stretch = &stack[at + 1..];
-                    for s in stretch.windows(2) {
-                        next[s[0] as usize] = s[1];
-                    }
-                    next[*stretch.last().expect("a stretch") as usize] = i;
-                    next[li] = stretch[0];
-                    stack.truncate(at + 1);
-                    walked.points.truncate(ring_start + at + 1);
-                    i = rest;
-                    if i == t {
-                        break;
-                    }
-                    continue;
-                }
-            }
-            let k = walked.points.len() as u32;
-            stack.push(i);
-            walked.points.push(pos[li]);
-            let n = next[li];
-            next[li] = VISITED | JOINED | k;
-            i = n;
-            if i == t {
-                break;
-            }
-        }
-        // The witness's ring, if the join has walked it (rings are met in
-        // order, so the witness's ring, earlier, is done).
-        let witness_ring = match next.get(witness as usize) {
-            Some(&v) if witness != NONE && v & VISITED != 0 && v & JOINED != 0 => {
-                ring_of(&walked.ring_starts, v & !(VISITED | JOINED))
-            }
-            _ => NONE,
-        };
-        walked.ring_starts.push(walked.points.len() as u32);
-        walked.start.push(t);
-        walked.witness.push(witness);
-        walked.witness_ring.push(witness_ring);
-    }
-    walked.stack = stack;
-}
-
 /// Merges the walks' rings by first node into `out`, numbering polygons in
 /// that order and giving each hole its witness's polygon. Rings come in runs
 /// from one walk (a band's, between the join's few): each run's points are
@@ -614,15 +486,38 @@ mod tests {
         t
     }
 
-    /// Every band count gives one thread's output, on grids of every kind.
+    /// Every band count, and one thread in windows (`window.rs`; windows of
+    /// a few nodes in tests), give the plain sweep and walk's output, on
+    /// grids of every kind; so does bridged output from windows (channel
+    /// ends found through where the merge moved each node's point).
     fn same(grid: &Grid) {
         for conn in [Connectivity::Four, Connectivity::Eight] {
             let opts = OutlineOptions::default().with_connectivity(conn);
-            let one = Tracer::new().outlines(grid, &opts);
+            let mut plain = Tracer::new();
+            let one = plain.outlines(grid, &opts);
             for threads in [2, 3, 5, 16] {
                 let many = banded(threads).outlines(grid, &opts);
                 assert_eq!(many, one, "{threads} bands, {conn:?}, {grid:?}");
             }
+            let mut windowed = Tracer::new();
+            windowed.window_cells = Some(0);
+            assert_eq!(
+                windowed.outlines(grid, &opts),
+                one,
+                "windows, {conn:?}, {grid:?}"
+            );
+            // Again, reusing the windowed tracer's buffers.
+            assert_eq!(
+                windowed.outlines(grid, &opts),
+                one,
+                "windows, {conn:?}, reused"
+            );
+            let bridged = plain.bridged(grid, &opts);
+            assert_eq!(
+                windowed.bridged(grid, &opts),
+                bridged,
+                "windows, {conn:?}, bridged"
+            );
         }
     }
 
@@ -638,7 +533,7 @@ mod tests {
     }
 
     #[test]
-    fn bands_trace_as_one_thread_does() {
+    fn bands_and_windows_trace_as_the_plain_walk_does() {
         for kind in testkit::MapKind::ALL {
             for size in [1, 2, 7, 64, 65, 200] {
                 // (testkit's Grid is another build of this crate's.)
@@ -651,9 +546,9 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(300))]
+        #![proptest_config(ProptestConfig::with_cases(500))]
         #[test]
-        fn random_grids_trace_as_one_thread_does(
+        fn random_grids_trace_in_bands_and_windows_as_in_one_walk(
             (w, h, cells) in (1u32..40, 1u32..40).prop_flat_map(|(w, h)| {
                 (Just(w), Just(h), proptest::collection::vec(0u8..4, (w * h) as usize))
             }),

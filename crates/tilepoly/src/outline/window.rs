@@ -51,47 +51,57 @@ pub(super) const MIN_ROWS: u32 = 1;
 pub(super) const LAG: usize = 2;
 
 /// Marks a node walked by the join (its slot is in the join's buffer).
-const JOINED: u32 = 1 << 30;
+pub(super) const JOINED: u32 = 1 << 30;
 
-/// The rings of one walk (the bands' or the join's), in the order met.
+/// The rings one walk made, in the order it met them (ascending first node).
+/// (Aligned to its own cache lines: each band of `par.rs` pushes to its
+/// own on its thread.)
 #[derive(Default, Debug)]
-struct Walked {
+#[repr(align(128))]
+pub(super) struct Walked {
+    pub points: Vec<Point>,
+    pub ring_starts: Vec<u32>,
     /// Each ring's first node.
-    start: Vec<u32>,
+    pub start: Vec<u32>,
     /// [`NONE`] for an outer ring; for a hole, its witness node.
-    witness: Vec<u32>,
-    /// The bands' walk: for a hole whose witness ring a band walk met
-    /// before it, that ring (an index into the bands' rings), else [`NONE`].
-    witness_ring: Vec<u32>,
+    pub witness: Vec<u32>,
+    /// For a hole whose witness this walk met first, the witness's ring
+    /// (an index into this walk's rings), else [`NONE`]: found on the
+    /// walk's own thread, so the merge (on one thread) need not look the
+    /// witness up.
+    pub witness_ring: Vec<u32>,
     /// The polygon of each ring (filled by the merge).
-    polygon: Vec<u32>,
+    pub polygon: Vec<u32>,
+    /// The nodes of the ring being walked.
+    pub stack: Vec<u32>,
+    /// A band's walk: the tops it left to the join (on a ring that leaves
+    /// the band), ascending. Every top of a ring the join must walk is here.
+    pub left: Vec<u32>,
 }
 
 impl Walked {
-    fn clear(&mut self) {
+    pub fn clear(&mut self) {
+        self.points.clear();
+        self.ring_starts.clear();
         self.start.clear();
         self.witness.clear();
         self.witness_ring.clear();
         self.polygon.clear();
+        self.left.clear();
     }
 }
 
 /// The buffers of a windowed trace, kept by the tracer between calls.
 #[derive(Default, Debug)]
 pub(crate) struct Scratch {
+    /// The bands' rings (their points and ends go straight to the output)
+    /// and the tops they left.
     bands: Walked,
     join: Walked,
-    /// The join's points and ring ends.
-    join_points: Vec<Point>,
-    join_starts: Vec<u32>,
-    /// Tops whose walk stopped, ascending.
-    left: Vec<u32>,
     /// The merge: the bands' ring ends while the join's are merged in.
     band_starts: Vec<u32>,
     /// Whether the tracer's last walk was this one (see [`point_of`]).
     pub used: bool,
-    /// The nodes of the ring being walked.
-    stack: Vec<u32>,
 }
 
 /// The outlines of `grid` into `out`, as the plain sweep and walk give them.
@@ -112,7 +122,6 @@ pub(crate) fn outlines<const FOUR: bool>(
     s.used = true;
     s.bands.clear();
     s.join.clear();
-    s.left.clear();
     let flat = &mut out.flat;
     flat.ring_starts.clear();
     flat.ring_starts.push(0);
@@ -140,8 +149,8 @@ pub(crate) fn outlines<const FOUR: bool>(
             start: &mut s.bands.start,
             witness: &mut s.bands.witness,
             witness_ring: &mut s.bands.witness_ring,
-            left: &mut s.left,
-            stack: &mut s.stack,
+            left: &mut s.bands.left,
+            stack: &mut s.bands.stack,
         };
         for &top in &t.links.tops[from..to] {
             k = walk_top::<FOUR>(&mut view, top, len as u32, k, &mut cand, &mut sink);
@@ -368,9 +377,9 @@ pub(crate) fn point_of(s: &Scratch, next: &[u32], out: &Outlines, n: usize) -> u
         return slot;
     }
     let (r, m, from) = if v & JOINED != 0 {
-        let r = ring_of(&s.join_starts, slot) as usize;
+        let r = ring_of(&s.join.ring_starts, slot) as usize;
         let before = s.bands.start.partition_point(|&f| f < s.join.start[r]);
-        (r, r + before, s.join_starts[r])
+        (r, r + before, s.join.ring_starts[r])
     } else {
         let r = ring_of(&s.band_starts, slot) as usize;
         let before = s.join.start.partition_point(|&f| f < s.bands.start[r]);
@@ -397,67 +406,106 @@ fn recent_ring_of(ring_starts: &[u32], slot: u32) -> u32 {
     (lo + ring_starts[lo..hi].partition_point(|&s| s <= slot) - 1) as u32
 }
 
-/// Walks the rings of the left tops over the whole graph into the join's
-/// buffer, as the plain walk does (their points are all linked now).
+/// Walks the rings of the tops the bands left, over the whole graph (their
+/// points are all linked now), into the join's buffer.
 fn join<const FOUR: bool>(t: &mut Trace, s: &mut Scratch) {
-    let (pos, next, pinch, cands) = (&t.pos[..], &mut t.next[..], &t.pinch[..], &t.cands);
-    s.join_points.clear();
-    s.join_starts.clear();
-    s.join_starts.push(0);
-    let stack = &mut s.stack;
-    for &top in &s.left {
-        let nt = next[top as usize];
-        if nt & VISITED != 0 {
+    s.join.clear();
+    join_walk::<FOUR>(
+        &s.bands.left,
+        &t.cands,
+        &t.pos,
+        &mut t.next,
+        &t.pinch,
+        &mut s.join,
+    );
+}
+
+/// The join: walks the rings starting at `tops` (ascending: the tops the
+/// bands left) over the whole node graph into `walked`, marking nodes
+/// `VISITED | JOINED | slot`, as the plain walk does.
+pub(super) fn join_walk<const FOUR: bool>(
+    tops: &[u32],
+    cands: &[(u32, u32)],
+    pos: &[Point],
+    next: &mut [u32],
+    pinch: &[u64],
+    walked: &mut Walked,
+) {
+    let bit = |bits: &[u64], i: usize| bits[i / 64] >> (i % 64) & 1 == 1;
+    walked.ring_starts.push(0);
+    let mut stack = std::mem::take(&mut walked.stack);
+    for &t in tops {
+        let lt = t as usize;
+        if next[lt] & VISITED != 0 {
             continue;
         }
-        let is_outer = pos[nt as usize].y == pos[top as usize].y;
+        let first = pos[lt];
+        let is_outer = pos[next[lt] as usize].y == first.y;
         let witness = if is_outer {
             NONE
         } else {
-            let c = cands.partition_point(|c| c.0 < top);
-            debug_assert_eq!(cands[c].0, top, "a hole starts at a candidate");
-            cands[c].1
+            // The join meets few rings: a search each.
+            let cand = cands.partition_point(|c| c.0 < t);
+            debug_assert_eq!(cands[cand].0, t, "a hole starts at a candidate");
+            cands[cand].1
         };
-        let ring_start = s.join_points.len();
+        let ring_start = walked.points.len();
         stack.clear();
-        let mut i = top as usize;
+        let mut i = t;
         loop {
-            if FOUR && pinch[i / 64] >> (i % 64) & 1 == 1 {
-                let partner = if pos[i + 1] == pos[i] { i + 1 } else { i - 1 };
+            let li = i as usize;
+            if FOUR && bit(pinch, li) {
+                // The other node of i's pinch: its neighbour at the same point.
+                let partner = if pos[li + 1] == pos[li] {
+                    li + 1
+                } else {
+                    li - 1
+                };
                 let np = next[partner];
                 let slot = (np & !(VISITED | JOINED)) as usize;
                 if np & VISITED != 0 && np & JOINED != 0 && slot >= ring_start {
                     // Second pass through this point on this ring: split it here.
-                    let rest = next[i];
-                    let stretch = &stack[slot + 1 - ring_start..];
-                    for w in stretch.windows(2) {
-                        next[w[0] as usize] = w[1];
+                    let at = slot - ring_start;
+                    let rest = next[li];
+                    let stretch = &stack[at + 1..];
+                    for s in stretch.windows(2) {
+                        next[s[0] as usize] = s[1];
                     }
-                    next[*stretch.last().expect("a stretch") as usize] = i as u32;
-                    next[i] = stretch[0];
-                    s.join_points.truncate(slot + 1);
-                    stack.truncate(slot + 1 - ring_start);
-                    i = rest as usize;
-                    if i == top as usize {
+                    next[*stretch.last().expect("a stretch") as usize] = i;
+                    next[li] = stretch[0];
+                    stack.truncate(at + 1);
+                    walked.points.truncate(ring_start + at + 1);
+                    i = rest;
+                    if i == t {
                         break;
                     }
                     continue;
                 }
             }
-            stack.push(i as u32);
-            let slot = s.join_points.len() as u32;
-            s.join_points.push(pos[i]);
-            let n = next[i] as usize;
-            next[i] = VISITED | JOINED | slot;
+            let k = walked.points.len() as u32;
+            stack.push(i);
+            walked.points.push(pos[li]);
+            let n = next[li];
+            next[li] = VISITED | JOINED | k;
             i = n;
-            if i == top as usize {
+            if i == t {
                 break;
             }
         }
-        s.join_starts.push(s.join_points.len() as u32);
-        s.join.start.push(top);
-        s.join.witness.push(witness);
+        // The witness's ring, if the join has walked it (rings are met in
+        // order, so the witness's ring, earlier, is done).
+        let witness_ring = match next.get(witness as usize) {
+            Some(&v) if witness != NONE && v & VISITED != 0 && v & JOINED != 0 => {
+                ring_of(&walked.ring_starts, v & !(VISITED | JOINED))
+            }
+            _ => NONE,
+        };
+        walked.ring_starts.push(walked.points.len() as u32);
+        walked.start.push(t);
+        walked.witness.push(witness);
+        walked.witness_ring.push(witness_ring);
     }
+    walked.stack = stack;
 }
 
 /// Merges the join's rings into the bands' (already in `out`) by first
@@ -485,11 +533,7 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
             rings.num_polygons - 1
         } else {
             rings.holes.push(rings.polygon.len() as u32);
-            let known = if from_join {
-                NONE
-            } else {
-                s.bands.witness_ring[i]
-            };
+            let known = walk.witness_ring[i];
             let v = if known != NONE {
                 VISITED
             } else {
@@ -498,9 +542,9 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
             debug_assert!(v & VISITED != 0, "the witness ring was walked");
             let slot = v & !(VISITED | JOINED);
             let (src, r) = if known != NONE {
-                (&s.bands, known as usize)
+                (walk, known as usize)
             } else if v & JOINED != 0 {
-                (&s.join, ring_of(&s.join_starts, slot) as usize)
+                (&s.join, ring_of(&s.join.ring_starts, slot) as usize)
             } else {
                 (&s.bands, ring_of(&flat.ring_starts, slot) as usize)
             };
@@ -520,7 +564,7 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
         // Points and ring ends, from the back: each run of band rings moves
         // up by the join points merged in before it.
         let band_points = flat.points.len();
-        let total = band_points + s.join_points.len();
+        let total = band_points + s.join.points.len();
         flat.points.resize(total, Point::default());
         // The bands' ring ends move to the scratch (and its old buffer,
         // reused, becomes the merged ends).
@@ -532,9 +576,12 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
         while b > 0 || j > 0 {
             let from_join = j > 0 && (b == 0 || s.join.start[j - 1] > s.bands.start[b - 1]);
             if from_join {
-                let (a, e) = (s.join_starts[j - 1] as usize, s.join_starts[j] as usize);
+                let (a, e) = (
+                    s.join.ring_starts[j - 1] as usize,
+                    s.join.ring_starts[j] as usize,
+                );
                 at -= e - a;
-                flat.points[at..at + e - a].copy_from_slice(&s.join_points[a..e]);
+                flat.points[at..at + e - a].copy_from_slice(&s.join.points[a..e]);
                 j -= 1;
             } else {
                 // The band rings after the next join ring, at once.
@@ -553,63 +600,12 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
                 b = first;
             }
             if from_join {
-                flat.ring_starts[b + j + 1] =
-                    (at + s.join_starts[j + 1] as usize - s.join_starts[j] as usize) as u32;
+                flat.ring_starts[b + j + 1] = (at + s.join.ring_starts[j + 1] as usize
+                    - s.join.ring_starts[j] as usize)
+                    as u32;
             }
         }
         flat.ring_starts[0] = 0;
     }
     group_by_polygon(rings, out);
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::{Connectivity, Grid, OutlineOptions, Tracer};
-    use proptest::prelude::*;
-
-    /// Windows (of a few nodes, in tests) give the plain sweep and walk's output.
-    fn same(grid: &Grid) {
-        for conn in [Connectivity::Four, Connectivity::Eight] {
-            let opts = OutlineOptions::default().with_connectivity(conn);
-            let mut plain = Tracer::new();
-            plain.window_cells = Some(u64::MAX);
-            let mut windowed = Tracer::new();
-            windowed.window_cells = Some(0);
-            let want = plain.outlines(grid, &opts);
-            assert_eq!(windowed.outlines(grid, &opts), want, "{conn:?}, {grid:?}");
-            // Again, reusing the windowed tracer's buffers.
-            assert_eq!(windowed.outlines(grid, &opts), want, "{conn:?}, reused");
-            // Bridged from a windowed walk: channel ends found through
-            // where the merge moved each node's point.
-            let bridged = plain.bridged(grid, &opts);
-            assert_eq!(windowed.bridged(grid, &opts), bridged, "{conn:?}, bridged");
-        }
-    }
-
-    #[test]
-    fn windows_trace_as_the_plain_walk_does() {
-        for kind in testkit::MapKind::ALL {
-            for size in [1, 2, 7, 64, 65, 200] {
-                // (testkit's Grid is another build of this crate's.)
-                let g = kind.generate(size, size.max(3) - 2, 7);
-                same(&Grid::from_fn(g.width(), g.height(), |x, y| g.get(x, y)).unwrap());
-            }
-        }
-        same(&Grid::new(0, 0).unwrap());
-        same(&Grid::new(5, 0).unwrap());
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(500))]
-        #[test]
-        fn random_grids_trace_in_windows_as_in_one_walk(
-            (w, h, cells) in (1u32..40, 1u32..40).prop_flat_map(|(w, h)| {
-                (Just(w), Just(h), proptest::collection::vec(0u8..4, (w * h) as usize))
-            }),
-            density in 1u8..4,
-        ) {
-            let bits: Vec<bool> = cells.iter().map(|&c| c < density).collect();
-            same(&Grid::from_bools(w, h, &bits).unwrap());
-        }
-    }
 }
