@@ -100,6 +100,11 @@ pub(crate) struct Scratch {
     join: Walked,
     /// The merge: the bands' ring ends while the join's are merged in.
     band_starts: Vec<u32>,
+    /// Where the merge moved the bands' points: (first point of a run of
+    /// band rings in the bands' buffer, its first point in the output),
+    /// ascending; and the first point of each join ring in the output.
+    runs: Vec<(u32, u32)>,
+    join_at: Vec<u32>,
     /// Whether the tracer's last walk was this one (see [`point_of`]).
     pub used: bool,
 }
@@ -376,17 +381,16 @@ pub(crate) fn point_of(s: &Scratch, next: &[u32], out: &Outlines, n: usize) -> u
     if s.join.start.is_empty() {
         return slot;
     }
-    let (r, m, from) = if v & JOINED != 0 {
+    // A search among the join's few rings, or the runs between them.
+    let at = if v & JOINED != 0 {
         let r = ring_of(&s.join.ring_starts, slot) as usize;
-        let before = s.bands.start.partition_point(|&f| f < s.join.start[r]);
-        (r, r + before, s.join.ring_starts[r])
+        s.join_at[r] + (slot - s.join.ring_starts[r])
     } else {
-        let r = ring_of(&s.band_starts, slot) as usize;
-        let before = s.join.start.partition_point(|&f| f < s.bands.start[r]);
-        (r, r + before, s.band_starts[r])
+        let (from, to) = s.runs[s.runs.partition_point(|r| r.0 <= slot) - 1];
+        to + (slot - from)
     };
-    debug_assert!(r < m + 1);
-    out.flat.ring_starts[m] + (slot - from)
+    debug_assert!((at as usize) < out.flat.points.len());
+    at
 }
 
 /// As [`ring_of`], searching from the last ring back (doubling steps).
@@ -572,6 +576,9 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
         let band_starts = &s.band_starts;
         flat.ring_starts.clear();
         flat.ring_starts.resize(nb + nj + 1, 0);
+        s.runs.clear();
+        s.join_at.clear();
+        s.join_at.resize(nj, 0);
         let (mut b, mut j, mut at) = (nb, nj, total);
         while b > 0 || j > 0 {
             let from_join = j > 0 && (b == 0 || s.join.start[j - 1] > s.bands.start[b - 1]);
@@ -583,6 +590,7 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
                 at -= e - a;
                 flat.points[at..at + e - a].copy_from_slice(&s.join.points[a..e]);
                 j -= 1;
+                s.join_at[j] = at as u32;
             } else {
                 // The band rings after the next join ring, at once.
                 let bound = if j > 0 { s.join.start[j - 1] } else { 0 };
@@ -594,6 +602,7 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
                 let (a, e) = (band_starts[first] as usize, band_starts[b] as usize);
                 at -= e - a;
                 flat.points.copy_within(a..e, at);
+                s.runs.push((a as u32, at as u32));
                 for r in first..b {
                     flat.ring_starts[r + j + 1] = band_starts[r + 1] - a as u32 + at as u32;
                 }
@@ -606,6 +615,7 @@ fn merge(t: &Trace, s: &mut Scratch, rings: &mut Rings, out: &mut Outlines) {
             }
         }
         flat.ring_starts[0] = 0;
+        s.runs.reverse();
     }
     group_by_polygon(rings, out);
 }
