@@ -189,8 +189,9 @@ pub(crate) fn outlines<const FOUR: bool>(
 }
 
 /// Grids smaller than this are traced by the plain sweep and walk: their
-/// nodes fit the last-level cache (about), and windows measured 1–6 %
-/// slower on 2048² caves and noise, 13–31 % faster at 4096².
+/// nodes fit the last-level cache (about), and windows measured 4–6 %
+/// slower on 2048² caves and noise, 16–31 % faster at 4096² (alternating
+/// with the plain walk in one process).
 const MIN_CELLS: u64 = 1 << 24;
 
 /// Whether windows pay on `grid`: a large grid, not [`dense`].
