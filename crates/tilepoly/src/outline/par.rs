@@ -29,7 +29,7 @@
 
 use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
 use super::scan::{count_row, sweep_row, BandLinks, Ctx, NONE};
-use super::window::{join_walk, walk_top, Sink, View, Walked, JOINED, LAG, MIN_ROWS, WINDOW_NODES};
+use super::window::{join_walk, walk_top, Sink, View, Walked, Windows, JOINED};
 use crate::{Grid, Outlines, Point};
 
 /// Below this many cells a grid is traced on one thread: splitting costs
@@ -283,11 +283,15 @@ fn sweep_band<const FOUR: bool>(
     band.links.tops.clear();
     band.cands.clear();
     band.row_start.clear();
+    // Points are written by index: the buffer keeps its length between
+    // traces (truncated to the band's points), and grows only if short.
+    let mut points = std::mem::take(&mut walked.points);
     walked.clear();
     walked.ring_starts.push(0);
-    if walked.points.len() < band.len as usize {
-        walked.points.resize(band.len as usize, Point::default());
+    if points.len() < band.len as usize {
+        points.resize(band.len as usize, Point::default());
     }
+    walked.points = points;
     let mut stack = std::mem::take(&mut walked.stack);
     let (mut k, mut cand) = (0usize, 0usize);
     let base = band.base;
@@ -322,10 +326,7 @@ fn sweep_band<const FOUR: bool>(
             k = walk_top::<FOUR>(&mut view, top, len, k, &mut cand, &mut sink);
         }
     };
-    // The first top of each of the last LAG windows and of the one being
-    // swept (0 before the first).
-    let mut firsts = [0usize; LAG + 1];
-    let (mut windows, mut window_start, mut window_y) = (0usize, base, band.y0);
+    let mut windows = Windows::new(base, band.y0);
     let mut len = base;
     for y in band.y0..band.y1 {
         band.row_start.push(len);
@@ -351,21 +352,13 @@ fn sweep_band<const FOUR: bool>(
         };
         sweep_row::<FOUR>(&mut cx, above, below, nwords);
         len = cx.len;
-        if len - window_start < WINDOW_NODES || y - window_y < MIN_ROWS {
-            continue;
+        if let Some((from, to)) = windows.after_row(len, y, band.links.tops.len()) {
+            walk_tops(band, pos, next, pinch, len, from, to);
         }
-        (window_start, window_y) = (len, y);
-        windows += 1;
-        let tops = band.links.tops.len();
-        if windows > LAG {
-            walk_tops(band, pos, next, pinch, len, firsts[0], firsts[1]);
-        }
-        firsts.copy_within(1.., 0);
-        firsts[LAG] = tops;
     }
     debug_assert_eq!(len - band.base, band.len, "the count pass agrees");
     let tops = band.links.tops.len();
-    walk_tops(band, pos, next, pinch, len, firsts[0], tops);
+    walk_tops(band, pos, next, pinch, len, windows.rest(), tops);
     walked.points.truncate(k);
     walked.stack = stack;
 }

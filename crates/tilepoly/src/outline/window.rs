@@ -50,6 +50,49 @@ pub(super) const MIN_ROWS: u32 = 1;
 /// almost none but walked colder nodes.
 pub(super) const LAG: usize = 2;
 
+/// Where the sweep's windows stand: when a band ends, and which tops are
+/// walked then (shared by the one-thread trace and `par.rs`' bands).
+pub(super) struct Windows {
+    /// The first top of each of the last LAG bands and of the band being
+    /// swept (0 for bands before the first).
+    firsts: [usize; LAG + 1],
+    bands: usize,
+    /// The first node and lattice row of the band being swept.
+    start: (u32, u32),
+}
+
+impl Windows {
+    /// Windows from node `base` and row `y0` on.
+    pub fn new(base: u32, y0: u32) -> Windows {
+        Windows {
+            firsts: [0; LAG + 1],
+            bands: 0,
+            start: (base, y0),
+        }
+    }
+
+    /// After lattice row y is swept, with `len` nodes and `tops` tops so
+    /// far: the tops to walk now, if a band just ended ([`WINDOW_NODES`]
+    /// nodes and [`MIN_ROWS`] rows) and the band LAG before it exists.
+    pub fn after_row(&mut self, len: u32, y: u32, tops: usize) -> Option<(usize, usize)> {
+        if len - self.start.0 < WINDOW_NODES || y - self.start.1 < MIN_ROWS {
+            return None;
+        }
+        self.start = (len, y);
+        self.bands += 1;
+        let walk = (self.bands > LAG).then(|| (self.firsts[0], self.firsts[1]));
+        self.firsts.copy_within(1.., 0);
+        self.firsts[LAG] = tops;
+        walk
+    }
+
+    /// The first top not walked yet (once the sweep is done, every top
+    /// from it on is walked).
+    pub fn rest(&self) -> usize {
+        self.firsts[0]
+    }
+}
+
 /// Marks a node walked by the join (its slot is in the join's buffer).
 pub(super) const JOINED: u32 = 1 << 30;
 
@@ -161,27 +204,15 @@ pub(crate) fn outlines<const FOUR: bool>(
             k = walk_top::<FOUR>(&mut view, top, len as u32, k, &mut cand, &mut sink);
         }
     };
-    // The first top of each of the last LAG bands and of the band being
-    // swept (0 for bands before the first).
-    let mut firsts = [0usize; LAG + 1];
-    let (mut bands, mut band_start, mut band_y) = (0usize, 0u32, 0u32);
+    let mut windows = Windows::new(0, 0);
     trace.scan_rows::<FOUR, true>(grid, |t, y| {
-        if (t.len as u32) - band_start < WINDOW_NODES || y - band_y < MIN_ROWS {
-            return;
+        if let Some((from, to)) = windows.after_row(t.len as u32, y, t.links.tops.len()) {
+            walk_band(t, from, to);
         }
-        (band_start, band_y) = (t.len as u32, y);
-        bands += 1;
-        let tops = t.links.tops.len();
-        if bands > LAG {
-            // The band LAG before this one.
-            walk_band(t, firsts[0], firsts[1]);
-        }
-        firsts.copy_within(1.., 0);
-        firsts[LAG] = tops;
     });
-    // The bands not walked yet (from the first top of the last LAG bands').
+    // The bands not walked yet.
     let tops = trace.links.tops.len();
-    walk_band(trace, firsts[0], tops);
+    walk_band(trace, windows.rest(), tops);
     flat.points.truncate(k);
     join::<FOUR>(trace, s);
     merge(trace, s, rings, out);
