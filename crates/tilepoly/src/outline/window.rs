@@ -28,7 +28,8 @@ use crate::{Grid, Outlines, Point};
 /// A band ends once it holds this many nodes (12 bytes each: about 0.8 MB,
 /// so the bands walked over stay in the core's L2 and the shared L3 cache).
 /// Measured on 4096² caves and noise against 2^14, 2^15 and 2^17 (with
-/// [`LAG`] 1–3): 2^16 with a lag of 2 was as fast as any on both.
+/// [`LAG`] 1–3, one run each): 2^16 with a lag of 2 was the fastest on
+/// noise and within that run's noise of the fastest on caves.
 #[cfg(not(test))]
 pub(super) const WINDOW_NODES: u32 = 1 << 16;
 /// Tests cut every grid into many bands.
@@ -38,7 +39,8 @@ pub(super) const WINDOW_NODES: u32 = 5;
 /// Nor fewer lattice rows than this: on a wide map a band of
 /// [`WINDOW_NODES`] would be a few rows, and most rings would reach past
 /// LAG bands (16384² noise: 5 rows, and windows measured 13 % slower than
-/// the plain walk; 3 % faster in bands of 16 rows).
+/// the plain walk, one run of each; with this minimum, 1.06× faster,
+/// alternating with the plain walk in one process).
 #[cfg(not(test))]
 pub(super) const MIN_ROWS: u32 = 16;
 #[cfg(test)]
