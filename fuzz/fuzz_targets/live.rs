@@ -9,8 +9,21 @@
 use libfuzzer_sys::fuzz_target;
 use std::collections::{BTreeMap, BTreeSet};
 use tilepoly::{
-    Colliders, Connectivity, Edit, Grid, LiveMap, LiveOptions, Mode, OutlineOptions, Polygon, Rect,
+    ChunkColliders, Colliders, Connectivity, Edit, Grid, LiveMap, LiveOptions, Mode,
+    OutlineOptions, Point, Polygon, Rect,
 };
+
+/// A chunk's colliders as a game holds them: owned (a `ChunkColliders`
+/// borrows the `Changes` or the live map it came from).
+type Held = (Rect, Vec<(Vec<Point>, bool)>, Vec<Vec<Point>>);
+
+fn held(c: ChunkColliders<'_>) -> Held {
+    (
+        c.cells,
+        c.chains().map(|ch| (ch.points.to_vec(), ch.closed)).collect(),
+        c.pieces().map(<[Point]>::to_vec).collect(),
+    )
+}
 
 fuzz_target!(|data: &[u8]| {
     if data.len() < 4 {
@@ -51,14 +64,14 @@ fuzz_target!(|data: &[u8]| {
     let first = live.snapshot();
     let mut polygons: BTreeMap<u64, Polygon> = first
         .added
-        .into_iter()
+        .iter()
+        .cloned()
         .map(|(id, p)| (id.get(), p))
         .collect();
-    let mut chunks: BTreeMap<(u32, u32), tilepoly::ChunkColliders> = first
-        .chunks
-        .into_iter()
+    let mut chunks: BTreeMap<(u32, u32), Held> = first
+        .chunks()
         .filter(|c| !c.is_empty())
-        .map(|c| ((c.chunk.1, c.chunk.0), c))
+        .map(|c| ((c.chunk.1, c.chunk.0), held(c)))
         .collect();
     let mut ever: BTreeSet<u64> = polygons.keys().copied().collect();
     let mut batch = Vec::new();
@@ -87,22 +100,22 @@ fuzz_target!(|data: &[u8]| {
                 "removed {id:?}, not live"
             );
         }
-        for (id, p) in changes.added {
+        for (id, p) in changes.added.iter().cloned() {
             assert!(ever.insert(id.get()), "id {id:?} used twice");
             polygons.insert(id.get(), p);
         }
-        for c in changes.chunks {
+        for c in changes.chunks() {
             let at = (c.chunk.1, c.chunk.0);
             if c.is_empty() {
                 chunks.remove(&at);
             } else {
-                chunks.insert(at, c);
+                chunks.insert(at, held(c));
             }
         }
         let fresh = LiveMap::new(live.grid().clone(), &opts);
         if colliders.is_chunked() {
-            let want: Vec<_> = fresh.chunks().filter(|c| !c.is_empty()).collect();
-            let got: Vec<_> = chunks.values().cloned().collect();
+            let want: Vec<Held> = fresh.chunks().filter(|c| !c.is_empty()).map(held).collect();
+            let got: Vec<Held> = chunks.values().cloned().collect();
             assert_eq!(got, want, "chunks after an update");
         } else {
             let mut got: Vec<&Polygon> = polygons.values().collect();

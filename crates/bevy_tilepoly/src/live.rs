@@ -172,8 +172,7 @@ pub(crate) fn update_live(
                 .collect();
             gone.extend(
                 changes
-                    .chunks
-                    .iter()
+                    .chunks()
                     .map(|c| LiveKey::Chunk(c.chunk.0, c.chunk.1)),
             );
             for key in gone {
@@ -185,8 +184,8 @@ pub(crate) fn update_live(
             for (id, p) in &changes.added {
                 new.push((LiveKey::Polygon(PolygonId::get(*id)), polygon(p, &t)));
             }
-            for c in &changes.chunks {
-                new.push((LiveKey::Chunk(c.chunk.0, c.chunk.1), chunk(c, &t)));
+            for c in changes.chunks() {
+                new.push((LiveKey::Chunk(c.chunk.0, c.chunk.1), chunk(&c, &t)));
             }
             for (key, colliders) in new {
                 if colliders.is_empty() {
@@ -234,11 +233,11 @@ fn polygon(p: &Polygon, t: &Lattice) -> Vec<ColliderAt> {
     vec![ColliderAt::Polyline(v, idx)]
 }
 
-fn chunk(c: &ChunkColliders, t: &Lattice) -> Vec<ColliderAt> {
+fn chunk(c: &ChunkColliders<'_>, t: &Lattice) -> Vec<ColliderAt> {
     let mut out = Vec::new();
-    if !c.chains.is_empty() {
+    if c.chains().len() > 0 {
         let (mut v, mut idx) = (Vec::new(), Vec::new());
-        for chain in &c.chains {
+        for chain in c.chains() {
             let (start, n) = (v.len() as u32, chain.points.len() as u32);
             v.extend(
                 chain
@@ -251,7 +250,7 @@ fn chunk(c: &ChunkColliders, t: &Lattice) -> Vec<ColliderAt> {
         }
         out.push(ColliderAt::Polyline(v, idx));
     }
-    for ring in &c.pieces {
+    for ring in c.pieces() {
         let pts = world(t, ring);
         let n = ring.len();
         let axis = n == 4

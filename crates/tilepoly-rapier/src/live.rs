@@ -40,16 +40,16 @@ pub fn polygon_collider(
 /// [`Error::NotFinite`] if the transform overflows `f32`, [`Error::Convex`]
 /// if Rapier refuses a piece.
 pub fn chunk_colliders(
-    chunk: &ChunkColliders,
+    chunk: &ChunkColliders<'_>,
     transform: &Transform,
     options: &RapierOptions,
 ) -> Result<Vec<ColliderBuilder>, Error> {
     let world = World(*transform);
     let mut out = Vec::new();
-    if !chunk.chains.is_empty() {
+    if chunk.chains().len() > 0 {
         let mut vertices: Vec<Vector> = Vec::new();
         let mut indices = Vec::new();
-        for chain in &chunk.chains {
+        for chain in chunk.chains() {
             let start = vertices.len() as u32;
             let n = chain.points.len() as u32;
             let mut pts: Vec<Vector> = chain
@@ -77,9 +77,9 @@ pub fn chunk_colliders(
             flags(options),
         ));
     }
-    if !chunk.pieces.is_empty() {
+    if chunk.pieces().len() > 0 {
         let mut pieces: Vec<(Pose, SharedShape)> = Vec::new();
-        for (i, ring) in chunk.pieces.iter().enumerate() {
+        for (i, ring) in chunk.pieces().enumerate() {
             // Rectangles become cuboids, anything else a convex polygon.
             let n = ring.len();
             let rect = n == 4
@@ -188,9 +188,13 @@ impl LiveColliders {
             .map(|(id, p)| Ok((*id, polygon_collider(p, &self.transform, &self.options)?)))
             .collect::<Result<_, Error>>()?;
         let chunks: Vec<((u32, u32), Vec<ColliderBuilder>)> = changes
-            .chunks
-            .iter()
-            .map(|c| Ok((c.chunk, chunk_colliders(c, &self.transform, &self.options)?)))
+            .chunks()
+            .map(|c| {
+                Ok((
+                    c.chunk,
+                    chunk_colliders(&c, &self.transform, &self.options)?,
+                ))
+            })
             .collect::<Result<_, Error>>()?;
         let w = world;
         let mut remove = |h: ColliderHandle| {

@@ -170,9 +170,8 @@ fn bench(c: &mut Criterion) {
                         .map(|(_, p)| p.outer.len() + p.holes.iter().map(Vec::len).sum::<usize>())
                         .sum();
                     let chunk_points: usize = c
-                        .chunks
-                        .iter()
-                        .map(|ch| ch.chains.iter().map(|c| c.points.len()).sum::<usize>())
+                        .chunks()
+                        .map(|ch| ch.chains().map(|c| c.points.len()).sum::<usize>())
                         .sum();
                     // A floor for any update that returns these changes:
                     // building them alone (allocations and copies), as a
@@ -190,7 +189,7 @@ fn bench(c: &mut Criterion) {
                         c.added.len(),
                         vertices,
                         probe.polygons().map(|(_, p)| p.rings().map(<[_]>::len).sum::<usize>()).sum::<usize>(),
-                        c.chunks.len(),
+                        c.chunks().len(),
                         chunk_points,
                         copy.as_secs_f64() * 1e6
                     ));

@@ -43,6 +43,7 @@ impl FlatChains {
         self.ends.push((self.points.len() as u32, closed));
     }
 
+    #[cfg(test)]
     pub fn chains(&self) -> impl ExactSizeIterator<Item = (&[Point], bool)> + '_ {
         self.ends.iter().enumerate().map(|(i, &(e, closed))| {
             let s = if i == 0 {
@@ -115,6 +116,7 @@ impl Arena {
     }
 
     /// Chunk `c`'s chains: points, closed.
+    #[cfg(test)]
     pub fn chains(&self, c: usize) -> impl ExactSizeIterator<Item = (&[Point], bool)> + '_ {
         let span = self.spans[c];
         let ends = &self.ends[span.ends..span.ends + span.chains as usize];
@@ -123,6 +125,16 @@ impl Arena {
             let s = if k == 0 { 0 } else { ends[k - 1].0 as usize };
             (&points[s..e as usize], closed)
         })
+    }
+
+    /// Chunk `c`'s points and its chains' ends in them (from its first
+    /// point), as [`crate::ChunkColliders`] holds them.
+    pub fn runs(&self, c: usize) -> (&[Point], &[(u32, bool)]) {
+        let span = self.spans[c];
+        (
+            &self.points[span.points..span.points + span.len as usize],
+            &self.ends[span.ends..span.ends + span.chains as usize],
+        )
     }
 
     /// Whether chunk `c` has no chain.

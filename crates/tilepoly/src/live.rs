@@ -247,22 +247,23 @@ pub enum Edit {
 }
 
 /// An oriented chain of lattice points: solid on the left of every edge, as
-/// in rings. Open chains start and end on a chunk's border.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub struct Chain {
+/// in rings. Open chains start and end on a chunk's border. A view into the
+/// buffers of a [`Changes`] or a [`LiveMap`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Chain<'a> {
     /// The points, at least 2; a closed chain does not repeat its first point.
-    pub points: Vec<Point>,
+    pub points: &'a [Point],
     /// Whether the last point joins the first.
     pub closed: bool,
 }
 
-impl Chain {
+impl Chain<'_> {
     /// The points in world units, in an order that keeps the solid on the
     /// left in the world (reversed when the transform reverses rings; a
     /// closed chain keeps its first point, as [`Transform::ring_order`]).
     pub fn to_world(&self, transform: &Transform) -> Vec<[f64; 2]> {
         if self.closed {
-            return transform.ring(&self.points);
+            return transform.ring(self.points);
         }
         let mut out: Vec<[f64; 2]> = self.points.iter().map(|&p| transform.apply(p)).collect();
         if transform.reverses() {
@@ -274,23 +275,136 @@ impl Chain {
 
 /// The colliders of one chunk: chains ([`Colliders::ChunkChains`]) or
 /// pieces ([`Colliders::ChunkPieces`]) in map lattice coordinates. A chunk
-/// with neither has no collider.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
-pub struct ChunkColliders {
+/// with neither has no collider. A view into the flat buffers of a
+/// [`Changes`] or a [`LiveMap`] (an update allocates nothing per chunk or
+/// per chain: `docs/live.md`, "Measured").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ChunkColliders<'a> {
     /// The chunk's column and row (cells `chunk.0 × size …`, `chunk.1 × size …`).
     pub chunk: (u32, u32),
     /// The cells it covers.
     pub cells: Rect,
-    /// Its chains, in the order they were traced.
-    pub chains: Vec<Chain>,
-    /// Its pieces, each a ring as [`crate::Geometry::rings`] gives them.
-    pub pieces: Vec<Vec<Point>>,
+    /// The points of its chains or pieces, one after another.
+    points: &'a [Point],
+    /// Per chain or piece: where its points end in `points`, and whether
+    /// it is a closed chain.
+    ends: &'a [(u32, bool)],
+    /// Whether `ends` are pieces, not chains.
+    pieces: bool,
 }
 
-impl ChunkColliders {
+impl<'a> ChunkColliders<'a> {
+    /// Its chains, in the order they were traced (none for pieces).
+    pub fn chains(&self) -> impl ExactSizeIterator<Item = Chain<'a>> + 'a {
+        let ends = if self.pieces { &[][..] } else { self.ends };
+        runs(self.points, ends).map(|(points, closed)| Chain { points, closed })
+    }
+
+    /// Its pieces, each a ring as [`crate::Geometry::rings`] gives them
+    /// (none for chains).
+    pub fn pieces(&self) -> impl ExactSizeIterator<Item = &'a [Point]> + 'a {
+        let ends = if self.pieces { self.ends } else { &[][..] };
+        runs(self.points, ends).map(|(points, _)| points)
+    }
+
     /// Whether the chunk has no collider.
     pub fn is_empty(&self) -> bool {
-        self.chains.is_empty() && self.pieces.is_empty()
+        self.ends.is_empty()
+    }
+}
+
+/// The runs of `points` that `ends` cut it into, with each end's flag.
+fn runs<'a>(
+    points: &'a [Point],
+    ends: &'a [(u32, bool)],
+) -> impl ExactSizeIterator<Item = (&'a [Point], bool)> + 'a {
+    ends.iter().enumerate().map(move |(k, &(e, flag))| {
+        let s = if k == 0 { 0 } else { ends[k - 1].0 as usize };
+        (&points[s..e as usize], flag)
+    })
+}
+
+/// One chunk's chains or pieces, owned (`Colliders::ChunkPieces`' store).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub(crate) struct ChunkBuf {
+    points: Vec<Point>,
+    ends: Vec<(u32, bool)>,
+    pieces: bool,
+}
+
+impl ChunkBuf {
+    fn view(&self, chunk: (u32, u32), cells: Rect) -> ChunkColliders<'_> {
+        ChunkColliders {
+            chunk,
+            cells,
+            points: &self.points,
+            ends: &self.ends,
+            pieces: self.pieces,
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.ends.is_empty()
+    }
+
+    fn push(&mut self, ring: impl IntoIterator<Item = Point>, closed: bool) {
+        self.points.extend(ring);
+        self.ends.push((self.points.len() as u32, closed));
+    }
+}
+
+/// Chunks' colliders in shared buffers, in the order they were listed.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+struct ChunkList {
+    heads: Vec<Head>,
+    points: Vec<Point>,
+    ends: Vec<(u32, bool)>,
+}
+
+/// One chunk of a [`ChunkList`]: its runs start at `points` and `ends`
+/// and reach the next chunk's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Head {
+    chunk: (u32, u32),
+    cells: Rect,
+    points: usize,
+    ends: usize,
+    pieces: bool,
+}
+
+impl ChunkList {
+    fn len(&self) -> usize {
+        self.heads.len()
+    }
+
+    /// Appends a chunk whose runs are `points` cut at `ends` (from its
+    /// first point).
+    fn push(&mut self, c: ChunkColliders<'_>) {
+        self.heads.push(Head {
+            chunk: c.chunk,
+            cells: c.cells,
+            points: self.points.len(),
+            ends: self.ends.len(),
+            pieces: c.pieces,
+        });
+        let used = c.ends.last().map_or(0, |e| e.0 as usize);
+        self.points.extend_from_slice(&c.points[..used]);
+        self.ends.extend_from_slice(c.ends);
+    }
+
+    fn get(&self, i: usize) -> ChunkColliders<'_> {
+        let h = self.heads[i];
+        let (p1, e1) = self
+            .heads
+            .get(i + 1)
+            .map_or((self.points.len(), self.ends.len()), |n| (n.points, n.ends));
+        ChunkColliders {
+            chunk: h.chunk,
+            cells: h.cells,
+            points: &self.points[h.points..p1],
+            ends: &self.ends[h.ends..e1],
+            pieces: h.pieces,
+        }
     }
 }
 
@@ -298,16 +412,16 @@ impl ChunkColliders {
 ///
 /// With [`Colliders::Polygons`], `removed` and `added`: remove the colliders
 /// of the removed ids, then add the new polygons. With chunked colliders,
-/// `chunks`: each listed chunk's colliders replace all that chunk had (an
-/// empty one means remove them).
+/// [`Changes::chunks`]: each listed chunk's colliders replace all that chunk
+/// had (an empty one means remove them).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Changes {
     /// Polygons that no longer exist, by id, ascending.
     pub removed: Vec<PolygonId>,
     /// New polygons, in canonical order (by first vertex, as [`crate::Outlines`]).
     pub added: Vec<(PolygonId, Polygon)>,
-    /// Rebuilt chunks, by row then column.
-    pub chunks: Vec<ChunkColliders>,
+    /// Rebuilt chunks, by row then column ([`Changes::chunks`]).
+    chunks: ChunkList,
     /// The map's size in cells (the extent [`Changes::to_world`] uses when
     /// the transform has none).
     pub size: (u32, u32),
@@ -338,7 +452,14 @@ pub struct WorldChunk {
 impl Changes {
     /// Whether nothing changed.
     pub fn is_empty(&self) -> bool {
-        self.removed.is_empty() && self.added.is_empty() && self.chunks.is_empty()
+        self.removed.is_empty() && self.added.is_empty() && self.chunks.len() == 0
+    }
+
+    /// The rebuilt chunks (chunked colliders), by row then column: each
+    /// listed chunk's colliders replace all that chunk had (an empty one
+    /// means remove them).
+    pub fn chunks(&self) -> impl ExactSizeIterator<Item = ChunkColliders<'_>> + '_ {
+        (0..self.chunks.len()).map(|i| self.chunks.get(i))
     }
 
     /// The changes in world units by `transform` (its extent, or the map's
@@ -352,7 +473,7 @@ impl Changes {
                 .iter()
                 .map(|(id, p)| (*id, polygon_to_world(p, &t)))
                 .collect(),
-            chunks: self.chunks.iter().map(|c| chunk_to_world(c, &t)).collect(),
+            chunks: self.chunks().map(|c| chunk_to_world(&c, &t)).collect(),
         }
     }
 }
@@ -369,12 +490,8 @@ pub(crate) fn polygon_to_world(p: &Polygon, t: &Transform) -> Vec<WorldRing> {
 fn chunk_to_world(c: &ChunkColliders, t: &Transform) -> WorldChunk {
     WorldChunk {
         chunk: c.chunk,
-        chains: c
-            .chains
-            .iter()
-            .map(|ch| (ch.to_world(t), ch.closed))
-            .collect(),
-        pieces: c.pieces.iter().map(|r| t.ring(r)).collect(),
+        chains: c.chains().map(|ch| (ch.to_world(t), ch.closed)).collect(),
+        pieces: c.pieces().map(|r| t.ring(r)).collect(),
     }
 }
 
@@ -521,7 +638,7 @@ pub struct LiveMap {
     buckets_x: u32,
     // Chunks.
     /// `Colliders::ChunkPieces`: every chunk's colliders, by row then column.
-    chunks: Vec<ChunkColliders>,
+    chunks: Vec<ChunkBuf>,
     /// `Colliders::ChunkChains`: every chunk's chains, an arena per row of
     /// chunks (so that growing or compacting one, in an update, copies a
     /// row's chains, not the map's).
@@ -738,12 +855,16 @@ impl LiveMap {
     /// map: every polygon added (canonical order), every chunk with
     /// colliders listed. What an engine applies first.
     pub fn snapshot(&self) -> Changes {
+        let mut chunks = ChunkList::default();
+        for c in self.chunks() {
+            chunks.push(c);
+        }
         Changes {
             added: self
                 .polygons()
                 .map(|(id, p)| (id, p.to_polygon()))
                 .collect(),
-            chunks: self.chunks().collect(),
+            chunks,
             size: (self.grid.width(), self.grid.height()),
             ..Changes::default()
         }
@@ -786,14 +907,14 @@ impl LiveMap {
     /// Every chunk's colliders (chunked colliders only), by row then column;
     /// chunks without colliders left out. (Each is made from the live map's
     /// own buffers as it is met: `snapshot` collects them.)
-    pub fn chunks(&self) -> impl Iterator<Item = ChunkColliders> + '_ {
+    pub fn chunks(&self) -> impl Iterator<Item = ChunkColliders<'_>> + '_ {
         (0..self.num_chunks())
             .filter(|&i| !self.chunk_is_empty(i))
             .map(|i| self.colliders_of(i))
     }
 
     /// The colliders of the chunk holding cell (x, y) (chunked colliders only).
-    pub fn chunk_at(&self, x: u32, y: u32) -> Option<ChunkColliders> {
+    pub fn chunk_at(&self, x: u32, y: u32) -> Option<ChunkColliders<'_>> {
         let cs = self.options.chunk_size;
         if x >= self.grid.width() || y >= self.grid.height() || self.num_chunks() == 0 {
             return None;
@@ -821,17 +942,20 @@ impl LiveMap {
         }
     }
 
-    /// Chunk `i`'s colliders, owned.
-    fn colliders_of(&self, i: usize) -> ChunkColliders {
-        if self.options.colliders != Colliders::ChunkChains {
-            return self.chunks[i].clone();
-        }
+    /// Chunk `i`'s colliders.
+    fn colliders_of(&self, i: usize) -> ChunkColliders<'_> {
         let (cx, cy) = (i as u32 % self.chunks_x, i as u32 / self.chunks_x);
+        let cells = self.chunk_cells(cx, cy);
+        if self.options.colliders != Colliders::ChunkChains {
+            return self.chunks[i].view((cx, cy), cells);
+        }
+        let (points, ends) = self.arena[cy as usize].runs(cx as usize);
         ChunkColliders {
             chunk: (cx, cy),
-            cells: self.chunk_cells(cx, cy),
-            chains: owned_chains(self.arena[cy as usize].chains(cx as usize)),
-            pieces: Vec::new(),
+            cells,
+            points,
+            ends,
+            pieces: false,
         }
     }
 
@@ -864,15 +988,10 @@ impl LiveMap {
                 + live.rings.capacity() * 4;
         }
         output += self.arena.iter().map(|a| a.memory()).sum::<usize>()
-            + self.chunks.capacity() * size_of::<ChunkColliders>();
+            + self.chunks.capacity() * size_of::<ChunkBuf>();
         for c in &self.chunks {
-            output += c.chains.capacity() * size_of::<Chain>()
-                + c.chains
-                    .iter()
-                    .map(|ch| ch.points.capacity() * 8)
-                    .sum::<usize>()
-                + c.pieces.capacity() * 24
-                + c.pieces.iter().map(|p| p.capacity() * 8).sum::<usize>();
+            output += c.points.capacity() * size_of::<Point>()
+                + c.ends.capacity() * size_of::<(u32, bool)>();
         }
         Memory {
             grid,
@@ -1381,18 +1500,24 @@ impl LiveMap {
                 return;
             }
             row.set(cx as usize, &self.flat);
+            // Copied into the changes' shared buffers: nothing allocated
+            // per chunk or per chain (that was a third of a 1,000-edit
+            // batch on the 4096² platformer in chunks of 16).
             changes.chunks.push(ChunkColliders {
                 chunk: (cx, cy),
                 cells: self.chunk_cells(cx, cy),
-                chains: self.flat.to_chains(),
-                pieces: Vec::new(),
+                points: &self.flat.points,
+                ends: &self.flat.ends,
+                pieces: false,
             });
             return;
         }
         let new = self.chunk(cx, cy);
         if self.chunks[i] != new {
-            self.chunks[i] = new.clone();
-            changes.chunks.push(new);
+            self.chunks[i] = new;
+            changes
+                .chunks
+                .push(self.chunks[i].view((cx, cy), self.chunk_cells(cx, cy)));
         }
     }
 
@@ -1410,14 +1535,10 @@ impl LiveMap {
     }
 
     /// Chunk (cx, cy)'s colliders (`Colliders::ChunkPieces`) from the current grid.
-    fn chunk(&mut self, cx: u32, cy: u32) -> ChunkColliders {
+    fn chunk(&mut self, cx: u32, cy: u32) -> ChunkBuf {
         let cells = self.chunk_cells(cx, cy);
         let (x0, y0, w, h) = (cells.x, cells.y, cells.width, cells.height);
-        let mut out = ChunkColliders {
-            chunk: (cx, cy),
-            cells,
-            ..ChunkColliders::default()
-        };
+        let mut out = ChunkBuf::default();
         if !self.grid.any_in_rect(x0, y0, w, h) {
             return out;
         }
@@ -1434,21 +1555,12 @@ impl LiveMap {
                     .with_mode(mode)
                     .with_connectivity(self.options.connectivity);
                 let geometry = self.tracer.build(&window, &opts);
-                let rings = geometry.rings().map(|r| {
-                    r.iter()
-                        .map(|&p| Point::new(p.x + off.x, p.y + off.y))
-                        .collect()
-                });
-                if mode.is_pieces() {
-                    out.pieces = rings.collect();
-                } else {
-                    // Outlines or bridged rings clipped to the chunk: closed chains.
-                    out.chains = rings
-                        .map(|points| Chain {
-                            points,
-                            closed: true,
-                        })
-                        .collect();
+                // Pieces, or for outlines and bridged rings the rings clipped
+                // to the chunk as closed chains.
+                out.pieces = mode.is_pieces();
+                for r in geometry.rings() {
+                    let ring = r.iter().map(|&p| Point::new(p.x + off.x, p.y + off.y));
+                    out.push(ring, !out.pieces);
                 }
             }
         }
@@ -1487,25 +1599,21 @@ fn encloses(flat: &FlatRings, x: u32, y: u32) -> bool {
     inside
 }
 
-impl FlatChains {
-    fn to_chains(&self) -> Vec<Chain> {
-        owned_chains(self.chains())
-    }
-}
-
-/// Chains (points, closed) as owned [`Chain`]s.
-fn owned_chains<'a>(chains: impl Iterator<Item = (&'a [Point], bool)>) -> Vec<Chain> {
-    chains
-        .map(|(points, closed)| Chain {
-            points: points.to_vec(),
-            closed,
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A chunk's colliders as owned values (a view borrows its live map).
+    type Owned = (Rect, Vec<(Vec<Point>, bool)>, Vec<Vec<Point>>);
+    fn owned(c: ChunkColliders<'_>) -> Owned {
+        (
+            c.cells,
+            c.chains()
+                .map(|ch| (ch.points.to_vec(), ch.closed))
+                .collect(),
+            c.pieces().map(<[Point]>::to_vec).collect(),
+        )
+    }
     use crate::outlines;
 
     fn fresh(grid: &Grid, c: Connectivity) -> Vec<Polygon> {
@@ -1588,7 +1696,7 @@ mod tests {
         ] {
             let mut live = LiveMap::new(grid.clone(), &opts);
             let far = live.polygon_at(1095, 2);
-            let before = live.chunk_at(1095, 2);
+            let before = live.chunk_at(1095, 2).map(owned);
             live.fill(Rect::new(0, 0, 1050, 1000), true).unwrap();
             assert!(
                 live.has_pending() && live.pending.is_empty(),
@@ -1597,10 +1705,10 @@ mod tests {
             let c = live.update();
             assert!(!live.has_pending());
             if opts.colliders.is_chunked() {
-                assert_eq!(live.chunk_at(1095, 2), before);
+                assert_eq!(live.chunk_at(1095, 2).map(owned), before);
                 let fresh = LiveMap::new(live.grid().clone(), &opts);
                 assert!(live.chunks().eq(fresh.chunks()));
-                assert!(c.chunks.iter().all(|ch| ch.cells.x < 1088));
+                assert!(c.chunks().all(|ch| ch.cells.x < 1088));
             } else {
                 assert_eq!(live.polygon_at(1095, 2), far, "untouched: same id");
                 assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
@@ -1656,29 +1764,29 @@ mod tests {
         // Solid on the left: the bottom runs right to left, up the map's
         // edge, the top left to right; the cut at x = 4 is left out.
         assert_eq!(
-            chunks[0].chains,
+            chunks[0].chains().collect::<Vec<_>>(),
             [Chain {
-                points: vec![p(4, 4), p(0, 4), p(0, 3), p(4, 3)],
+                points: &[p(4, 4), p(0, 4), p(0, 3), p(4, 3)],
                 closed: false
             }]
         );
         assert_eq!(
-            chunks[1].chains,
+            chunks[1].chains().collect::<Vec<_>>(),
             [
                 Chain {
-                    points: vec![p(8, 4), p(4, 4)],
+                    points: &[p(8, 4), p(4, 4)],
                     closed: false
                 },
                 Chain {
-                    points: vec![p(4, 3), p(8, 3)],
+                    points: &[p(4, 3), p(8, 3)],
                     closed: false
                 }
             ]
         );
         assert_eq!(
-            chunks[2].chains,
+            chunks[2].chains().collect::<Vec<_>>(),
             [Chain {
-                points: vec![p(8, 3), p(12, 3), p(12, 4), p(8, 4)],
+                points: &[p(8, 3), p(12, 3), p(12, 4), p(8, 4)],
                 closed: false
             }]
         );
@@ -1693,21 +1801,15 @@ mod tests {
         let mut live = LiveMap::new(grid, &opts);
         live.set(1, 5, true).unwrap(); // inside chunk (0, 1), not on a vertical border
         let c = live.update();
-        assert_eq!(
-            c.chunks.iter().map(|c| c.chunk).collect::<Vec<_>>(),
-            [(0, 1)]
-        );
+        assert_eq!(c.chunks().map(|c| c.chunk).collect::<Vec<_>>(), [(0, 1)]);
         live.set(3, 4, true).unwrap(); // on the border with (1, 1) and with (0, 0)
         let c = live.update();
         // (0, 0) has no solid next to it across y = 4, so only (0, 1) changes.
-        assert_eq!(
-            c.chunks.iter().map(|c| c.chunk).collect::<Vec<_>>(),
-            [(0, 1)]
-        );
+        assert_eq!(c.chunks().map(|c| c.chunk).collect::<Vec<_>>(), [(0, 1)]);
         live.set(4, 4, true).unwrap(); // across from (3, 4): both chunks change
         let c = live.update();
         assert_eq!(
-            c.chunks.iter().map(|c| c.chunk).collect::<Vec<_>>(),
+            c.chunks().map(|c| c.chunk).collect::<Vec<_>>(),
             [(0, 1), (1, 1)]
         );
     }

@@ -157,25 +157,23 @@ fn run_chunks(grid: Grid, c: Connectivity, colliders: Colliders, size: u32, scri
         .with_colliders(colliders);
     let mut live = LiveMap::new(grid, &opts);
     for batch in script {
-        let before: Vec<_> = live.chunks().collect();
+        // (A snapshot owns its chunks; `chunks()` borrows the live map.)
+        let before = live.snapshot();
         live.apply(batch.iter().copied()).unwrap();
         let changes = live.update();
         let after: Vec<_> = live.chunks().collect();
         let fresh = LiveMap::new(live.grid().clone(), &opts);
         assert_eq!(after, fresh.chunks().collect::<Vec<_>>());
         // The changes are the chunks that differ.
-        let key =
-            |v: &[tilepoly::ChunkColliders]| -> BTreeMap<(u32, u32), tilepoly::ChunkColliders> {
-                v.iter().map(|c| (c.chunk, c.clone())).collect()
-            };
-        let (b, a) = (key(&before), key(&after));
+        let b: BTreeMap<_, _> = before.chunks().map(|c| (c.chunk, c)).collect();
+        let a: BTreeMap<_, _> = after.iter().map(|&c| (c.chunk, c)).collect();
         let differ: BTreeSet<(u32, u32)> = b
             .keys()
             .chain(a.keys())
             .filter(|k| b.get(k) != a.get(k))
             .copied()
             .collect();
-        let listed: BTreeSet<(u32, u32)> = changes.chunks.iter().map(|c| c.chunk).collect();
+        let listed: BTreeSet<(u32, u32)> = changes.chunks().map(|c| c.chunk).collect();
         assert_eq!(listed, differ);
         check_chunks(&live, colliders);
     }
@@ -189,7 +187,7 @@ fn check_chunks(live: &LiveMap, colliders: Colliders) {
         Colliders::ChunkChains => {
             let mut edges: Vec<(Point, Point)> = Vec::new();
             for chunk in live.chunks() {
-                for chain in &chunk.chains {
+                for chain in chunk.chains() {
                     let n = chain.points.len();
                     let m = if chain.closed { n } else { n - 1 };
                     for i in 0..m {
@@ -235,7 +233,7 @@ fn check_chunks(live: &LiveMap, colliders: Colliders) {
         Colliders::ChunkPieces(_) => {
             let mut area = 0i128;
             for chunk in live.chunks() {
-                for piece in &chunk.pieces {
+                for piece in chunk.pieces() {
                     area += tilepoly::signed_area2(piece) / 2;
                     for p in piece {
                         let r = chunk.cells;
@@ -404,7 +402,7 @@ fn chunk_pieces_are_the_chunks_own_build() {
                     .collect()
             })
             .collect();
-        assert_eq!(chunk.pieces, want);
+        assert_eq!(chunk.pieces().collect::<Vec<_>>(), want);
         n += 1;
     }
     assert!(n > 6);

@@ -65,7 +65,7 @@ pub fn write_changes(
         out.write_all(b"]}")?;
     }
     out.write_all(b"],\"chunks\":[")?;
-    for (i, chunk) in changes.chunks.iter().enumerate() {
+    for (i, chunk) in changes.chunks().enumerate() {
         if i > 0 {
             out.write_all(b",")?;
         }
@@ -75,20 +75,20 @@ pub fn write_changes(
             "{{\"chunk\":[{},{}],\"cells\":[{},{},{},{}],\"chains\":[",
             chunk.chunk.0, chunk.chunk.1, r.x, r.y, r.width, r.height
         )?;
-        for (k, chain) in chunk.chains.iter().enumerate() {
+        for (k, chain) in chunk.chains().enumerate() {
             if k > 0 {
                 out.write_all(b",")?;
             }
             write!(out, "{{\"closed\":{},\"points\":", chain.closed)?;
             if chain.closed {
-                c.ring(out, &chain.points, false)?;
+                c.ring(out, chain.points, false)?;
             } else {
-                open_chain(&c, &t, out, &chain.points)?;
+                open_chain(&c, &t, out, chain.points)?;
             }
             out.write_all(b"}")?;
         }
         out.write_all(b"],\"pieces\":[")?;
-        for (k, piece) in chunk.pieces.iter().enumerate() {
+        for (k, piece) in chunk.pieces().enumerate() {
             if k > 0 {
                 out.write_all(b",")?;
             }
