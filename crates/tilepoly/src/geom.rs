@@ -98,7 +98,10 @@ impl Polygon {
 /// Rings are stored in canonical order (by first vertex, (y, x)); each ring
 /// starts at its smallest vertex. Polygon `p` is the rings listed at
 /// `polygon_rings[polygon_starts[p]..polygon_starts[p + 1]]`, outer ring first,
-/// then its holes in order. Polygons are sorted by their first vertex.
+/// then its holes in order; with no hole anywhere both lists are empty and
+/// polygon `p` is ring `p` (a 4096² checkerboard's polygons then cost no
+/// memory past their rings: 67 MB less). Polygons are sorted by their
+/// first vertex.
 ///
 /// # Examples
 ///
@@ -118,6 +121,36 @@ pub struct Outlines {
     pub(crate) polygon_rings: Vec<u32>,
     pub(crate) polygon_starts: Vec<u32>,
     pub(crate) source: Source,
+}
+
+impl Outlines {
+    /// Polygon `p`'s rings: its outer ring and its holes, as indices in the
+    /// flat buffer.
+    pub(crate) fn ring_ids(&self, p: usize) -> (u32, &[u32]) {
+        if self.polygon_starts.is_empty() {
+            return (p as u32, &[]);
+        }
+        let rings = &self.polygon_rings
+            [self.polygon_starts[p] as usize..self.polygon_starts[p + 1] as usize];
+        (rings[0], &rings[1..])
+    }
+
+    /// Empties the polygon lists where they say that every polygon is one
+    /// ring, polygon p ring p (the form without holes, above).
+    pub(crate) fn drop_identity(&mut self) {
+        let n = self.flat.len();
+        if self.polygon_starts.len() == n + 1
+            && self.polygon_rings.len() == n
+            && self
+                .polygon_rings
+                .iter()
+                .enumerate()
+                .all(|(i, &r)| r as usize == i)
+        {
+            self.polygon_rings.clear();
+            self.polygon_starts.clear();
+        }
+    }
 }
 
 /// What a geometry was made from: the grid's size, the connectivity, and
@@ -215,7 +248,10 @@ impl FlatRings {
 impl Outlines {
     /// Number of polygons.
     pub fn num_polygons(&self) -> usize {
-        self.polygon_starts.len().saturating_sub(1)
+        if self.polygon_starts.is_empty() {
+            return self.flat.len();
+        }
+        self.polygon_starts.len() - 1
     }
 
     /// Number of rings (outer rings and holes).
@@ -256,11 +292,11 @@ impl Outlines {
 
     /// Polygon `p`, which exists.
     fn polygon_at(&self, p: usize) -> PolygonRef<'_> {
-        let rings = &self.polygon_rings
-            [self.polygon_starts[p] as usize..self.polygon_starts[p + 1] as usize];
+        let (outer, holes) = self.ring_ids(p);
         PolygonRef {
             flat: &self.flat,
-            rings,
+            outer,
+            holes,
         }
     }
 
@@ -279,31 +315,40 @@ impl Outlines {
 #[derive(Clone, Copy, Debug)]
 pub struct PolygonRef<'a> {
     flat: &'a FlatRings,
-    /// Indices of its rings in the flat buffer, outer first; never empty.
-    rings: &'a [u32],
+    /// Index of its outer ring in the flat buffer.
+    outer: u32,
+    /// Indices of its holes.
+    holes: &'a [u32],
 }
 
 impl<'a> PolygonRef<'a> {
-    /// A view of `rings` (outer first) of `flat`.
+    /// A view of `rings` (outer first, never empty) of `flat`.
     pub(crate) fn new(flat: &'a FlatRings, rings: &'a [u32]) -> PolygonRef<'a> {
-        PolygonRef { flat, rings }
+        PolygonRef {
+            flat,
+            outer: rings[0],
+            holes: &rings[1..],
+        }
     }
 
     /// The outer ring.
     pub fn outer(&self) -> &'a [Point] {
-        self.flat.ring(self.rings[0] as usize)
+        self.flat.ring(self.outer as usize)
     }
 
     /// The holes, sorted by first vertex.
     pub fn holes(&self) -> impl ExactSizeIterator<Item = &'a [Point]> + 'a {
         let flat = self.flat;
-        self.rings[1..].iter().map(move |&r| flat.ring(r as usize))
+        self.holes.iter().map(move |&r| flat.ring(r as usize))
     }
 
     /// The outer ring then the holes.
     pub fn rings(&self) -> impl ExactSizeIterator<Item = &'a [Point]> + 'a {
-        let flat = self.flat;
-        self.rings.iter().map(move |&r| flat.ring(r as usize))
+        let (flat, outer, holes) = (self.flat, self.outer, self.holes);
+        (0..holes.len() + 1).map(move |k| {
+            let r = if k == 0 { outer } else { holes[k - 1] };
+            flat.ring(r as usize)
+        })
     }
 
     /// The area in lattice units: cells, or on a shaped map

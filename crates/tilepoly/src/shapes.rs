@@ -808,7 +808,7 @@ fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines 
         Old(u32),
         New(u32),
     }
-    let old_outer = |p: u32| full.polygon_rings[full.polygon_starts[p as usize] as usize];
+    let old_outer = |p: u32| full.ring_ids(p as usize).0;
     let mut polys: Vec<P> = Vec::with_capacity(cu.kept.len() + np_made);
     let (mut i, mut j) = (0, 0);
     while i < cu.kept.len() || j < morder.len() {
@@ -832,11 +832,8 @@ fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines 
         polygon_starts.push(n);
         let rings = match p {
             P::Old(p) => {
-                let (a, b) = (
-                    full.polygon_starts[p as usize] as usize,
-                    full.polygon_starts[p as usize + 1] as usize,
-                );
-                for &r in &full.polygon_rings[a..b] {
+                let (outer, holes) = full.ring_ids(p as usize);
+                for r in std::iter::once(outer).chain(holes.iter().copied()) {
                     old_slot[r as usize] = n;
                     n += 1;
                 }
@@ -888,7 +885,7 @@ fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines 
         }
         at += 1;
     }
-    Outlines {
+    let mut out = Outlines {
         flat,
         polygon_rings,
         polygon_starts,
@@ -896,7 +893,9 @@ fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines 
             shift: SUBTILE_BITS as u8,
             ..full.source
         },
-    }
+    };
+    out.drop_identity();
+    out
 }
 
 /// When every partial shape lies in its own cell's closed square and no cell
@@ -1006,7 +1005,7 @@ fn assemble(mut polys: Vec<(Poly, u32)>, source: Source) -> (Outlines, Vec<u32>)
         polygon_rings.extend(s.into_iter().map(|(_, i)| i));
         polygon_starts.push(polygon_rings.len() as u32);
     }
-    let outlines = Outlines {
+    let mut outlines = Outlines {
         flat,
         polygon_rings,
         polygon_starts,
@@ -1015,6 +1014,7 @@ fn assemble(mut polys: Vec<(Poly, u32)>, source: Source) -> (Outlines, Vec<u32>)
             ..source
         },
     };
+    outlines.drop_identity();
     (outlines, flags)
 }
 

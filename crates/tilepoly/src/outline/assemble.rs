@@ -165,6 +165,12 @@ pub(crate) fn ring_of(ring_starts: &[u32], slot: u32) -> u32 {
 /// polygon, stable, so each polygon lists its outer ring and then its holes in
 /// canonical order.
 pub(crate) fn group_by_polygon(rings: &Rings, out: &mut Outlines) {
+    if rings.holes.is_empty() {
+        // Polygon p is ring p: no lists (see `Outlines`).
+        out.polygon_starts.clear();
+        out.polygon_rings.clear();
+        return;
+    }
     let np = rings.num_polygons as usize;
     out.polygon_starts.clear();
     out.polygon_starts.resize(np + 1, 0);

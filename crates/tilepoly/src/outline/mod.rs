@@ -353,6 +353,40 @@ mod tests {
     const EIGHT: Connectivity = Connectivity::Eight;
 
     #[test]
+    fn polygons_without_holes_keep_no_lists_and_say_the_same() {
+        // Three polygons, no hole: polygon p is ring p, and no list is kept.
+        let out = trace("#.#\n...\n##.", FOUR);
+        assert!(out.polygon_starts.is_empty() && out.polygon_rings.is_empty());
+        assert_eq!(
+            (out.num_polygons(), out.num_rings(), out.num_holes()),
+            (3, 3, 0)
+        );
+        for (p, poly) in out.polygons().enumerate() {
+            assert_eq!(poly.outer(), out.ring(p).unwrap());
+            assert_eq!((poly.holes().len(), poly.rings().len()), (0, 1));
+        }
+        assert!(out.polygon(3).is_none());
+        // One hole: the lists are kept, and the polygon has both rings.
+        let out = trace("###\n#.#\n###\n...\n#..", FOUR);
+        assert_eq!(out.polygon_starts, [0, 2, 3]);
+        assert_eq!(
+            (out.num_polygons(), out.num_rings(), out.num_holes()),
+            (2, 3, 1)
+        );
+        let poly = out.polygon(0).unwrap();
+        let rings: Vec<&[Point]> = poly.rings().collect();
+        assert_eq!(rings, [out.ring(0).unwrap(), out.ring(1).unwrap()]);
+        assert_eq!(poly.holes().next(), out.ring(1));
+        // Reused buffers go from one form to the other and back.
+        let mut t = Tracer::new();
+        let mut o = Outlines::default();
+        for picture in ["#.#", "###\n#.#\n###", "#.#"] {
+            t.outlines_into(&grid(picture), &OutlineOptions::default(), &mut o);
+            assert_eq!(o, trace(picture, FOUR), "{picture}");
+        }
+    }
+
+    #[test]
     fn single_cell() {
         let out = trace("#", FOUR);
         assert_eq!(rings(&out), [vec![(0, 0), (1, 0), (1, 1), (0, 1)]]);
