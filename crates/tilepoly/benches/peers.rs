@@ -10,7 +10,11 @@
 //! and builds what it needs from it inside the timed region:
 //! - tilepoly: `Grid::from_bytes` then `outlines` (4-connectivity, a fresh output,
 //!   the tracer's scratch reused, as a game re-tracing its level does), on one
-//!   thread (the ratio) and on every core (`Tracer::with_threads(0)`);
+//!   thread (the ratio) and on every core (`Tracer::with_threads(0)`); and on one
+//!   thread into an `Outlines` kept from the rep before (`outlines_into`): its
+//!   memory is written already, where a fresh output's is touched for the first
+//!   time (on the project's machines that costs about 0.6 ms per MB, half the
+//!   checkerboard's time);
 //! - imageproc 0.27 `find_contours` (Suzuki–Abe, every boundary pixel) on a copy of the
 //!   grid framed by one empty pixel, so that borders touching the map's edge are found;
 //! - x_overlay 0.1: union (`OverlayRule::Subject`, non-zero) of one rectangle per row
@@ -20,7 +24,7 @@
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use tilepoly::{Grid, OutlineOptions, Tracer};
+use tilepoly::{Grid, OutlineOptions, Outlines, Tracer};
 
 const MAPS: [&str; 5] = ["caves", "platformer", "noise", "checker", "solid"];
 
@@ -50,6 +54,12 @@ fn tilepoly_outlines(w: u32, h: u32, bytes: &[u8], tracer: &mut Tracer) -> usize
     tracer
         .outlines(&grid, &OutlineOptions::default())
         .num_vertices()
+}
+
+fn tilepoly_into(w: u32, h: u32, bytes: &[u8], tracer: &mut Tracer, out: &mut Outlines) -> usize {
+    let grid = Grid::from_bytes(w, h, bytes).unwrap();
+    tracer.outlines_into(&grid, &OutlineOptions::default(), out);
+    out.num_vertices()
 }
 
 fn imageproc(w: u32, h: u32, bytes: &[u8]) -> usize {
@@ -135,9 +145,9 @@ fn main() {
         "peers: medians of {reps} interleaved reps, ms; vertices = exact outline vertices (4-connectivity)"
     );
     println!(
-        "| 4096² map (vertices) | fastest peer ÷ tilepoly | tilepoly bytes→outlines | tilepoly, {threads} threads | imageproc find_contours | x_overlay (runs) | floor |"
+        "| 4096² map (vertices) | fastest peer ÷ tilepoly | tilepoly bytes→outlines | tilepoly, {threads} threads | tilepoly, output reused (ratio) | imageproc find_contours | x_overlay (runs) | floor |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     for name in MAPS {
         if !wanted.is_empty() && !wanted.iter().any(|w| name.contains(w.as_str())) {
             continue;
@@ -150,13 +160,16 @@ fn main() {
         // Both tracers warmed once, outside the timing (their scratch grown).
         assert_eq!(tilepoly_outlines(w, h, &bytes, &mut all), vertices);
         let mut scratch = Vec::new();
-        let mut times = vec![Vec::new(); 5];
-        // Each rep runs the five in a rotated order: what ran just before a
+        let mut kept = Outlines::default();
+        let mut reuse = Tracer::new();
+        assert_eq!(tilepoly_into(w, h, &bytes, &mut reuse, &mut kept), vertices);
+        let mut times = vec![Vec::new(); 6];
+        // Each rep runs the six in a rotated order: what ran just before a
         // contender (a large allocation freed, 268 MB written) changes its
         // time by up to 40 % on the checkerboard, so no one keeps a slot.
         for rep in 0..reps {
-            for k in 0..5 {
-                let c = (k + rep) % 5;
+            for k in 0..6 {
+                let c = (k + rep) % 6;
                 let t = Instant::now();
                 match c {
                     0 => assert_eq!(
@@ -172,8 +185,12 @@ fn main() {
                     3 => {
                         black_box(floor(black_box(&grid), vertices, &mut scratch));
                     }
-                    _ => assert_eq!(
+                    4 => assert_eq!(
                         black_box(tilepoly_outlines(w, h, &bytes, &mut all)),
+                        vertices
+                    ),
+                    _ => assert_eq!(
+                        black_box(tilepoly_into(w, h, &bytes, &mut reuse, &mut kept)),
                         vertices
                     ),
                 }
@@ -183,10 +200,12 @@ fn main() {
         let m: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
         let fastest = m[1].min(m[2]);
         println!(
-            "| {name} ({vertices}) | {:.1}× | {:.1} | {:.1} | {:.0} | {:.0} | {:.1} |",
+            "| {name} ({vertices}) | {:.1}× | {:.1} | {:.1} | {:.1} ({:.1}×) | {:.0} | {:.0} | {:.1} |",
             fastest / m[0],
             m[0],
             m[4],
+            m[5],
+            fastest / m[5],
             m[1],
             m[2],
             m[3]
