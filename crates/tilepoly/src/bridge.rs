@@ -222,28 +222,45 @@ fn in_wedge(out: (i64, i64), back: (i64, i64), d: (i64, i64)) -> bool {
 }
 
 /// The first node of `pos[range]` (one lattice row, sorted by x) at x or
-/// right of it: a few interpolation steps, then bisection.
+/// right of it: one interpolation guess, then a gallop from it to either
+/// side and a bisection of the last step. The rows' nodes are about evenly
+/// spread, so the answer is a few nodes from the guess, in its cache line
+/// or the next: bisecting the whole row missed the cache at each of its
+/// dozen steps (57 % of the bridge stage on 4096² noise, perf).
 fn find_x(pos: &[Point], range: std::ops::Range<usize>, x: i32) -> usize {
-    let (mut lo, mut hi) = (range.start, range.end);
-    for _ in 0..4 {
-        if hi - lo <= 16 {
-            break;
-        }
-        let (xl, xh) = (pos[lo].x, pos[hi - 1].x);
-        if x <= xl {
-            return lo;
-        }
-        if x > xh {
-            return hi;
-        }
-        let guess = lo + ((x - xl) as i64 * (hi - 1 - lo) as i64 / (xh - xl) as i64) as usize;
-        if pos[guess].x < x {
-            lo = guess + 1;
-        } else {
-            hi = guess + 1;
+    let (lo, hi) = (range.start, range.end);
+    if lo == hi || x <= pos[lo].x {
+        return lo;
+    }
+    let (xl, xh) = (pos[lo].x, pos[hi - 1].x);
+    if x > xh {
+        return hi;
+    }
+    // Now pos[lo].x < x <= pos[hi - 1].x: the answer is in lo + 1..hi.
+    let g = lo + ((x - xl) as i64 * (hi - 1 - lo) as i64 / (xh - xl) as i64) as usize;
+    let mut step = 1;
+    if pos[g].x < x {
+        // Right of g: pos[a - 1].x < x all along.
+        let mut a = g + 1;
+        loop {
+            let b = (g + step).min(hi - 1);
+            if pos[b].x >= x {
+                return a + pos[a..b].partition_point(|p| p.x < x);
+            }
+            a = b + 1;
+            step *= 2;
         }
     }
-    lo + pos[lo..hi].partition_point(|p| p.x < x)
+    // At g or left of it: pos[b].x >= x all along.
+    let mut b = g;
+    loop {
+        let a = g.saturating_sub(step).max(lo);
+        if pos[a].x < x {
+            return a + 1 + pos[a + 1..b].partition_point(|p| p.x < x);
+        }
+        b = a;
+        step *= 2;
+    }
 }
 
 /// The direction of the edge leaving a vertex of one node, from its cell code
@@ -527,4 +544,30 @@ fn write_polygon(s: &mut Scratch, root: usize, pts: &[Point], starts: &[u32], ou
         }
     }
     out.flat.ring_starts.push(out.flat.points.len() as u32);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The gallop finds what a bisection of the whole range finds, on
+        /// rows of any spread, with pinches (two nodes at one x).
+        #[test]
+        fn find_x_is_the_first_node_at_or_right_of_x(
+            mut xs in proptest::collection::vec(0i32..300, 0..200),
+            before in 0usize..5,
+            x in -5i32..310,
+        ) {
+            xs.sort_unstable();
+            // Nodes of other rows around the range, out of order on purpose.
+            let mut pos: Vec<Point> = (0..before).map(|i| Point::new(1000 - i as i32, 0)).collect();
+            pos.extend(xs.iter().map(|&x| Point::new(x, 1)));
+            pos.push(Point::new(-7, 2));
+            let range = before..before + xs.len();
+            let want = before + pos[range.clone()].partition_point(|p| p.x < x);
+            prop_assert_eq!(find_x(&pos, range, x), want);
+        }
+    }
 }
