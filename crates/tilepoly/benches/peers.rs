@@ -12,9 +12,10 @@
 //!   the tracer's scratch reused, as a game re-tracing its level does), on one
 //!   thread (the ratio) and on every core (`Tracer::with_threads(0)`); and on one
 //!   thread into an `Outlines` kept from the rep before (`outlines_into`): its
-//!   memory is written already, where a fresh output's is touched for the first
-//!   time (on the project's machines that costs about 0.6 ms per MB, half the
-//!   checkerboard's time);
+//!   memory is written already, where a fresh output's may be touched for the
+//!   first time (on the project's machines that costs about 0.6 ms per MB: half
+//!   the checkerboard's time when it is traced alone; less in this process,
+//!   where the allocator often hands back memory just freed);
 //! - imageproc 0.27 `find_contours` (Suzuki–Abe, every boundary pixel) on a copy of the
 //!   grid framed by one empty pixel, so that borders touching the map's edge are found;
 //! - x_overlay 0.1: union (`OverlayRule::Subject`, non-zero) of one rectangle per row
