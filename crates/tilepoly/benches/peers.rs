@@ -14,8 +14,8 @@
 //!   thread into an `Outlines` kept from the rep before (`outlines_into`): its
 //!   memory is written already, where a fresh output's may be touched for the
 //!   first time (on the project's machines that costs about 0.6 ms per MB: half
-//!   the checkerboard's time when it is traced alone; less in this process,
-//!   where the allocator often hands back memory just freed);
+//!   the checkerboard's time when it is traced alone; mostly less in this
+//!   process, for a reason not found: see the README, "Speed");
 //! - imageproc 0.27 `find_contours` (Suzuki–Abe, every boundary pixel) on a copy of the
 //!   grid framed by one empty pixel, so that borders touching the map's edge are found;
 //! - x_overlay 0.1: union (`OverlayRule::Subject`, non-zero) of one rectangle per row
