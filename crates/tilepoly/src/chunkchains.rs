@@ -447,7 +447,8 @@ fn sweep<const FOUR: bool>(s: &mut Scratch, w: u32, h: u32) -> usize {
             len,
             pending: NONE,
         };
-        sweep_row::<FOUR>(&mut cx, above, below, nwords);
+        // (A chunk's rows are a few vertices each: the jump per cell code.)
+        sweep_row::<FOUR, false>(&mut cx, above, below, nwords);
         len = cx.len;
     }
     len as usize

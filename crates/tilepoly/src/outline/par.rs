@@ -28,7 +28,7 @@
 //!    into place.
 
 use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
-use super::scan::{count_row, sweep_row, BandLinks, Ctx, NONE};
+use super::scan::{count_row, sweep_row, table_pays, BandLinks, Ctx, NONE};
 use super::window::{join_walk, walk_top, Sink, View, Walked, Windows, JOINED};
 use crate::{Grid, Outlines, Point};
 
@@ -328,6 +328,7 @@ fn sweep_band<const FOUR: bool>(
     };
     let mut windows = Windows::new(base, band.y0);
     let mut len = base;
+    let mut last_start = base;
     for y in band.y0..band.y1 {
         band.row_start.push(len);
         let quiet = y > band.y0 && band.row_start[band.row_start.len() - 2] == len;
@@ -350,7 +351,12 @@ fn sweep_band<const FOUR: bool>(
             len,
             pending: NONE,
         };
-        sweep_row::<FOUR>(&mut cx, above, below, nwords);
+        if table_pays(len - last_start, w) {
+            sweep_row::<FOUR, true>(&mut cx, above, below, nwords);
+        } else {
+            sweep_row::<FOUR, false>(&mut cx, above, below, nwords);
+        }
+        last_start = len;
         len = cx.len;
         if let Some((from, to)) = windows.after_row(len, y, band.links.tops.len()) {
             walk_tops(band, pos, next, pinch, len, from, to);

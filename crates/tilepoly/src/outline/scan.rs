@@ -102,6 +102,9 @@ impl Trace {
         zero_row.clear();
         zero_row.resize(wpr, 0);
 
+        // Where the last swept row's nodes start: its count picks the next
+        // row's sweep (`table_pays`).
+        let mut last_start = 0u32;
         for y in 0..=h {
             self.row_start.push(self.len as u32);
             // Two equal cell rows have no vertex between them (c = a, d = b):
@@ -159,7 +162,12 @@ impl Trace {
                 len: self.len as u32,
                 pending: NONE,
             };
-            sweep_row::<FOUR>(&mut cx, above, below, nwords);
+            if table_pays(cx.len - last_start, w) {
+                sweep_row::<FOUR, true>(&mut cx, above, below, nwords);
+            } else {
+                sweep_row::<FOUR, false>(&mut cx, above, below, nwords);
+            }
+            last_start = self.len as u32;
             self.len = cx.len as usize;
             after(self, y);
         }
@@ -169,9 +177,11 @@ impl Trace {
 }
 
 /// One lattice row of a sweep: the vertices between the cell rows `above`
-/// and `below`, a word at a time, handed to `cx` in x order.
+/// and `below`, a word at a time, handed to `cx` in x order. `TABLE`: the
+/// corners' edges come from [`CORNERS`] rather than a jump per cell code,
+/// for rows dense with vertices of every kind ([`table_pays`]).
 #[inline(always)]
-pub(crate) fn sweep_row<const FOUR: bool>(
+pub(crate) fn sweep_row<const FOUR: bool, const TABLE: bool>(
     cx: &mut Ctx,
     above: &[u64],
     below: &[u64],
@@ -204,6 +214,15 @@ pub(crate) fn sweep_row<const FOUR: bool>(
             // a != b (running up if b is solid), else down; one on the left
             // if a != c (running right if c is solid), else on the right.
             //                          UP     UP_OUT LEFT   LEFT_IN CAND
+            if TABLE {
+                match code {
+                    0b1001 => cx.pinch::<FOUR, true>(x),
+                    0b0110 => cx.pinch::<FOUR, false>(x),
+                    0b0111 => cx.corner::<false, false, false, false, true>(x),
+                    _ => cx.corner_of(x, CORNERS[code as usize]),
+                }
+                continue;
+            }
             match code {
                 0b0001 => cx.corner::<true, false, true, false, false>(x),
                 0b0010 => cx.corner::<true, true, false, false, false>(x),
@@ -218,6 +237,36 @@ pub(crate) fn sweep_row<const FOUR: bool>(
             }
         }
     }
+}
+
+/// A corner's edges by cell code: up (`C_UP`, running up if `C_UP_OUT`),
+/// else down; on the left (`C_LEFT`, running right if `C_LEFT_IN`), else on
+/// the right; as the `corner` calls of [`sweep_row`] say, for the corners
+/// without a hole candidate.
+const C_UP: u8 = 1;
+const C_UP_OUT: u8 = 2;
+const C_LEFT: u8 = 4;
+const C_LEFT_IN: u8 = 8;
+const CORNERS: [u8; 16] = {
+    let mut t = [0u8; 16];
+    t[0b0001] = C_UP | C_LEFT;
+    t[0b0010] = C_UP | C_UP_OUT;
+    t[0b0100] = C_LEFT | C_LEFT_IN;
+    t[0b1011] = C_LEFT;
+    t[0b1101] = C_UP;
+    t[0b1110] = C_UP | C_UP_OUT | C_LEFT | C_LEFT_IN;
+    t
+};
+
+/// Whether the next row is swept with [`CORNERS`] (`sweep_row`'s `TABLE`),
+/// given the nodes the row before made on a `width`-cell map: on rows with
+/// a node every fourth cell or more (noise has 3 in 4), the jump per cell
+/// code mispredicted about once a vertex, and the table is faster (4096²
+/// noise 404 → 380 ms); on sparser rows (caves: 1 in 6) the jump is
+/// predicted and cheaper (caves 70 → 72 ms with the table everywhere).
+#[inline]
+pub(crate) fn table_pays(row_nodes: u32, width: u32) -> bool {
+    row_nodes as u64 * 4 >= width as u64
 }
 
 /// The number of nodes lattice row `y` makes between the cell rows `above`
@@ -341,6 +390,37 @@ impl Ctx<'_> {
             self.pending = n;
         }
         if self.band && !UP && !LEFT {
+            self.links.tops.push(n);
+        }
+    }
+
+    /// [`Ctx::corner`] with its edges from [`CORNERS`] at run time and
+    /// without a candidate: each link is written, to the slot after n (no
+    /// node yet: a sweep has room for a row's nodes past the last, and a
+    /// band's share a slot past its own; that node's own links overwrite it)
+    /// where the corner has no such edge, and `open` and `pending` chosen.
+    #[inline(always)]
+    fn corner_of(&mut self, x: u32, f: u8) {
+        let n = self.new_node(x);
+        let (up, left) = (f & C_UP != 0, f & C_LEFT != 0);
+        let spare = n + 1;
+        let m = self.open[x as usize];
+        let mut up_src = if f & C_UP_OUT != 0 { n } else { m };
+        let up_dst = if f & C_UP_OUT != 0 { m } else { n };
+        if self.band && up && m == NONE {
+            self.links.dangling.push((x, n, f & C_UP_OUT != 0));
+            up_src = spare;
+        }
+        let up_src = if up { up_src } else { spare };
+        self.next[(up_src - self.base) as usize] = up_dst;
+        let p = self.pending;
+        let left_src = if f & C_LEFT_IN != 0 { p } else { n };
+        let left_dst = if f & C_LEFT_IN != 0 { n } else { p };
+        let left_src = if left { left_src } else { spare };
+        self.next[(left_src - self.base) as usize] = left_dst;
+        self.open[x as usize] = if up { m } else { n };
+        self.pending = if left { p } else { n };
+        if self.band && !up && !left {
             self.links.tops.push(n);
         }
     }
