@@ -177,9 +177,10 @@ impl Trace {
 }
 
 /// One lattice row of a sweep: the vertices between the cell rows `above`
-/// and `below`, a word at a time, handed to `cx` in x order. `TABLE`: the
-/// corners' edges come from [`CORNERS`] rather than a jump per cell code,
-/// for rows dense with vertices of every kind ([`table_pays`]).
+/// and `below`, a word at a time, handed to `cx` in x order. `TABLE`: most
+/// corners' edges are worked out from the cell bits ([`Ctx::corner_of`])
+/// rather than by a jump per cell code, for rows dense with vertices of
+/// every kind ([`table_pays`]).
 #[inline(always)]
 pub(crate) fn sweep_row<const FOUR: bool, const TABLE: bool>(
     cx: &mut Ctx,
@@ -213,16 +214,16 @@ pub(crate) fn sweep_row<const FOUR: bool, const TABLE: bool>(
             // Cells a = 1, b = 2, c = 4, d = 8. A node has an edge up if
             // a != b (running up if b is solid), else down; one on the left
             // if a != c (running right if c is solid), else on the right.
-            //                          UP     UP_OUT LEFT   LEFT_IN CAND
             if TABLE {
                 match code {
                     0b1001 => cx.pinch::<FOUR, true>(x),
                     0b0110 => cx.pinch::<FOUR, false>(x),
                     0b0111 => cx.corner::<false, false, false, false, true>(x),
-                    _ => cx.corner_of(x, CORNERS[code as usize]),
+                    _ => cx.corner_of(x, code),
                 }
                 continue;
             }
+            //                          UP     UP_OUT LEFT   LEFT_IN CAND
             match code {
                 0b0001 => cx.corner::<true, false, true, false, false>(x),
                 0b0010 => cx.corner::<true, true, false, false, false>(x),
@@ -239,31 +240,12 @@ pub(crate) fn sweep_row<const FOUR: bool, const TABLE: bool>(
     }
 }
 
-/// A corner's edges by cell code: up (`C_UP`, running up if `C_UP_OUT`),
-/// else down; on the left (`C_LEFT`, running right if `C_LEFT_IN`), else on
-/// the right; as the `corner` calls of [`sweep_row`] say, for the corners
-/// without a hole candidate.
-const C_UP: u8 = 1;
-const C_UP_OUT: u8 = 2;
-const C_LEFT: u8 = 4;
-const C_LEFT_IN: u8 = 8;
-const CORNERS: [u8; 16] = {
-    let mut t = [0u8; 16];
-    t[0b0001] = C_UP | C_LEFT;
-    t[0b0010] = C_UP | C_UP_OUT;
-    t[0b0100] = C_LEFT | C_LEFT_IN;
-    t[0b1011] = C_LEFT;
-    t[0b1101] = C_UP;
-    t[0b1110] = C_UP | C_UP_OUT | C_LEFT | C_LEFT_IN;
-    t
-};
-
-/// Whether the next row is swept with [`CORNERS`] (`sweep_row`'s `TABLE`),
+/// Whether the next row's corners are worked out (`sweep_row`'s `TABLE`),
 /// given the nodes the row before made on a `width`-cell map: on rows with
 /// a node every fourth cell or more (noise has 3 in 4), the jump per cell
-/// code mispredicted about once a vertex, and the table is faster (4096²
-/// noise 404 → 380 ms); on sparser rows (caves: 1 in 6) the jump is
-/// predicted and cheaper (caves 70 → 72 ms with the table everywhere).
+/// code mispredicted about once a vertex, and working them out is faster
+/// (4096² noise 404 → 380 ms); on sparser rows (caves: 1 in 6) the jump is
+/// predicted and cheaper (caves 70 → 72 ms worked out everywhere).
 #[inline]
 pub(crate) fn table_pays(row_nodes: u32, width: u32) -> bool {
     row_nodes as u64 * 4 >= width as u64
@@ -394,28 +376,30 @@ impl Ctx<'_> {
         }
     }
 
-    /// [`Ctx::corner`] with its edges from [`CORNERS`] at run time and
-    /// without a candidate: each link is written, to the slot after n (no
-    /// node yet: a sweep has room for a row's nodes past the last, and a
-    /// band's share a slot past its own; that node's own links overwrite it)
-    /// where the corner has no such edge, and `open` and `pending` chosen.
+    /// [`Ctx::corner`] for a corner without a hole candidate, its edges
+    /// worked out from its cell `code` at run time (by the rule in
+    /// [`sweep_row`]): each link is written, to the slot after n (no node
+    /// yet: a sweep has room for a row's nodes past the last, and a band's
+    /// share a slot past its own; that node's own links overwrite it) where
+    /// the corner has no such edge, and `open` and `pending` chosen.
     #[inline(always)]
-    fn corner_of(&mut self, x: u32, f: u8) {
+    fn corner_of(&mut self, x: u32, code: u64) {
         let n = self.new_node(x);
-        let (up, left) = (f & C_UP != 0, f & C_LEFT != 0);
+        let (a, b, c) = (code & 1, code >> 1 & 1, code >> 2 & 1);
+        let (up, up_out, left, left_in) = (a != b, b == 1, a != c, c == 1);
         let spare = n + 1;
         let m = self.open[x as usize];
-        let mut up_src = if f & C_UP_OUT != 0 { n } else { m };
-        let up_dst = if f & C_UP_OUT != 0 { m } else { n };
+        let mut up_src = if up_out { n } else { m };
+        let up_dst = if up_out { m } else { n };
         if self.band && up && m == NONE {
-            self.links.dangling.push((x, n, f & C_UP_OUT != 0));
+            self.links.dangling.push((x, n, up_out));
             up_src = spare;
         }
         let up_src = if up { up_src } else { spare };
         self.next[(up_src - self.base) as usize] = up_dst;
         let p = self.pending;
-        let left_src = if f & C_LEFT_IN != 0 { p } else { n };
-        let left_dst = if f & C_LEFT_IN != 0 { n } else { p };
+        let left_src = if left_in { p } else { n };
+        let left_dst = if left_in { n } else { p };
         let left_src = if left { left_src } else { spare };
         self.next[(left_src - self.base) as usize] = left_dst;
         self.open[x as usize] = if up { m } else { n };
