@@ -23,9 +23,21 @@ use crate::outline::assemble::{walk_ring, VISITED};
 use crate::outline::scan::{sweep_row, BandLinks, Ctx, NONE};
 use crate::{Grid, Point};
 
+/// The runs of `points` that `ends` cut it into (each end from the first
+/// point, as [`FlatChains`] and [`Arena`] keep them), with each end's flag.
+pub(crate) fn runs<'a>(
+    points: &'a [Point],
+    ends: &'a [(u32, bool)],
+) -> impl ExactSizeIterator<Item = (&'a [Point], bool)> + 'a {
+    ends.iter().enumerate().map(move |(k, &(e, flag))| {
+        let s = if k == 0 { 0 } else { ends[k - 1].0 as usize };
+        (&points[s..e as usize], flag)
+    })
+}
+
 /// A chunk's chains in flat buffers, reused from chunk to chunk: what an
 /// update builds before it knows whether the chunk changed.
-#[derive(Default, Debug)]
+#[derive(Clone, Default, Debug, PartialEq, Eq)]
 pub(crate) struct FlatChains {
     pub points: Vec<Point>,
     /// Per chain: where its points end, and whether it is closed.
@@ -45,14 +57,7 @@ impl FlatChains {
 
     #[cfg(test)]
     pub fn chains(&self) -> impl ExactSizeIterator<Item = (&[Point], bool)> + '_ {
-        self.ends.iter().enumerate().map(|(i, &(e, closed))| {
-            let s = if i == 0 {
-                0
-            } else {
-                self.ends[i - 1].0 as usize
-            };
-            (&self.points[s..e as usize], closed)
-        })
+        runs(&self.points, &self.ends)
     }
 }
 
@@ -118,13 +123,8 @@ impl Arena {
     /// Chunk `c`'s chains: points, closed.
     #[cfg(test)]
     pub fn chains(&self, c: usize) -> impl ExactSizeIterator<Item = (&[Point], bool)> + '_ {
-        let span = self.spans[c];
-        let ends = &self.ends[span.ends..span.ends + span.chains as usize];
-        let points = &self.points[span.points..];
-        ends.iter().enumerate().map(move |(k, &(e, closed))| {
-            let s = if k == 0 { 0 } else { ends[k - 1].0 as usize };
-            (&points[s..e as usize], closed)
-        })
+        let (points, ends) = self.runs(c);
+        runs(points, ends)
     }
 
     /// Chunk `c`'s points and its chains' ends in them (from its first

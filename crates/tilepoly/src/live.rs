@@ -13,7 +13,7 @@
 //!   the polygon. Chains keep only the outline's own edges (the cut along a
 //!   chunk's border is left out), so nothing snags where chunks meet.
 
-use crate::chunkchains::FlatChains;
+use crate::chunkchains::{runs, FlatChains};
 use crate::geom::FlatRings;
 use crate::splice::{self, Windows};
 use crate::{
@@ -313,22 +313,12 @@ impl<'a> ChunkColliders<'a> {
     }
 }
 
-/// The runs of `points` that `ends` cut it into, with each end's flag.
-fn runs<'a>(
-    points: &'a [Point],
-    ends: &'a [(u32, bool)],
-) -> impl ExactSizeIterator<Item = (&'a [Point], bool)> + 'a {
-    ends.iter().enumerate().map(move |(k, &(e, flag))| {
-        let s = if k == 0 { 0 } else { ends[k - 1].0 as usize };
-        (&points[s..e as usize], flag)
-    })
-}
-
-/// One chunk's chains or pieces, owned (`Colliders::ChunkPieces`' store).
+/// One chunk's chains or pieces, owned (`Colliders::ChunkPieces`' store):
+/// the flat buffers a chunk's chains are built in, and which of the two
+/// they hold.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub(crate) struct ChunkBuf {
-    points: Vec<Point>,
-    ends: Vec<(u32, bool)>,
+    runs: FlatChains,
     pieces: bool,
 }
 
@@ -337,19 +327,14 @@ impl ChunkBuf {
         ChunkColliders {
             chunk,
             cells,
-            points: &self.points,
-            ends: &self.ends,
+            points: &self.runs.points,
+            ends: &self.runs.ends,
             pieces: self.pieces,
         }
     }
 
     fn is_empty(&self) -> bool {
-        self.ends.is_empty()
-    }
-
-    fn push(&mut self, ring: impl IntoIterator<Item = Point>, closed: bool) {
-        self.points.extend(ring);
-        self.ends.push((self.points.len() as u32, closed));
+        self.runs.ends.is_empty()
     }
 }
 
@@ -990,8 +975,8 @@ impl LiveMap {
         output += self.arena.iter().map(|a| a.memory()).sum::<usize>()
             + self.chunks.capacity() * size_of::<ChunkBuf>();
         for c in &self.chunks {
-            output += c.points.capacity() * size_of::<Point>()
-                + c.ends.capacity() * size_of::<(u32, bool)>();
+            output += c.runs.points.capacity() * size_of::<Point>()
+                + c.runs.ends.capacity() * size_of::<(u32, bool)>();
         }
         Memory {
             grid,
@@ -1560,7 +1545,8 @@ impl LiveMap {
                 out.pieces = mode.is_pieces();
                 for r in geometry.rings() {
                     let ring = r.iter().map(|&p| Point::new(p.x + off.x, p.y + off.y));
-                    out.push(ring, !out.pieces);
+                    out.runs.points.extend(ring);
+                    out.runs.end(!out.pieces);
                 }
             }
         }
