@@ -49,7 +49,10 @@ const MIN_NODES: u64 = 1;
 /// 0.75, caves 0.18): there the work is mostly streaming memory, which
 /// scales poorly on the project's 2-core machine (`benches/growth.rs`'s copy
 /// line: 0.75–1.43×), while the bands' extra pass over the output costs; a
-/// banded checkerboard measured slower than one thread.
+/// banded checkerboard measured slower than one thread, and once outlines
+/// without holes kept no polygon lists, 121 against 130 ms (reused output,
+/// one run each): not worth the bands' own copy of every point (268 MB
+/// more on a 4096² checkerboard).
 #[cfg(not(test))]
 const MAX_NODES_PER_CELL: u64 = 1;
 #[cfg(test)]
