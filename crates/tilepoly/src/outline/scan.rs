@@ -243,9 +243,11 @@ pub(crate) fn sweep_row<const FOUR: bool, const TABLE: bool>(
 /// Whether the next row's corners are worked out (`sweep_row`'s `TABLE`),
 /// given the nodes the row before made on a `width`-cell map: on rows with
 /// a node every fourth cell or more (noise has 3 in 4), the jump per cell
-/// code mispredicted about once a vertex, and working them out is faster
-/// (4096² noise 404 → 380 ms); on sparser rows (caves: 1 in 6) the jump is
-/// predicted and cheaper (caves 70 → 72 ms worked out everywhere).
+/// code mispredicted about once a vertex, and working them out is faster;
+/// on sparser rows (caves: 1 in 6) the jump is predicted and cheaper.
+/// Worked out on every row: noise 4096² 404 → 380 ms, caves 70 → 72 ms;
+/// with this switch: noise 1024² 14.5 → 12.5 ms, 4096² 266 → 258 ms, caves
+/// and checkerboard unchanged (alternating builds, one session each).
 #[inline]
 pub(crate) fn table_pays(row_nodes: u32, width: u32) -> bool {
     row_nodes as u64 * 4 >= width as u64
