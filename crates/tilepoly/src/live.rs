@@ -1120,10 +1120,61 @@ impl LiveMap {
                 (1, 1),
             ],
         };
-        // Per edited cell, the polygons it touches: those holding it or a cell
-        // next to it (by the connectivity), as of the last update.
         let mut cells: Vec<(u32, u32)> = self.pending.keys().copied().collect();
         cells.sort_unstable();
+        // A lone cell (none of its neighbours by the connectivity solid or
+        // edited) is a polygon of its own, the unit square, before or after
+        // its edit: it is added or removed without a trace, and taken out of
+        // the edits first, so that what follows sees it as done (as if an
+        // update of it alone had come before). A block placed in the air or
+        // knocked out of it, and most of a batch of random edits on an open map.
+        let mut lone_removed: Vec<PolygonId> = Vec::new();
+        let mut lone_added: Vec<(PolygonId, Polygon)> = Vec::new();
+        cells.retain(|&(y, x)| {
+            let lone = neighbours[1..].iter().all(|&(dx, dy)| {
+                let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                let edited =
+                    || nx >= 0 && ny >= 0 && self.pending.contains_key(&(ny as u32, nx as u32));
+                !self.grid.get_i(nx, ny) && !edited()
+            });
+            if !lone {
+                return true;
+            }
+            if self.grid.get(x, y) {
+                let (x, y) = (x as i32, y as i32);
+                let square = vec![
+                    Point::new(x, y),
+                    Point::new(x + 1, y),
+                    Point::new(x + 1, y + 1),
+                    Point::new(x, y + 1),
+                ];
+                let mut flat = FlatRings::empty();
+                flat.push_ring(square.iter().copied());
+                let id = self.insert(flat);
+                lone_added.push((
+                    id,
+                    Polygon {
+                        outer: square,
+                        holes: Vec::new(),
+                    },
+                ));
+            } else {
+                // Its polygon was the square, whose first vertex is the cell's corner.
+                let slot = *self
+                    .order
+                    .get(&(y as i32, x as i32))
+                    .expect("a lone solid cell is a polygon");
+                lone_removed.push(self.remove(slot));
+            }
+            false
+        });
+        self.pending.retain(|k, _| cells.binary_search(k).is_ok());
+        if cells.is_empty() {
+            merge_lone(changes, lone_removed, lone_added);
+            return;
+        }
+        // Per edited cell, the polygons it touches: those holding it or a cell
+        // next to it (by the connectivity), as of the last update.
         let mut touches: Vec<Vec<u32>> = Vec::with_capacity(cells.len());
         for &(y, x) in &cells {
             let mut t = Vec::new();
@@ -1163,7 +1214,9 @@ impl LiveMap {
             .map(|(g, l)| l.as_ref().map_or(cells_in(g.window), Windows::area))
             .sum();
         if whole_trace_pays(covered, self.grid.width(), self.grid.height()) {
+            // The lone squares are live already: the comparison keeps them.
             self.rebuild(changes);
+            merge_lone(changes, lone_removed, lone_added);
             return;
         }
         // Every polygon of the new grid made of a group's touched polygons'
@@ -1222,6 +1275,7 @@ impl LiveMap {
             let id = self.insert_owned(&polygon);
             changes.added.push((id, polygon));
         }
+        merge_lone(changes, lone_removed, lone_added);
     }
 
     /// Re-makes the polygons with a cell in `windows` and the `touched` ones
@@ -1553,6 +1607,32 @@ impl LiveMap {
         self.window = window;
         out
     }
+}
+
+/// Adds the lone cells' changes ([`LiveMap::update_polygons`]) to `changes`,
+/// keeping `removed` sorted and `added` in canonical order.
+fn merge_lone(changes: &mut Changes, removed: Vec<PolygonId>, added: Vec<(PolygonId, Polygon)>) {
+    if !removed.is_empty() {
+        changes.removed.extend(removed);
+        changes.removed.sort_unstable();
+    }
+    if added.is_empty() {
+        return;
+    }
+    if changes.added.is_empty() {
+        changes.added = added;
+        return;
+    }
+    let first = |p: &(PolygonId, Polygon)| p.1.outer[0].yx();
+    let old = std::mem::take(&mut changes.added);
+    let mut lone = added.into_iter().peekable();
+    for p in old {
+        while lone.peek().is_some_and(|q| first(q) < first(&p)) {
+            changes.added.extend(lone.next());
+        }
+        changes.added.push(p);
+    }
+    changes.added.extend(lone);
 }
 
 /// The number of cells in a box `[x0, y0, x1, y1]` (ends exclusive).

@@ -59,6 +59,19 @@ fn check_update(
         }
     }
     let changes = live.update();
+    // Removed ids ascending, added polygons in canonical order (by first vertex).
+    assert!(
+        changes.removed.windows(2).all(|w| w[0] < w[1]),
+        "removed not sorted"
+    );
+    let first = |p: &Polygon| (p.outer[0].y, p.outer[0].x);
+    assert!(
+        changes
+            .added
+            .windows(2)
+            .all(|w| first(&w[0].1) < first(&w[1].1)),
+        "added not in canonical order"
+    );
     let now: Vec<(PolygonId, Polygon)> = live
         .polygons()
         .map(|(id, p)| (id, p.to_polygon()))
@@ -264,9 +277,11 @@ fn edit(w: u32, h: u32) -> impl Strategy<Value = Edit> {
 }
 
 fn map_and_script() -> impl Strategy<Value = (Grid, Vec<Vec<Edit>>)> {
-    (1..24u32, 1..24u32).prop_flat_map(|(w, h)| {
+    // Half solid, or sparse: there most edits are lone cells (a polygon of
+    // their own before or after), which an update adds or removes directly.
+    (1..24u32, 1..24u32, prop_oneof![Just(0.5), Just(0.1)]).prop_flat_map(|(w, h, density)| {
         (
-            proptest::collection::vec(any::<bool>(), (w * h) as usize)
+            proptest::collection::vec(proptest::bool::weighted(density), (w * h) as usize)
                 .prop_map(move |cells| Grid::from_bools(w, h, &cells).unwrap()),
             proptest::collection::vec(proptest::collection::vec(edit(w, h), 1..6), 1..8),
         )
