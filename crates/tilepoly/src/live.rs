@@ -24,6 +24,10 @@ use std::collections::hash_map::Entry;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt;
 
+/// A hash map with a fast fixed-seed hasher (foldhash): keys are cells and
+/// ids, and the same input gives the same map.
+type FastMap<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
+
 /// A live polygon's name: stable while no edit touches the polygon, never
 /// reused within one [`LiveMap`]'s life.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -603,7 +607,7 @@ pub struct LiveMap {
     grid: Grid,
     options: LiveOptions,
     /// Cells changed since the last update: (y, x) → value at the last update.
-    pending: HashMap<(u32, u32), bool>,
+    pending: FastMap<(u32, u32), bool>,
     next_id: u64,
     /// More cells edited since the last update than it remembers one by one.
     overflow: bool,
@@ -613,7 +617,7 @@ pub struct LiveMap {
     /// First vertex (y, x) → slot: the canonical order.
     order: BTreeMap<(i32, i32), u32>,
     /// Id → slot.
-    by_id: HashMap<PolygonId, u32>,
+    by_id: FastMap<PolygonId, u32>,
     /// Per bucket of `BUCKET²` cells (row-major), the slots of the polygons
     /// whose bounding box meets it.
     buckets: Vec<Vec<u32>>,
@@ -662,13 +666,13 @@ impl LiveMap {
             wide: Vec::new(),
             grid,
             options,
-            pending: HashMap::new(),
+            pending: FastMap::default(),
             next_id: 0,
             overflow: false,
             slots: Vec::new(),
             free: Vec::new(),
             order: BTreeMap::new(),
-            by_id: HashMap::new(),
+            by_id: FastMap::default(),
             chunks: Vec::new(),
             arena: Vec::new(),
             chunks_x,
