@@ -1144,24 +1144,22 @@ impl LiveMap {
             if !lone {
                 return true;
             }
+            // No neighbour of a lone cell is edited, so no other cell's test
+            // looks it up: it leaves the edits at once.
+            self.pending.remove(&(y, x));
             if self.grid.get(x, y) {
                 let (x, y) = (x as i32, y as i32);
-                let square = vec![
-                    Point::new(x, y),
-                    Point::new(x + 1, y),
-                    Point::new(x + 1, y + 1),
-                    Point::new(x, y + 1),
-                ];
-                let mut flat = FlatRings::empty();
-                flat.push_ring(square.iter().copied());
-                let id = self.insert(flat);
-                lone_added.push((
-                    id,
-                    Polygon {
-                        outer: square,
-                        holes: Vec::new(),
-                    },
-                ));
+                let square = Polygon {
+                    outer: vec![
+                        Point::new(x, y),
+                        Point::new(x + 1, y),
+                        Point::new(x + 1, y + 1),
+                        Point::new(x, y + 1),
+                    ],
+                    holes: Vec::new(),
+                };
+                let id = self.insert_owned(&square);
+                lone_added.push((id, square));
             } else {
                 // Its polygon was the square, whose first vertex is the cell's corner.
                 let slot = *self
@@ -1172,7 +1170,6 @@ impl LiveMap {
             }
             false
         });
-        self.pending.retain(|k, _| cells.binary_search(k).is_ok());
         if cells.is_empty() {
             merge_lone(changes, lone_removed, lone_added);
             return;
