@@ -507,6 +507,24 @@ pub mod internals {
         crate::shapes::union(shaped, &full, connectivity).outlines
     }
 
+    /// [`crate::shaped_outlines`] by its one sweep alone (`shapesweep.rs`),
+    /// or `None` where it leaves the map to the splice.
+    pub fn shaped_outlines_swept(shaped: &crate::ShapedGrid) -> Option<Outlines> {
+        if shaped.num_shaped() == 0 {
+            return None;
+        }
+        crate::Tracer::new().shaped_swept(shaped)
+    }
+
+    /// [`crate::shaped_outlines`] without its one sweep: the splice of the
+    /// full cells' outlines (`cellunion.rs`), or the general union.
+    pub fn shaped_outlines_spliced(
+        shaped: &crate::ShapedGrid,
+        options: &OutlineOptions,
+    ) -> Outlines {
+        crate::Tracer::new().shaped_spliced(shaped, options)
+    }
+
     /// [`crate::shaped_outlines`] through i_overlay over every touched
     /// polygon and shape, never cell by cell (the differential reference).
     pub fn shaped_outlines_general(

@@ -11,6 +11,7 @@ mod live;
 mod outline;
 mod pieces;
 mod shapes;
+mod shapesweep;
 mod splice;
 mod transform;
 

@@ -519,17 +519,68 @@ pub fn shaped_outlines(shaped: &ShapedGrid, options: &OutlineOptions) -> Outline
 impl Tracer {
     /// As [`shaped_outlines`], reusing this tracer's buffers.
     pub fn shaped_outlines(&mut self, shaped: &ShapedGrid, options: &OutlineOptions) -> Outlines {
-        let full = self.outlines(&shaped.grid, options);
         if shaped.num_shaped() == 0 {
-            return full;
+            return self.outlines(&shaped.grid, options);
         }
         let mut cells = shaped.cells.clone();
         cells.sort_unstable();
         cells.dedup();
-        if let Some(local) = cell_contained(shaped, &cells) {
+        let local = cell_contained(shaped, &cells);
+        let placed = local.as_ref().map(|_| partial_cells(&shaped.grid, &cells));
+        if let (Some(local), Some(placed), Connectivity::Four) =
+            (&local, &placed, options.connectivity)
+        {
+            // One sweep over cells and shapes (`shapesweep.rs`).
+            let swept =
+                crate::shapesweep::trace(&shaped.grid, placed, local, SUBTILE, &mut self.sweep);
+            if let Some(out) = swept {
+                return out;
+            }
+        }
+        self.spliced(shaped, options, local, placed)
+    }
+
+    /// [`Tracer::shaped_outlines`] by the one sweep of `shapesweep.rs`
+    /// alone: `None` where it would leave the map to the splice (shapes not
+    /// all in their cells, 8-connectivity, or an inconsistency).
+    pub(crate) fn shaped_swept(&mut self, shaped: &ShapedGrid) -> Option<Outlines> {
+        let mut cells = shaped.cells.clone();
+        cells.sort_unstable();
+        cells.dedup();
+        let local = cell_contained(shaped, &cells)?;
+        let placed = partial_cells(&shaped.grid, &cells);
+        crate::shapesweep::trace(&shaped.grid, &placed, &local, SUBTILE, &mut self.sweep)
+    }
+
+    /// [`Tracer::shaped_outlines`] without the one sweep: the splice of
+    /// `cellunion.rs` (or the general union).
+    pub(crate) fn shaped_spliced(
+        &mut self,
+        shaped: &ShapedGrid,
+        options: &OutlineOptions,
+    ) -> Outlines {
+        if shaped.num_shaped() == 0 {
+            return self.outlines(&shaped.grid, options);
+        }
+        let mut cells = shaped.cells.clone();
+        cells.sort_unstable();
+        cells.dedup();
+        let local = cell_contained(shaped, &cells);
+        let placed = local.as_ref().map(|_| partial_cells(&shaped.grid, &cells));
+        self.spliced(shaped, options, local, placed)
+    }
+
+    fn spliced(
+        &mut self,
+        shaped: &ShapedGrid,
+        options: &OutlineOptions,
+        local: Option<Vec<Poly>>,
+        placed: Option<Vec<crate::cellunion::Cell>>,
+    ) -> Outlines {
+        let full = self.outlines(&shaped.grid, options);
+        if let (Some(local), Some(placed)) = (local, placed) {
             // Only the outlines: no polygon labels, the polygons a shape
             // meets found along their rings.
-            let placed = partial_cells(&shaped.grid, &cells);
             let cu = crate::cellunion::union(
                 &shaped.grid,
                 &full,

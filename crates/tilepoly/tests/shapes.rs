@@ -505,6 +505,28 @@ fn check_modes(
     Ok(())
 }
 
+/// The one sweep (4-connectivity: it must take every such map, none left
+/// to the splice) and the splice of the full cells' outlines both give
+/// `general`, i_overlay's union.
+fn same_three_ways(m: &ShapedGrid, conn: Connectivity, general: &Outlines) -> Result<(), String> {
+    let spliced = tilepoly::internals::shaped_outlines_spliced(m, &four().with_connectivity(conn));
+    if &spliced != general {
+        return Err("the splice differs from the general union".into());
+    }
+    if conn == Connectivity::Four && m.num_shaped() > 0 {
+        match tilepoly::internals::shaped_outlines_swept(m) {
+            None => {
+                return Err("the sweep left a map of cell-contained shapes to the splice".into())
+            }
+            Some(swept) if &swept != general => {
+                return Err(format!("the sweep differs: {swept:?}\nagainst {general:?}"))
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -520,6 +542,7 @@ proptest! {
         // Cell by cell and through i_overlay over everything: the same rings.
         let general = tilepoly::internals::shaped_outlines_general(&m, &four().with_connectivity(conn));
         prop_assert_eq!(&out, &general);
+        prop_assert_eq!(same_three_ways(&m, conn, &general), Ok(()));
         prop_assert_eq!(check_modes(w, &shapes, &m, conn, &out), Ok(()));
     }
 }
@@ -725,6 +748,7 @@ proptest! {
         let out = shaped_outlines(&m, &four().with_connectivity(conn));
         let general = tilepoly::internals::shaped_outlines_general(&m, &four().with_connectivity(conn));
         prop_assert_eq!(&out, &general);
+        prop_assert_eq!(same_three_ways(&m, conn, &general), Ok(()));
         // (The area checks sum the rings: only without overlapping pairs.)
         if m.num_shaped() == 0 || shapes.iter().flatten().any(|s| s.rings().len() > 1) {
             return Ok(());

@@ -82,6 +82,8 @@ pub struct Tracer {
     pub(crate) bridge: crate::bridge::Scratch,
     /// The cell-by-cell union of shapes (`shaped_outlines`).
     pub(crate) shapes: crate::cellunion::Scratch,
+    /// The one-sweep trace of shaped maps (`shaped_outlines`, 4-connectivity).
+    pub(crate) sweep: crate::shapesweep::Scratch,
     /// Threads for [`Tracer::outlines`]; 0 and 1 are one.
     threads: usize,
     par: par::Scratch,

@@ -1,0 +1,1492 @@
+//! Shaped maps in one sweep: the union of full cells and cell-contained
+//! shapes traced the way the tracer traces whole cells (the contract:
+//! `docs/shapes.md`, "The union"), for 4-connectivity.
+//!
+//! The sweep goes down the lattice rows as `outline/scan.rs` does, a word of
+//! cells at a time, and makes the vertices of the whole cells from their bits.
+//! The lattice points that are a corner of a shaped cell, the points of a
+//! shape on a cell's top or bottom side, and (between two lattice rows) the
+//! points of a shape on a cell's left or right side or inside it, are
+//! resolved from the cells around them instead: along each of the point's
+//! sides the boundary is where exactly one of the two cells covers the side
+//! next to the point (a full cell all of it, a shape its edges on that side),
+//! and a shape's other edges at the point are boundary too. Each way in is
+//! paired with the first way out clockwise from it (solid that meets at a
+//! point stays apart, as the tracer's 4-connected pinches do), one node per
+//! pair. Nodes link as the tracer's do: an edge along a lattice row to the
+//! node left open in that row, one along a lattice column to the node left
+//! open in that column, and a shape's own edge to the node at its other end
+//! once both are made. Nodes are made in (y, x) order, so the walk meets
+//! every ring first at its smallest vertex, and rings come out in canonical
+//! order; a ring that passes a point twice is split there, as the tracer's
+//! walk splits its pinches. A hole's polygon is that of the first boundary
+//! a ray to the left from its first vertex meets (its witness, found during
+//! the sweep, through the shaped cells too). Collinear points are dropped
+//! last, except where two rings of one polygon touch.
+//!
+//! It gives what the splice of `cellunion.rs` gives, ring for ring (the
+//! shape tests run both, and i_overlay), without tracing the full cells
+//! first and cutting and relinking their rings. Whatever it cannot vouch for
+//! (an inconsistency that would be a bug) makes it return `None`, and the
+//! caller takes the splice.
+
+use crate::cellunion::{cw_cmp, Cell, Poly};
+use crate::geom::{FlatRings, Source};
+use crate::grid::run_start_in;
+use crate::{Grid, Outlines, Point};
+
+const NONE: u32 = u32::MAX;
+const VISITED: u32 = 1 << 31;
+
+/// A shape's edge at one of its vertices that does not lie along a side of
+/// its cell: the direction to its other end, whether it leaves the vertex,
+/// and its index among the shape's free edges.
+#[derive(Clone, Copy, Debug)]
+struct Arm {
+    dx: i32,
+    dy: i32,
+    out: bool,
+    edge: u32,
+}
+
+/// One palette shape, taken apart for the sweep (local coordinates, 0..=u).
+#[derive(Default, Debug)]
+struct Kit {
+    /// Per side (0 left, 1 right, 2 top, 3 bottom), the spans `(lo, hi)`
+    /// along it (y for left and right, x for top and bottom) of the shape's
+    /// edges on it.
+    cov: [Vec<(i32, i32)>; 4],
+    /// Bit `2s`: side s covered just after its start; `2s + 1`: just before its end.
+    ends: u8,
+    /// Per corner (`dx + 2dy`: top-left, top-right, bottom-left, bottom-right), its arms.
+    corner: [Vec<Arm>; 4],
+    /// Per side, its vertices strictly between its ends, by position, with their arms.
+    side: [Vec<(i32, Vec<Arm>)>; 4],
+    /// Vertices strictly inside the cell, by (y, x), with their arms.
+    inner: Vec<(Point, Vec<Arm>)>,
+    /// The free edges: from, to.
+    free: Vec<(Point, Point)>,
+}
+
+fn covers_before(spans: &[(i32, i32)], t: i32) -> bool {
+    spans.iter().any(|&(lo, hi)| lo < t && t <= hi)
+}
+
+fn covers_after(spans: &[(i32, i32)], t: i32) -> bool {
+    spans.iter().any(|&(lo, hi)| lo <= t && t < hi)
+}
+
+impl Kit {
+    fn new(rings: &[Vec<Point>], u: i32) -> Kit {
+        let mut kit = Kit::default();
+        // Where each vertex is: 0..4 a corner, 4 + side, or 8 inside; with
+        // its position along the side, or its point.
+        let place = |p: Point| -> (u8, i32) {
+            let (on_x, on_y) = (p.x == 0 || p.x == u, p.y == 0 || p.y == u);
+            if on_x && on_y {
+                ((p.x == u) as u8 + 2 * (p.y == u) as u8, 0)
+            } else if on_x {
+                (4 + (p.x == u) as u8, p.y)
+            } else if on_y {
+                (6 + (p.y == u) as u8, p.x)
+            } else {
+                (8, 0)
+            }
+        };
+        let mut at: Vec<(Point, Option<Arm>)> = Vec::new();
+        for ring in rings {
+            let n = ring.len();
+            for i in 0..n {
+                let (a, b) = (ring[i], ring[if i + 1 == n { 0 } else { i + 1 }]);
+                at.push((a, None));
+                let side = if a.x == b.x && (a.x == 0 || a.x == u) {
+                    Some(((a.x == u) as usize, a.y.min(b.y), a.y.max(b.y)))
+                } else if a.y == b.y && (a.y == 0 || a.y == u) {
+                    Some((2 + (a.y == u) as usize, a.x.min(b.x), a.x.max(b.x)))
+                } else {
+                    None
+                };
+                if let Some((s, lo, hi)) = side {
+                    kit.cov[s].push((lo, hi));
+                    continue;
+                }
+                let edge = kit.free.len() as u32;
+                kit.free.push((a, b));
+                let (dx, dy) = (b.x - a.x, b.y - a.y);
+                at.push((
+                    a,
+                    Some(Arm {
+                        dx,
+                        dy,
+                        out: true,
+                        edge,
+                    }),
+                ));
+                at.push((
+                    b,
+                    Some(Arm {
+                        dx: -dx,
+                        dy: -dy,
+                        out: false,
+                        edge,
+                    }),
+                ));
+            }
+        }
+        at.sort_by_key(|t| t.0.yx());
+        for (p, arm) in at {
+            let (k, t) = place(p);
+            let arms: &mut Vec<Arm> = match k {
+                0..=3 => &mut kit.corner[k as usize],
+                4..=7 => {
+                    let list = &mut kit.side[k as usize - 4];
+                    if list.last().map(|e| e.0) != Some(t) {
+                        list.push((t, Vec::new()));
+                    }
+                    &mut list.last_mut().expect("just pushed").1
+                }
+                _ => {
+                    if kit.inner.last().map(|e| e.0) != Some(p) {
+                        kit.inner.push((p, Vec::new()));
+                    }
+                    &mut kit.inner.last_mut().expect("just pushed").1
+                }
+            };
+            arms.extend(arm);
+        }
+        // Sides 0 and 1 run along y, sorted above by (y, x): in order of t.
+        // Sides 2 and 3 run along x at one y: sorted too.
+        for s in 0..4 {
+            if covers_after(&kit.cov[s], 0) {
+                kit.ends |= 1 << (2 * s);
+            }
+            if covers_before(&kit.cov[s], u) {
+                kit.ends |= 1 << (2 * s + 1);
+            }
+        }
+        kit
+    }
+}
+
+/// The sweep's buffers, kept between calls by a [`crate::Tracer`].
+#[derive(Debug)]
+pub(crate) struct Scratch {
+    shaped: Grid,
+    pos: Vec<Point>,
+    next: Vec<u32>,
+    multi: Vec<bool>,
+    cand: Vec<u32>,
+    mcand: Vec<(u32, i64, i64, u32)>,
+    open: Vec<u32>,
+    slots: Vec<u32>,
+    slot_base: Vec<u32>,
+    row_start: Vec<u32>,
+    band: Vec<(Point, u32)>,
+    stack: Vec<u32>,
+    points: Vec<Point>,
+    pnode: Vec<u32>,
+    starts: Vec<u32>,
+    first: Vec<u32>,
+}
+
+impl Default for Scratch {
+    fn default() -> Scratch {
+        Scratch {
+            shaped: Grid::new(0, 0).expect("an empty grid"),
+            pos: Vec::new(),
+            next: Vec::new(),
+            multi: Vec::new(),
+            cand: Vec::new(),
+            mcand: Vec::new(),
+            open: Vec::new(),
+            slots: Vec::new(),
+            slot_base: Vec::new(),
+            row_start: Vec::new(),
+            band: Vec::new(),
+            stack: Vec::new(),
+            points: Vec::new(),
+            pnode: Vec::new(),
+            starts: Vec::new(),
+            first: Vec::new(),
+        }
+    }
+}
+
+/// What a cell is.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Kind {
+    Empty,
+    Full,
+    /// Index into the shaped cells.
+    Shape(u32),
+}
+
+/// How an arm of a point links.
+#[derive(Clone, Copy, Debug)]
+enum Via {
+    /// Along the lattice row, to the left: the row's open node.
+    Left,
+    /// Along the row, to the right: leaves the point open in the row.
+    Right,
+    /// Along the lattice column, up: the column's open node.
+    Up,
+    /// Down the column: leaves the point open in the column.
+    Down,
+    /// A shape's own edge: its slot.
+    Free(u32),
+}
+
+#[derive(Clone, Copy, Debug)]
+struct A {
+    dx: i64,
+    dy: i64,
+    out: bool,
+    via: Via,
+}
+
+/// Where the ray to the left from a point starts: entering cell `cx` from
+/// its right side, or inside it at local `x`; at local height `h` of the
+/// cell row.
+#[derive(Clone, Copy)]
+struct Ray {
+    cx: i64,
+    from: Option<i32>,
+    h: i32,
+}
+
+struct Sweep<'a> {
+    grid: &'a Grid,
+    shaped: &'a Grid,
+    cells: &'a [Cell],
+    row_start: &'a [u32],
+    kits: &'a [Kit],
+    slot_base: &'a [u32],
+    u: i32,
+    k: u32,
+    y: u32,
+    pending: u32,
+    ok: bool,
+    pos: &'a mut Vec<Point>,
+    next: &'a mut Vec<u32>,
+    multi: &'a mut Vec<bool>,
+    cand: &'a mut Vec<u32>,
+    /// At points of several nodes, where the walk may swap their ways out
+    /// to split a ring: (the point's first node, a way out, the witness of
+    /// a hole leaving by it).
+    mcand: &'a mut Vec<(u32, i64, i64, u32)>,
+    open: &'a mut [u32],
+    slots: &'a mut [u32],
+    arms: Vec<A>,
+    made: Vec<u32>,
+    /// The first shaped cell of the cell row above (0) and below (1) this
+    /// lattice row not left of the point at hand.
+    cur: [usize; 2],
+    /// Nodes made where the ring goes straight on (dropped at the end).
+    straight: u32,
+}
+
+impl<'a> Sweep<'a> {
+    fn kind(&self, x: i64, y: i64) -> Kind {
+        if self.grid.get_i(x, y) {
+            return Kind::Full;
+        }
+        if !self.shaped.get_i(x, y) {
+            return Kind::Empty;
+        }
+        let (a, b) = (
+            self.row_start[y as usize] as usize,
+            self.row_start[y as usize + 1] as usize,
+        );
+        let row = &self.cells[a..b];
+        let i = row.partition_point(|c| (c.0 as i64) < x);
+        debug_assert_eq!(row[i].0 as i64, x);
+        Kind::Shape((a + i) as u32)
+    }
+
+    /// The cell at column `x` of the cell row above (`which` 0) or below
+    /// (1) this lattice row, from its bits; the shaped cell found by the
+    /// row's cursor (points come in x order).
+    #[inline(always)]
+    fn kind_at(&mut self, which: usize, x: i64, full: u64, shaped: u64) -> Kind {
+        if full != 0 {
+            return Kind::Full;
+        }
+        if shaped == 0 {
+            return Kind::Empty;
+        }
+        let mut c = self.cur[which];
+        while (self.cells[c].0 as i64) < x {
+            c += 1;
+        }
+        self.cur[which] = c;
+        debug_assert_eq!(self.cells[c].0 as i64, x);
+        Kind::Shape(c as u32)
+    }
+
+    fn kit(&self, i: u32) -> &Kit {
+        &self.kits[self.cells[i as usize].2 as usize]
+    }
+
+    fn ends(&self, k: Kind) -> u8 {
+        match k {
+            Kind::Empty => 0,
+            Kind::Full => 0xFF,
+            Kind::Shape(i) => self.kit(i).ends,
+        }
+    }
+
+    /// Whether cell `k` covers its side `s` just before (or after) `t`.
+    fn covers(&self, k: Kind, s: usize, t: i32, after: bool) -> bool {
+        match k {
+            Kind::Empty => false,
+            Kind::Full => true,
+            Kind::Shape(i) => {
+                let spans = &self.kit(i).cov[s];
+                if after {
+                    covers_after(spans, t)
+                } else {
+                    covers_before(spans, t)
+                }
+            }
+        }
+    }
+
+    fn node(&mut self, p: Point, multi: bool) -> u32 {
+        let n = self.pos.len() as u32;
+        self.pos.push(p);
+        self.next.push(NONE);
+        self.multi.push(multi);
+        self.cand.push(NONE);
+        n
+    }
+
+    fn set_next(&mut self, src: u32, dst: u32) {
+        if src == NONE || dst == NONE {
+            self.ok = false;
+            return;
+        }
+        self.next[src as usize] = dst;
+    }
+
+    /// The free arms of shaped cell `k` (if shaped) in `arms`, as `A`s.
+    fn push_free(&mut self, k: Kind, arms: &[Arm]) {
+        if let Kind::Shape(i) = k {
+            let base = self.slot_base[i as usize];
+            self.arms.extend(arms.iter().map(|a| A {
+                dx: a.dx as i64,
+                dy: a.dy as i64,
+                out: a.out,
+                via: Via::Free(base + a.edge),
+            }));
+        }
+    }
+
+    /// Pairs the arms gathered in `self.arms` at `p` into nodes and links
+    /// them; `col` is the lattice column of `p` (for `Up` and `Down`);
+    /// `ray` where a hole's witness ray starts from it.
+    /// Links node `n` by arm `a` (`col`: the point's lattice column).
+    #[inline(always)]
+    fn link_arm(&mut self, n: u32, a: A, col: u32) {
+        match a.via {
+            Via::Left => {
+                let q = self.pending;
+                if a.out {
+                    self.set_next(n, q)
+                } else {
+                    self.set_next(q, n)
+                }
+            }
+            Via::Up => {
+                let q = self.open[col as usize];
+                if a.out {
+                    self.set_next(n, q)
+                } else {
+                    self.set_next(q, n)
+                }
+            }
+            Via::Free(s) => {
+                let q = self.slots[s as usize];
+                if q == NONE {
+                    self.slots[s as usize] = n;
+                } else if a.out {
+                    self.set_next(n, q)
+                } else {
+                    self.set_next(q, n)
+                }
+            }
+            Via::Right => self.pending = n,
+            Via::Down => self.open[col as usize] = n,
+        }
+    }
+
+    fn resolve(&mut self, p: Point, col: u32, ray: Ray) {
+        if self.arms.len() == 2 {
+            // One way in, one out (most points): one node.
+            let (a0, a1) = (self.arms[0], self.arms[1]);
+            self.arms.clear();
+            if a0.out == a1.out {
+                self.ok = false;
+                return;
+            }
+            let (i, o) = if a0.out { (a1, a0) } else { (a0, a1) };
+            // Straight on along the row or the column: no vertex, the open
+            // node stays open.
+            if matches!(
+                (i.via, o.via),
+                (Via::Left, Via::Right)
+                    | (Via::Right, Via::Left)
+                    | (Via::Up, Via::Down)
+                    | (Via::Down, Via::Up)
+            ) {
+                return;
+            }
+            let n = self.node(p, false);
+            if i.dx as i128 * o.dy as i128 == i.dy as i128 * o.dx as i128 {
+                // Straight on (a shape's edges in line across a side): the
+                // last pass drops it.
+                self.straight += 1;
+            }
+            // What reads the row's or column's open node before what sets it.
+            let sets = |a: &A| matches!(a.via, Via::Right | Via::Down);
+            let (first, second) = if sets(&i) { (o, i) } else { (i, o) };
+            self.link_arm(n, first, col);
+            self.link_arm(n, second, col);
+            let after = |d: (i64, i64)| d.1 > 0 || (d.1 == 0 && d.0 > 0);
+            let (pd, nd) = ((i.dx, i.dy), (o.dx, o.dy));
+            if after(pd) && after(nd) && pd.0 as i128 * nd.1 as i128 > pd.1 as i128 * nd.0 as i128 {
+                let w = self.witness(ray, p);
+                if w == NONE {
+                    self.ok = false;
+                }
+                self.cand[n as usize] = w;
+            }
+            return;
+        }
+        let arms = std::mem::take(&mut self.arms);
+        let ins = arms.iter().filter(|a| !a.out).count();
+        if ins * 2 != arms.len() {
+            self.ok = false;
+        }
+        if ins == 0 || !self.ok {
+            self.arms = arms;
+            self.arms.clear();
+            return;
+        }
+        let multi = ins > 1;
+        let dir = |a: &A| (a.dx, a.dy);
+        // Per arm, the node of its pair.
+        self.made.clear();
+        self.made.resize(arms.len(), NONE);
+        let mut pairs: [(usize, usize); 8] = [(0, 0); 8];
+        let mut np = 0;
+        for (i, a) in arms.iter().enumerate() {
+            if a.out {
+                continue;
+            }
+            let o = if !multi {
+                arms.iter().position(|b| b.out).expect("one way out")
+            } else {
+                let mut best = usize::MAX;
+                for (j, b) in arms.iter().enumerate() {
+                    if b.out
+                        && (best == usize::MAX || cw_cmp(dir(a), dir(b), dir(&arms[best])).is_lt())
+                    {
+                        best = j;
+                    }
+                }
+                best
+            };
+            if self.made[o] != NONE || np == pairs.len() {
+                self.ok = false;
+                break;
+            }
+            let n = self.node(p, multi);
+            if a.dx as i128 * arms[o].dy as i128 == a.dy as i128 * arms[o].dx as i128 {
+                self.straight += 1;
+            }
+            self.made[i] = n;
+            self.made[o] = n;
+            pairs[np] = (i, o);
+            np += 1;
+        }
+        if !self.ok {
+            self.arms = arms;
+            self.arms.clear();
+            return;
+        }
+        // Links that read the open nodes first, then those that set them.
+        for pass in 0..2 {
+            for (j, &a) in arms.iter().enumerate() {
+                if matches!(a.via, Via::Right | Via::Down) == (pass == 1) {
+                    self.link_arm(self.made[j], a, col);
+                }
+            }
+        }
+        // Hole candidates: both ways lead after p in (y, x) order, the empty
+        // side between them (a hole's first vertex, if it is its ring's). At
+        // a point of several nodes the walk may give a node another's way
+        // out, so there each way out that can close a hole gets its witness.
+        let after = |d: (i64, i64)| d.1 > 0 || (d.1 == 0 && d.0 > 0);
+        let cross =
+            |a: (i64, i64), b: (i64, i64)| a.0 as i128 * b.1 as i128 - a.1 as i128 * b.0 as i128;
+        let group = self.made.iter().copied().min().unwrap_or(NONE);
+        for (o, b) in arms.iter().enumerate() {
+            let nd = dir(b);
+            if !b.out || !after(nd) {
+                continue;
+            }
+            let hole = if multi {
+                arms.iter()
+                    .any(|a| !a.out && after(dir(a)) && cross(dir(a), nd) > 0)
+            } else {
+                let i = pairs[0].0;
+                after(dir(&arms[i])) && cross(dir(&arms[i]), nd) > 0
+            };
+            if !hole {
+                continue;
+            }
+            // The ray to the left meets another arm here first, if one lies
+            // between the way out and the left (a way in: ways in and out
+            // alternate around a point, and ways in stay with their nodes).
+            let mut first: Option<usize> = None;
+            for (j, c) in arms.iter().enumerate() {
+                let d = dir(c);
+                if d.1 > 0 && cross(nd, d) > 0 && first.is_none_or(|f| cross(d, dir(&arms[f])) > 0)
+                {
+                    first = Some(j);
+                }
+            }
+            let w = match first {
+                Some(j) if !arms[j].out => self.made[j],
+                Some(_) => NONE,
+                None => self.witness(ray, p),
+            };
+            if w == NONE {
+                self.ok = false;
+            }
+            if multi {
+                self.mcand.push((group, nd.0, nd.1, w));
+            } else {
+                let n = self.made[o];
+                self.cand[n as usize] = w;
+            }
+        }
+        self.arms = arms;
+        self.arms.clear();
+    }
+
+    /// The node of the first boundary a ray to the left meets, at height
+    /// `ray.h` (just below) of cell row `self.y` or the band's row, from
+    /// where `ray` says; `v` is the point it leaves from (its own edges are
+    /// not crossings).
+    fn witness(&self, ray: Ray, v: Point) -> u32 {
+        let (u, cy) = (self.u, self.y as i64);
+        let Ray {
+            mut cx,
+            mut from,
+            h,
+        } = ray;
+        loop {
+            if cx < 0 {
+                return NONE;
+            }
+            match self.kind(cx, cy) {
+                Kind::Empty => return NONE,
+                Kind::Full => {
+                    let col = run_start_in(self.grid.row(cy as u32), cx as u32, true) as i64;
+                    if col > 0 {
+                        if let Kind::Shape(i) = self.kind(col - 1, cy) {
+                            if covers_after(&self.kit(i).cov[1], h) {
+                                cx = col - 1;
+                                from = None;
+                                continue;
+                            }
+                        }
+                    }
+                    return self.open[col as usize];
+                }
+                Kind::Shape(i) => {
+                    let kit = self.kit(i);
+                    let o = Point::new((cx as i32) << self.k, (cy as i32) << self.k);
+                    let limit = from.unwrap_or(u) as i128;
+                    // The crossing furthest right left of the limit, as
+                    // (x numerator, slope, denominator).
+                    let mut best: Option<(i128, i128, i128, usize)> = None;
+                    for (e, &(a, b)) in kit.free.iter().enumerate() {
+                        let (p, q) = if a.y <= b.y { (a, b) } else { (b, a) };
+                        if !(p.y <= h && h < q.y) {
+                            continue;
+                        }
+                        let (ga, gb) = (
+                            Point::new(o.x + a.x, o.y + a.y),
+                            Point::new(o.x + b.x, o.y + b.y),
+                        );
+                        if ga == v || gb == v {
+                            continue;
+                        }
+                        let den = (q.y - p.y) as i128;
+                        let num = p.x as i128 * den + (q.x - p.x) as i128 * (h - p.y) as i128;
+                        let slope = (q.x - p.x) as i128;
+                        let left = num < limit * den || (num == limit * den && slope < 0);
+                        if !left {
+                            continue;
+                        }
+                        let further = best.is_none_or(|(bn, bs, bd, _)| {
+                            let (l, r) = (num * bd, bn * den);
+                            l > r || (l == r && slope * bd > bs * den)
+                        });
+                        if further {
+                            best = Some((num, slope, den, e));
+                        }
+                    }
+                    if let Some((.., e)) = best {
+                        return self.slots[(self.slot_base[i as usize] + e as u32) as usize];
+                    }
+                    if cx == 0 {
+                        return self.open[0];
+                    }
+                    let covered = match self.kind(cx - 1, cy) {
+                        Kind::Empty => false,
+                        Kind::Full => true,
+                        Kind::Shape(j) => covers_after(&self.kit(j).cov[1], h),
+                    };
+                    if !covered {
+                        return self.open[cx as usize];
+                    }
+                    cx -= 1;
+                    from = None;
+                }
+            }
+        }
+    }
+
+    /// A lattice point of row `self.y` that is a corner of a shaped cell,
+    /// then the shapes' points along the row up to the next lattice point.
+    /// `code`: the cells' full bits (a = 1, b = 2, c = 4, d = 8), `shp`
+    /// their shaped bits.
+    fn special(&mut self, x: u32, code: u64, shp: u64) {
+        let xi = x as i64;
+        let (ka, kb, kc, kd) = (
+            self.kind_at(0, xi - 1, code & 1, shp & 1),
+            self.kind_at(0, xi, code & 2, shp & 2),
+            self.kind_at(1, xi - 1, code & 4, shp & 4),
+            self.kind_at(1, xi, code & 8, shp & 8),
+        );
+        let (ea, eb, ec, ed) = (self.ends(ka), self.ends(kb), self.ends(kc), self.ends(kd));
+        let bit = |e: u8, s: u32, hi: u32| e >> (2 * s + hi) & 1 == 1;
+        let (a, c) = (bit(ea, 3, 1), bit(ec, 2, 1));
+        if a != c {
+            self.arms.push(A {
+                dx: -1,
+                dy: 0,
+                out: a,
+                via: Via::Left,
+            });
+        }
+        let (b, d) = (bit(eb, 3, 0), bit(ed, 2, 0));
+        if b != d {
+            self.arms.push(A {
+                dx: 1,
+                dy: 0,
+                out: d,
+                via: Via::Right,
+            });
+        }
+        let (au, bu) = (bit(ea, 1, 1), bit(eb, 0, 1));
+        if au != bu {
+            self.arms.push(A {
+                dx: 0,
+                dy: -1,
+                out: bu,
+                via: Via::Up,
+            });
+        }
+        let (cd, dd) = (bit(ec, 1, 0), bit(ed, 0, 0));
+        if cd != dd {
+            self.arms.push(A {
+                dx: 0,
+                dy: 1,
+                out: cd,
+                via: Via::Down,
+            });
+        }
+        let kits = self.kits;
+        let cells = self.cells;
+        let corner_arms = |k: Kind, c: usize| -> &[Arm] {
+            match k {
+                Kind::Shape(i) => &kits[cells[i as usize].2 as usize].corner[c],
+                _ => &[],
+            }
+        };
+        if shp & 1 != 0 {
+            self.push_free(ka, corner_arms(ka, 3));
+        }
+        if shp & 2 != 0 {
+            self.push_free(kb, corner_arms(kb, 2));
+        }
+        if shp & 4 != 0 {
+            self.push_free(kc, corner_arms(kc, 1));
+        }
+        if shp & 8 != 0 {
+            self.push_free(kd, corner_arms(kd, 0));
+        }
+        let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
+        let ray = Ray {
+            cx: xi - 1,
+            from: None,
+            h: 0,
+        };
+        self.resolve(p, x, ray);
+        if shp & 10 == 0 {
+            return;
+        }
+        // The shapes' points on the side from x to x + 1 of this row.
+        let side_pts = |k: Kind, s: usize| -> &[(i32, Vec<Arm>)] {
+            match k {
+                Kind::Shape(i) => &kits[cells[i as usize].2 as usize].side[s],
+                _ => &[],
+            }
+        };
+        let (above, below) = (side_pts(kb, 3), side_pts(kd, 2));
+        let (mut i, mut j) = (0, 0);
+        while i < above.len() || j < below.len() {
+            let t = match (above.get(i), below.get(j)) {
+                (Some(p), Some(q)) => p.0.min(q.0),
+                (Some(p), None) => p.0,
+                (None, Some(q)) => q.0,
+                (None, None) => unreachable!(),
+            };
+            let (a, c) = (self.covers(kb, 3, t, false), self.covers(kd, 2, t, false));
+            if a != c {
+                self.arms.push(A {
+                    dx: -1,
+                    dy: 0,
+                    out: a,
+                    via: Via::Left,
+                });
+            }
+            let (b, d) = (self.covers(kb, 3, t, true), self.covers(kd, 2, t, true));
+            if b != d {
+                self.arms.push(A {
+                    dx: 1,
+                    dy: 0,
+                    out: d,
+                    via: Via::Right,
+                });
+            }
+            if above.get(i).is_some_and(|e| e.0 == t) {
+                self.push_free(kb, &above[i].1);
+                i += 1;
+            }
+            if below.get(j).is_some_and(|e| e.0 == t) {
+                self.push_free(kd, &below[j].1);
+                j += 1;
+            }
+            let p = Point::new(((x as i32) << self.k) + t, (self.y as i32) << self.k);
+            let ray = Ray {
+                cx: xi,
+                from: Some(t),
+                h: 0,
+            };
+            self.resolve(p, x, ray);
+        }
+    }
+
+    /// A lattice point of no shaped cell, from the four cells' bits (`code`:
+    /// a = 1, b = 2, c = 4, d = 8), as the tracer's sweep makes it.
+    fn plain(&mut self, x: u32, code: u64) {
+        let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
+        let ray = Ray {
+            cx: x as i64 - 1,
+            from: None,
+            h: 0,
+        };
+        if code == 0b1001 || code == 0b0110 {
+            // A pinch, paired around the solid cells: (up, left) and
+            // (down, right) for a-d; (up, right) and (down, left) for b-c.
+            let ad = code == 0b1001;
+            let n1 = self.node(p, true);
+            let n2 = self.node(p, true);
+            let (left, right) = if ad { (n1, n2) } else { (n2, n1) };
+            if !ad {
+                // The hole below and right leaves downward (by n2's way
+                // out, which the walk gives n1 if it splits a ring here).
+                let w = self.witness(ray, p);
+                if w == NONE {
+                    self.ok = false;
+                }
+                self.mcand.push((n1, 0, 1, w));
+            }
+            let m = self.open[x as usize];
+            if ad {
+                self.set_next(m, n1);
+            } else {
+                self.set_next(n1, m);
+            }
+            let q = self.pending;
+            if ad {
+                self.set_next(left, q);
+            } else {
+                self.set_next(q, left);
+            }
+            self.open[x as usize] = n2;
+            self.pending = right;
+            return;
+        }
+        let n = self.node(p, false);
+        if code == 0b0111 {
+            let w = self.witness(ray, p);
+            if w == NONE {
+                self.ok = false;
+            }
+            self.cand[n as usize] = w;
+        }
+        let (a, b, c) = (code & 1, code >> 1 & 1, code >> 2 & 1);
+        let (up, up_out, left, left_in) = (a != b, b == 1, a != c, c == 1);
+        if up {
+            let m = self.open[x as usize];
+            if up_out {
+                self.set_next(n, m);
+            } else {
+                self.set_next(m, n);
+            }
+        } else {
+            self.open[x as usize] = n;
+        }
+        if left {
+            let q = self.pending;
+            if left_in {
+                self.set_next(q, n);
+            } else {
+                self.set_next(n, q);
+            }
+        } else {
+            self.pending = n;
+        }
+    }
+
+    /// Lattice row `self.y`.
+    fn row(&mut self, zero: &'a [u64]) {
+        let (w, h) = (self.grid.width(), self.grid.height());
+        let y = self.y;
+        let (grid, shaped) = (self.grid, self.shaped);
+        let row = |g: &'a Grid, r: i64| -> &'a [u64] {
+            if r >= 0 && r < h as i64 {
+                g.row(r as u32)
+            } else {
+                zero
+            }
+        };
+        let (above, below) = (row(grid, y as i64 - 1), row(grid, y as i64));
+        let (sa, sb) = (row(shaped, y as i64 - 1), row(shaped, y as i64));
+        let nwords = w as usize / 64 + 1;
+        self.pending = NONE;
+        let rs = |r: i64| {
+            if r >= 0 && r < h as i64 {
+                self.row_start[r as usize] as usize
+            } else {
+                0
+            }
+        };
+        self.cur = [rs(y as i64 - 1), rs(y as i64)];
+        // The four cells' bits at bit i of a word pair: the cells left of
+        // the point come shifted in (`a`, `c`), the ones right of it as they are.
+        let code_at = |a: u64, b: u64, c: u64, d: u64, i: u32| {
+            if i < 63 {
+                (a >> i & 3) | (c >> i & 3) << 2
+            } else {
+                (a >> 63) | (b >> 63) << 1 | (c >> 63) << 2 | (d >> 63) << 3
+            }
+        };
+        let (mut carry_a, mut carry_c) = (0u64, 0u64);
+        let (mut carry_sa, mut carry_sc) = (0u64, 0u64);
+        for kw in 0..nwords {
+            let ra = above.get(kw).copied().unwrap_or(0);
+            let rc = below.get(kw).copied().unwrap_or(0);
+            let (sb, sd) = (
+                sa.get(kw).copied().unwrap_or(0),
+                sb.get(kw).copied().unwrap_or(0),
+            );
+            let (b, d) = (ra, rc);
+            let a = ra << 1 | carry_a;
+            let c = rc << 1 | carry_c;
+            let (s_a, s_c) = (sb << 1 | carry_sa, sd << 1 | carry_sc);
+            let s = s_a | sb | s_c | sd;
+            carry_a = ra >> 63;
+            carry_c = rc >> 63;
+            carry_sa = sb >> 63;
+            carry_sc = sd >> 63;
+            let (uu, vv, hl) = (a ^ b, c ^ d, a ^ c);
+            let verts = (uu ^ vv) | (uu & vv & hl);
+            let mut all = verts | s;
+            while all != 0 {
+                let i = all.trailing_zeros();
+                all &= all - 1;
+                let x = kw as u32 * 64 + i;
+                if x > w {
+                    break;
+                }
+                let code = code_at(a, b, c, d, i);
+                if s >> i & 1 == 1 {
+                    self.special(x, code, code_at(s_a, sb, s_c, sd, i));
+                } else {
+                    self.plain(x, code);
+                }
+            }
+        }
+    }
+
+    /// The points of the shapes of cell row `self.y` between its lattice
+    /// rows, in (y, x) order: on their left and right sides, and inside.
+    fn band(&mut self, band: &mut Vec<(Point, u32)>) {
+        let y = self.y as usize;
+        let (from, to) = (self.row_start[y] as usize, self.row_start[y + 1] as usize);
+        band.clear();
+        let (u, k) = (self.u, self.k);
+        for i in from..to {
+            let (cx, cy, s) = self.cells[i];
+            let kit = &self.kits[s as usize];
+            let o = Point::new((cx as i32) << k, (cy as i32) << k);
+            // Tag: the cell for a point inside it, else NONE (a column point).
+            band.extend(
+                kit.side[0]
+                    .iter()
+                    .map(|e| (Point::new(o.x, o.y + e.0), NONE)),
+            );
+            band.extend(
+                kit.side[1]
+                    .iter()
+                    .map(|e| (Point::new(o.x + u, o.y + e.0), NONE)),
+            );
+            band.extend(
+                kit.inner
+                    .iter()
+                    .map(|e| (Point::new(o.x + e.0.x, o.y + e.0.y), i as u32)),
+            );
+        }
+        if band.is_empty() {
+            return;
+        }
+        band.sort_unstable_by_key(|e| (e.0.y, e.0.x, e.1));
+        band.dedup();
+        let yi = self.y as i64;
+        let kits = self.kits;
+        let cells = self.cells;
+        for &(p, tag) in band.iter() {
+            let t = p.y - ((self.y as i32) << k);
+            if tag != NONE {
+                let (cx, _, s) = cells[tag as usize];
+                let kit = &kits[s as usize];
+                let local = Point::new(p.x - ((cx as i32) << k), t);
+                let e = kit
+                    .inner
+                    .binary_search_by_key(&local.yx(), |e| e.0.yx())
+                    .expect("an inner point");
+                self.push_free(Kind::Shape(tag), &kit.inner[e].1);
+                let ray = Ray {
+                    cx: cx as i64,
+                    from: Some(local.x),
+                    h: t,
+                };
+                self.resolve(p, 0, ray);
+                continue;
+            }
+            let col = (p.x >> k) as u32;
+            let (l, r) = (self.kind(col as i64 - 1, yi), self.kind(col as i64, yi));
+            let (lc, rc) = (self.covers(l, 1, t, false), self.covers(r, 0, t, false));
+            if lc != rc {
+                self.arms.push(A {
+                    dx: 0,
+                    dy: -1,
+                    out: rc,
+                    via: Via::Up,
+                });
+            }
+            let (lc, rc) = (self.covers(l, 1, t, true), self.covers(r, 0, t, true));
+            if lc != rc {
+                self.arms.push(A {
+                    dx: 0,
+                    dy: 1,
+                    out: lc,
+                    via: Via::Down,
+                });
+            }
+            let side_arms = |kd: Kind, s: usize| -> &[Arm] {
+                match kd {
+                    Kind::Shape(i) => {
+                        let list = &kits[cells[i as usize].2 as usize].side[s];
+                        match list.binary_search_by_key(&t, |e| e.0) {
+                            Ok(j) => &list[j].1,
+                            Err(_) => &[],
+                        }
+                    }
+                    _ => &[],
+                }
+            };
+            self.push_free(l, side_arms(l, 1));
+            self.push_free(r, side_arms(r, 0));
+            let ray = Ray {
+                cx: col as i64 - 1,
+                from: None,
+                h: t,
+            };
+            self.resolve(p, col, ray);
+        }
+    }
+}
+
+/// The union of the full cells of `grid` and the shapes `cells` places
+/// ((x, y, shape), sorted by (y, x); `palette` holds each shape's cleaned
+/// rings relative to its cell's top-left corner, within its closed square,
+/// on a lattice of `unit` points per tile; no cell of them is full in
+/// `grid`), 4-connected, in canonical order; `None` if it finds the input
+/// is not what it can trace (the caller then takes the splice).
+pub(crate) fn trace(
+    grid: &Grid,
+    cells: &[Cell],
+    palette: &[Poly],
+    unit: i32,
+    scratch: &mut Scratch,
+) -> Option<Outlines> {
+    let (w, h) = (grid.width(), grid.height());
+    let k = unit.trailing_zeros();
+    let kits: Vec<Kit> = palette.iter().map(|r| Kit::new(r, unit)).collect();
+    let Scratch {
+        shaped,
+        pos,
+        next,
+        multi,
+        cand,
+        mcand,
+        open,
+        slots,
+        slot_base,
+        row_start,
+        band,
+        stack,
+        points,
+        pnode,
+        starts,
+        first,
+    } = scratch;
+    shaped.reset(w, h);
+    row_start.clear();
+    row_start.resize(h as usize + 2, 0);
+    slot_base.clear();
+    let mut total = 0u32;
+    for &(x, y, s) in cells {
+        let _ = shaped.set(x, y, true);
+        row_start[y as usize + 1] += 1;
+        slot_base.push(total);
+        total += kits[s as usize].free.len() as u32;
+    }
+    for r in 0..=h as usize {
+        row_start[r + 1] += row_start[r];
+    }
+    slots.clear();
+    slots.resize(total as usize, NONE);
+    open.clear();
+    open.resize(w as usize + 1, NONE);
+    pos.clear();
+    next.clear();
+    multi.clear();
+    cand.clear();
+    mcand.clear();
+    let zero = vec![0u64; grid.words_per_row()];
+    let mut sw = Sweep {
+        grid,
+        shaped,
+        cells,
+        row_start,
+        kits: &kits,
+        slot_base,
+        u: unit,
+        k,
+        y: 0,
+        pending: NONE,
+        ok: true,
+        pos,
+        next,
+        multi,
+        cand,
+        mcand,
+        open,
+        slots,
+        arms: Vec::new(),
+        made: Vec::new(),
+        cur: [0; 2],
+        straight: 0,
+    };
+    for y in 0..=h {
+        sw.y = y;
+        let busy = |r: i64| {
+            r >= 0 && r < h as i64 && sw.row_start[r as usize] != sw.row_start[r as usize + 1]
+        };
+        // Two equal cell rows without shapes have nothing between them.
+        let quiet = y > 0
+            && y < h
+            && !busy(y as i64 - 1)
+            && !busy(y as i64)
+            && grid.row(y - 1) == grid.row(y);
+        if !quiet {
+            sw.row(&zero);
+        }
+        if y < h && busy(y as i64) {
+            sw.band(band);
+        }
+        if !sw.ok {
+            return None;
+        }
+    }
+    let straight = sw.straight;
+    assemble(
+        grid, k, pos, next, multi, cand, mcand, stack, points, pnode, starts, first, straight,
+    )
+}
+
+/// The swept nodes walked into rings, the holes put in their polygons, the
+/// straight points dropped and the rings in canonical order.
+#[allow(clippy::too_many_arguments)]
+fn assemble(
+    grid: &Grid,
+    k: u32,
+    pos: &[Point],
+    next: &mut [u32],
+    multi: &[bool],
+    cand: &[u32],
+    mcand: &[(u32, i64, i64, u32)],
+    stack: &mut Vec<u32>,
+    points: &mut Vec<Point>,
+    pnode: &mut Vec<u32>,
+    starts: &mut Vec<u32>,
+    first: &mut Vec<u32>,
+    straight: u32,
+) -> Option<Outlines> {
+    let len = pos.len();
+    let line = |a: Point, b: Point, c: Point| {
+        let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
+        let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
+        ux * vy == uy * vx && ux * vx + uy * vy > 0
+    };
+    // The walk: every ring from its smallest node, split where it passes a
+    // point twice (the stretch since the first pass handed back, met again
+    // at its own smallest node), its straight nodes left out (a node of a
+    // point of several nodes only once its polygon is known, below).
+    points.clear();
+    points.resize(len, Point::default());
+    pnode.clear();
+    pnode.resize(len, NONE);
+    starts.clear();
+    starts.push(0);
+    first.clear();
+    // Per point written in this ring, where its node is on `stack`.
+    let mut spos: Vec<u32> = Vec::new();
+    // Straight points of several nodes: (point, ring).
+    let mut mstraight: Vec<(u32, u32)> = Vec::new();
+    let mut kk = 0usize;
+    let mut steps = 0usize;
+    for f in 0..len {
+        if next[f] & VISITED != 0 {
+            continue;
+        }
+        let ring_start = kk;
+        stack.clear();
+        spos.clear();
+        let mut i = f;
+        loop {
+            steps += 1;
+            if steps > 2 * len + 2 || next[i] == NONE {
+                return None;
+            }
+            if multi[i] {
+                let p = pos[i];
+                let mut g = i;
+                while g > 0 && pos[g - 1] == p {
+                    g -= 1;
+                }
+                let mut split = None;
+                while g < len && pos[g] == p {
+                    let ng = next[g];
+                    if g != i && ng & VISITED != 0 && (ng & !VISITED) as usize >= ring_start {
+                        split = Some((ng & !VISITED) as usize);
+                    }
+                    g += 1;
+                }
+                if let Some(at) = split {
+                    // Second pass through this point: the stretch since the
+                    // first becomes a ring of its own, handed back.
+                    let rest = next[i];
+                    let sp = spos[at - ring_start] as usize;
+                    let stretch = &stack[sp + 1..];
+                    if stretch.is_empty() {
+                        return None;
+                    }
+                    for win in stretch.windows(2) {
+                        next[win[0] as usize] = win[1];
+                    }
+                    next[*stretch.last().expect("a stretch") as usize] = i as u32;
+                    next[i] = stretch[0];
+                    kk = at + 1;
+                    spos.truncate(kk - ring_start);
+                    stack.truncate(sp + 1);
+                    i = rest as usize;
+                    if i == f {
+                        break;
+                    }
+                    continue;
+                }
+            }
+            let n = next[i] as usize;
+            let p = pos[i];
+            if i != f && !multi[i] && line(points[kk - 1], p, pos[n]) {
+                // Straight on: not a vertex (its mark names the point before).
+                stack.push(i as u32);
+                next[i] = VISITED | (kk - 1) as u32;
+            } else {
+                spos.push(stack.len() as u32);
+                stack.push(i as u32);
+                points[kk] = p;
+                pnode[kk] = i as u32;
+                next[i] = VISITED | kk as u32;
+                kk += 1;
+            }
+            if n != f && next[n] & VISITED != 0 {
+                return None;
+            }
+            i = n;
+            if i == f {
+                break;
+            }
+        }
+        if kk - ring_start < 3 {
+            return None;
+        }
+        if straight > 0 {
+            let r = first.len() as u32;
+            for j in ring_start..kk {
+                if multi[pnode[j] as usize] {
+                    let a = if j == ring_start { kk - 1 } else { j - 1 };
+                    let c = if j + 1 == kk { ring_start } else { j + 1 };
+                    if line(points[a], points[j], points[c]) {
+                        mstraight.push((j as u32, r));
+                    }
+                }
+            }
+        }
+        starts.push(kk as u32);
+        first.push(f as u32);
+    }
+    let nr = first.len();
+    let ring_of = |slot: u32| (starts.partition_point(|&s| s <= slot) - 1) as u32;
+    // Outer rings turn one way at their first vertex, holes the other; a
+    // hole's polygon is its witness's.
+    let turn = |r: usize| {
+        let (a, b) = (starts[r] as usize, starts[r + 1] as usize);
+        let (p0, p1, pl) = (points[a], points[a + 1], points[b - 1]);
+        let (pv, nv) = (
+            (pl.x as i64 - p0.x as i64, pl.y as i64 - p0.y as i64),
+            (p1.x as i64 - p0.x as i64, p1.y as i64 - p0.y as i64),
+        );
+        (
+            pv.0 as i128 * nv.1 as i128 - pv.1 as i128 * nv.0 as i128,
+            nv,
+        )
+    };
+    let mut parent: Vec<u32> = (0..nr as u32).collect();
+    fn find(parent: &mut [u32], mut r: u32) -> u32 {
+        while parent[r as usize] != r {
+            parent[r as usize] = parent[parent[r as usize] as usize];
+            r = parent[r as usize];
+        }
+        r
+    }
+    let mut outer = vec![false; nr];
+    for r in 0..nr {
+        let (c, nv) = turn(r);
+        if c < 0 {
+            outer[r] = true;
+            continue;
+        }
+        let f = first[r] as usize;
+        let w = if multi[f] {
+            // The point's first node, and the way out the ring leaves by.
+            let mut g = f;
+            while g > 0 && pos[g - 1] == pos[f] {
+                g -= 1;
+            }
+            let from = mcand.partition_point(|e| (e.0 as usize) < g);
+            mcand[from..]
+                .iter()
+                .take_while(|e| e.0 as usize == g)
+                .find(|e| {
+                    e.1 as i128 * nv.1 as i128 == e.2 as i128 * nv.0 as i128
+                        && e.1 * nv.0 + e.2 * nv.1 > 0
+                })
+                .map_or(NONE, |e| e.3)
+        } else {
+            cand[f]
+        };
+        if c == 0 || w == NONE || next[w as usize] & VISITED == 0 {
+            return None;
+        }
+        let wr = ring_of(next[w as usize] & !VISITED);
+        let (a, b) = (find(&mut parent, r as u32), find(&mut parent, wr));
+        parent[a as usize] = b;
+    }
+    // Polygons in the order of their outer rings; each ring's polygon.
+    let mut poly_of_root = vec![NONE; nr];
+    let mut npoly = 0u32;
+    for (r, _) in outer.iter().enumerate().filter(|t| *t.1) {
+        let root = find(&mut parent, r as u32) as usize;
+        if poly_of_root[root] != NONE {
+            return None;
+        }
+        poly_of_root[root] = npoly;
+        npoly += 1;
+    }
+    let mut poly = vec![0u32; nr];
+    for r in 0..nr {
+        let p = poly_of_root[find(&mut parent, r as u32) as usize];
+        if p == NONE {
+            return None;
+        }
+        poly[r] = p;
+    }
+    // A straight point of several nodes stays where another ring of its
+    // polygon passes it too (rings touching there), else it goes.
+    let mut drop: Vec<u32> = Vec::new();
+    for &(j, r) in &mstraight {
+        let n = pnode[j as usize] as usize;
+        let mut g = n;
+        while g > 0 && pos[g - 1] == pos[n] {
+            g -= 1;
+        }
+        let mut touched = false;
+        while g < len && pos[g] == pos[n] {
+            if g != n {
+                let rg = ring_of(next[g] & !VISITED);
+                touched |= poly[rg as usize] == poly[r as usize];
+            }
+            g += 1;
+        }
+        if !touched {
+            drop.push(j);
+        }
+    }
+    if !drop.is_empty() {
+        // Closed up in place, ring by ring.
+        let mut d = 0;
+        let mut wr = 0usize;
+        let mut at = 0usize;
+        for r in 0..nr {
+            let (a, b) = (starts[r] as usize, starts[r + 1] as usize);
+            for j in a..b {
+                if d < drop.len() && drop[d] as usize == j {
+                    d += 1;
+                    continue;
+                }
+                points[wr] = points[j];
+                wr += 1;
+            }
+            starts[r] = at as u32;
+            at = wr;
+        }
+        starts[nr] = wr as u32;
+        kk = wr;
+    }
+    points.truncate(kk);
+    // Rings that start at one point: ordered by their whole rings
+    // (canonical order), rewritten in place.
+    let mut i = 0;
+    let mut tmp: Vec<Point> = Vec::new();
+    let mut order: Vec<u32> = Vec::new();
+    while i < nr {
+        let mut j = i + 1;
+        while j < nr && points[starts[j] as usize] == points[starts[i] as usize] {
+            j += 1;
+        }
+        if j - i > 1 {
+            let ring =
+                |r: u32| &points[starts[r as usize] as usize..starts[r as usize + 1] as usize];
+            order.clear();
+            order.extend(i as u32..j as u32);
+            order.sort_by(|&a, &b| {
+                ring(a)
+                    .iter()
+                    .map(|p| p.yx())
+                    .cmp(ring(b).iter().map(|p| p.yx()))
+            });
+            tmp.clear();
+            let mut ends = Vec::with_capacity(j - i);
+            for &r in &order {
+                tmp.extend_from_slice(ring(r));
+                ends.push(tmp.len() as u32);
+            }
+            let base = starts[i] as usize;
+            points[base..base + tmp.len()].copy_from_slice(&tmp);
+            let (po, pp): (Vec<bool>, Vec<u32>) = order
+                .iter()
+                .map(|&r| (outer[r as usize], poly[r as usize]))
+                .unzip();
+            for (t, r) in (i..j).enumerate() {
+                starts[r + 1] = base as u32 + ends[t];
+                outer[r] = po[t];
+                poly[r] = pp[t];
+            }
+        }
+        i = j;
+    }
+    // Polygons numbered by their outer rings' places; rings grouped by
+    // polygon, outer ring first, holes in order (a stable counting sort).
+    let mut renum = vec![NONE; npoly as usize];
+    let mut n = 0u32;
+    for r in 0..nr {
+        if outer[r] {
+            renum[poly[r] as usize] = n;
+            n += 1;
+        }
+    }
+    let holes = nr != npoly as usize;
+    let (mut polygon_starts, mut polygon_rings) = (Vec::new(), Vec::new());
+    if holes {
+        polygon_starts = vec![0u32; npoly as usize + 1];
+        for r in 0..nr {
+            polygon_starts[renum[poly[r] as usize] as usize + 1] += 1;
+        }
+        for p in 0..npoly as usize {
+            polygon_starts[p + 1] += polygon_starts[p];
+        }
+        // Each polygon's outer ring first (a hole can start where its outer
+        // ring does, and come before it), then its holes.
+        let mut fill = polygon_starts.clone();
+        polygon_rings = vec![0u32; nr];
+        for r in 0..nr {
+            if outer[r] {
+                let p = renum[poly[r] as usize] as usize;
+                polygon_rings[fill[p] as usize] = r as u32;
+                fill[p] += 1;
+            }
+        }
+        for r in 0..nr {
+            if !outer[r] {
+                let p = renum[poly[r] as usize] as usize;
+                polygon_rings[fill[p] as usize] = r as u32;
+                fill[p] += 1;
+            }
+        }
+    }
+    let mut out = Outlines {
+        flat: FlatRings {
+            points: std::mem::take(points),
+            ring_starts: std::mem::take(starts),
+        },
+        polygon_rings,
+        polygon_starts,
+        source: Source {
+            shift: k as u8,
+            ..Source::of(grid, crate::Connectivity::Four)
+        },
+    };
+    out.drop_identity();
+    Some(out)
+}
