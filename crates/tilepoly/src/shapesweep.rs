@@ -36,7 +36,10 @@ use crate::grid::run_start_in;
 use crate::{Grid, Outlines, Point};
 
 const NONE: u32 = u32::MAX;
-const VISITED: u32 = 1 << 31;
+/// A node of a point with several.
+const MULTI: u8 = 1;
+/// A node of one way in and one out in line: no vertex.
+const STRAIGHT: u8 = 2;
 
 /// A shape's edge at one of its vertices that does not lie along a side of
 /// its cell: the direction to its other end, whether it leaves the vertex,
@@ -60,6 +63,10 @@ struct Kit {
     ends: u8,
     /// Per corner (`dx + 2dy`: top-left, top-right, bottom-left, bottom-right), its arms.
     corner: [Vec<Arm>; 4],
+    /// Per corner, what the shape is there to the boundary: [`EMPTY_LIKE`]
+    /// or [`FULL_LIKE`] (no edge of its own there, and neither or both of
+    /// the sides covered next to the corner), else [`SPECIAL`].
+    class: [u8; 4],
     /// Per side, its vertices strictly between its ends, by position, with their arms.
     side: [Vec<(i32, Vec<Arm>)>; 4],
     /// Vertices strictly inside the cell, by (y, x), with their arms.
@@ -164,7 +171,48 @@ impl Kit {
                 kit.ends |= 1 << (2 * s + 1);
             }
         }
+        // The two sides at each corner, and which end of them it is.
+        const AT: [[(usize, u32); 2]; 4] = [
+            [(2, 0), (0, 0)],
+            [(2, 1), (1, 0)],
+            [(0, 1), (3, 0)],
+            [(1, 1), (3, 1)],
+        ];
+        for (c, sides) in AT.iter().enumerate() {
+            let covered = sides.map(|(s, hi)| kit.ends >> (2 * s as u32 + hi) & 1 == 1);
+            kit.class[c] = match (kit.corner[c].is_empty(), covered) {
+                (true, [false, false]) => EMPTY_LIKE,
+                (true, [true, true]) => FULL_LIKE,
+                _ => SPECIAL,
+            };
+        }
         kit
+    }
+}
+
+/// A shape's corner that is, to the boundary, an empty cell's.
+const EMPTY_LIKE: u8 = 0;
+/// A shape's corner that is, to the boundary, a full cell's.
+const FULL_LIKE: u8 = 1;
+/// A shape's corner with an edge of its own, or one side covered.
+const SPECIAL: u8 = 2;
+
+/// Per lattice row, bit words of the shapes around its points (`Sweep::row`).
+#[derive(Default, Debug)]
+pub(crate) struct Words {
+    full: [Vec<u64>; 4],
+    own: [Vec<u64>; 4],
+    sub: Vec<u64>,
+}
+
+impl Words {
+    fn clear(&mut self, n: usize) {
+        for v in self.full.iter_mut().chain(self.own.iter_mut()) {
+            v.clear();
+            v.resize(n, 0);
+        }
+        self.sub.clear();
+        self.sub.resize(n, 0);
     }
 }
 
@@ -174,15 +222,18 @@ pub(crate) struct Scratch {
     shaped: Grid,
     pos: Vec<Point>,
     next: Vec<u32>,
-    multi: Vec<bool>,
-    cand: Vec<u32>,
+    /// Per node: [`MULTI`], [`STRAIGHT`].
+    flags: Vec<u8>,
+    /// (node, witness) of the holes' possible first nodes of one way out, by node.
+    cand: Vec<(u32, u32)>,
     mcand: Vec<(u32, i64, i64, u32)>,
     open: Vec<u32>,
     slots: Vec<u32>,
     slot_base: Vec<u32>,
     row_start: Vec<u32>,
     band: Vec<(Point, u32)>,
-    stack: Vec<u32>,
+    words: Words,
+    seen: Vec<u32>,
     points: Vec<Point>,
     pnode: Vec<u32>,
     starts: Vec<u32>,
@@ -195,7 +246,7 @@ impl Default for Scratch {
             shaped: Grid::new(0, 0).expect("an empty grid"),
             pos: Vec::new(),
             next: Vec::new(),
-            multi: Vec::new(),
+            flags: Vec::new(),
             cand: Vec::new(),
             mcand: Vec::new(),
             open: Vec::new(),
@@ -203,7 +254,8 @@ impl Default for Scratch {
             slot_base: Vec::new(),
             row_start: Vec::new(),
             band: Vec::new(),
-            stack: Vec::new(),
+            words: Words::default(),
+            seen: Vec::new(),
             points: Vec::new(),
             pnode: Vec::new(),
             starts: Vec::new(),
@@ -268,8 +320,8 @@ struct Sweep<'a> {
     ok: bool,
     pos: &'a mut Vec<Point>,
     next: &'a mut Vec<u32>,
-    multi: &'a mut Vec<bool>,
-    cand: &'a mut Vec<u32>,
+    flags: &'a mut Vec<u8>,
+    cand: &'a mut Vec<(u32, u32)>,
     /// At points of several nodes, where the walk may swap their ways out
     /// to split a ring: (the point's first node, a way out, the witness of
     /// a hole leaving by it).
@@ -281,8 +333,6 @@ struct Sweep<'a> {
     /// The first shaped cell of the cell row above (0) and below (1) this
     /// lattice row not left of the point at hand.
     cur: [usize; 2],
-    /// Nodes made where the ring goes straight on (dropped at the end).
-    straight: u32,
 }
 
 impl<'a> Sweep<'a> {
@@ -352,11 +402,11 @@ impl<'a> Sweep<'a> {
     }
 
     fn node(&mut self, p: Point, multi: bool) -> u32 {
+        let flags = if multi { MULTI } else { 0 };
         let n = self.pos.len() as u32;
         self.pos.push(p);
         self.next.push(NONE);
-        self.multi.push(multi);
-        self.cand.push(NONE);
+        self.flags.push(flags);
         n
     }
 
@@ -443,8 +493,8 @@ impl<'a> Sweep<'a> {
             let n = self.node(p, false);
             if i.dx as i128 * o.dy as i128 == i.dy as i128 * o.dx as i128 {
                 // Straight on (a shape's edges in line across a side): the
-                // last pass drops it.
-                self.straight += 1;
+                // walk leaves it out.
+                self.flags[n as usize] |= STRAIGHT;
             }
             // What reads the row's or column's open node before what sets it.
             let sets = |a: &A| matches!(a.via, Via::Right | Via::Down);
@@ -458,7 +508,7 @@ impl<'a> Sweep<'a> {
                 if w == NONE {
                     self.ok = false;
                 }
-                self.cand[n as usize] = w;
+                self.cand.push((n, w));
             }
             return;
         }
@@ -501,9 +551,6 @@ impl<'a> Sweep<'a> {
                 break;
             }
             let n = self.node(p, multi);
-            if a.dx as i128 * arms[o].dy as i128 == a.dy as i128 * arms[o].dx as i128 {
-                self.straight += 1;
-            }
             self.made[i] = n;
             self.made[o] = n;
             pairs[np] = (i, o);
@@ -568,7 +615,7 @@ impl<'a> Sweep<'a> {
                 self.mcand.push((group, nd.0, nd.1, w));
             } else {
                 let n = self.made[o];
-                self.cand[n as usize] = w;
+                self.cand.push((n, w));
             }
         }
         self.arms = arms;
@@ -737,10 +784,17 @@ impl<'a> Sweep<'a> {
             h: 0,
         };
         self.resolve(p, x, ray);
+    }
+
+    /// The shapes' points on the side from x to x + 1 of this row: of the
+    /// cell above (`kb`) on its bottom side, of the one below (`kd`) on its top.
+    fn row_points(&mut self, x: u32, kb: Kind, kd: Kind, shp: u64) {
         if shp & 10 == 0 {
             return;
         }
-        // The shapes' points on the side from x to x + 1 of this row.
+        let xi = x as i64;
+        let kits = self.kits;
+        let cells = self.cells;
         let side_pts = |k: Kind, s: usize| -> &[(i32, Vec<Arm>)] {
             match k {
                 Kind::Shape(i) => &kits[cells[i as usize].2 as usize].side[s],
@@ -839,7 +893,7 @@ impl<'a> Sweep<'a> {
             if w == NONE {
                 self.ok = false;
             }
-            self.cand[n as usize] = w;
+            self.cand.push((n, w));
         }
         let (a, b, c) = (code & 1, code >> 1 & 1, code >> 2 & 1);
         let (up, up_out, left, left_in) = (a != b, b == 1, a != c, c == 1);
@@ -866,7 +920,7 @@ impl<'a> Sweep<'a> {
     }
 
     /// Lattice row `self.y`.
-    fn row(&mut self, zero: &'a [u64]) {
+    fn row(&mut self, zero: &'a [u64], words: &mut Words) {
         let (w, h) = (self.grid.width(), self.grid.height());
         let y = self.y;
         let (grid, shaped) = (self.grid, self.shaped);
@@ -883,42 +937,88 @@ impl<'a> Sweep<'a> {
         self.pending = NONE;
         let rs = |r: i64| {
             if r >= 0 && r < h as i64 {
-                self.row_start[r as usize] as usize
+                (
+                    self.row_start[r as usize] as usize,
+                    self.row_start[r as usize + 1] as usize,
+                )
             } else {
-                0
+                (0, 0)
             }
         };
-        self.cur = [rs(y as i64 - 1), rs(y as i64)];
-        // The four cells' bits at bit i of a word pair: the cells left of
-        // the point come shifted in (`a`, `c`), the ones right of it as they are.
-        let code_at = |a: u64, b: u64, c: u64, d: u64, i: u32| {
-            if i < 63 {
-                (a >> i & 3) | (c >> i & 3) << 2
-            } else {
-                (a >> 63) | (b >> 63) << 1 | (c >> 63) << 2 | (d >> 63) << 3
+        let (up, down) = (rs(y as i64 - 1), rs(y as i64));
+        self.cur = [up.0, down.0];
+        // Per quadrant of a point, the shapes whose corner there is like a
+        // full cell's (`full`) or its own (`own`), and the sides with points
+        // of a shape on them (`sub`): a: the cell up and left of the point,
+        // at its bottom-right corner; b: up and right, bottom-left; c: down
+        // and left, top-right; d: down and right, top-left.
+        let busy = up.0 != up.1 || down.0 != down.1;
+        if busy {
+            words.clear(nwords);
+            for (cells, corners, side) in [(up, [3, 2], 3), (down, [1, 0], 2)] {
+                for i in cells.0..cells.1 {
+                    let (cx, _, sh) = self.cells[i];
+                    let kit = &self.kits[sh as usize];
+                    let (wd, bit) = (cx as usize / 64, 1u64 << (cx % 64));
+                    let q = if side == 3 { 0 } else { 2 };
+                    for (j, &c) in corners.iter().enumerate() {
+                        match kit.class[c] {
+                            FULL_LIKE => words.full[q + j][wd] |= bit,
+                            SPECIAL => words.own[q + j][wd] |= bit,
+                            _ => {}
+                        }
+                    }
+                    if !kit.side[side].is_empty() {
+                        words.sub[wd] |= bit;
+                    }
+                }
             }
-        };
+        }
+        let at = |v: &[u64], k: usize| v.get(k).copied().unwrap_or(0);
+        let bit = |v: u64, i: u32| v >> i & 1;
         let (mut carry_a, mut carry_c) = (0u64, 0u64);
+        let (mut carry_ao, mut carry_co) = (0u64, 0u64);
         let (mut carry_sa, mut carry_sc) = (0u64, 0u64);
         for kw in 0..nwords {
-            let ra = above.get(kw).copied().unwrap_or(0);
-            let rc = below.get(kw).copied().unwrap_or(0);
-            let (sb, sd) = (
-                sa.get(kw).copied().unwrap_or(0),
-                sb.get(kw).copied().unwrap_or(0),
-            );
-            let (b, d) = (ra, rc);
-            let a = ra << 1 | carry_a;
-            let c = rc << 1 | carry_c;
-            let (s_a, s_c) = (sb << 1 | carry_sa, sd << 1 | carry_sc);
-            let s = s_a | sb | s_c | sd;
-            carry_a = ra >> 63;
-            carry_c = rc >> 63;
-            carry_sa = sb >> 63;
-            carry_sc = sd >> 63;
+            let (ra, rc) = (at(above, kw), at(below, kw));
+            let (xa, xb, xc, xd, oa, ob, oc, od, sub) = if busy {
+                (
+                    words.full[0][kw],
+                    words.full[1][kw],
+                    words.full[2][kw],
+                    words.full[3][kw],
+                    words.own[0][kw],
+                    words.own[1][kw],
+                    words.own[2][kw],
+                    words.own[3][kw],
+                    words.sub[kw],
+                )
+            } else {
+                (0, 0, 0, 0, 0, 0, 0, 0, 0)
+            };
+            // Effective cells: whole cells and the shapes' corners like them.
+            let (left_a, left_c) = (ra | xa, rc | xc);
+            let a = left_a << 1 | carry_a;
+            let b = ra | xb;
+            let c = left_c << 1 | carry_c;
+            let d = rc | xd;
+            carry_a = left_a >> 63;
+            carry_c = left_c >> 63;
+            let own = (oa << 1 | carry_ao) | ob | (oc << 1 | carry_co) | od;
+            carry_ao = oa >> 63;
+            carry_co = oc >> 63;
             let (uu, vv, hl) = (a ^ b, c ^ d, a ^ c);
             let verts = (uu ^ vv) | (uu & vv & hl);
-            let mut all = verts | s;
+            let mut all = verts | own | sub;
+            if all == 0 {
+                carry_sa = at(sa, kw) >> 63;
+                carry_sc = at(sb, kw) >> 63;
+                continue;
+            }
+            let (sbw, sdw) = (at(sa, kw), at(sb, kw));
+            let (s_a, s_c) = (sbw << 1 | carry_sa, sdw << 1 | carry_sc);
+            carry_sa = sbw >> 63;
+            carry_sc = sdw >> 63;
             while all != 0 {
                 let i = all.trailing_zeros();
                 all &= all - 1;
@@ -926,14 +1026,34 @@ impl<'a> Sweep<'a> {
                 if x > w {
                     break;
                 }
-                let code = code_at(a, b, c, d, i);
-                if s >> i & 1 == 1 {
-                    self.special(x, code, code_at(s_a, sb, s_c, sd, i));
-                } else {
+                if own >> i & 1 == 1 {
+                    // The cells as they are (whole, shaped or empty).
+                    let code = self.raw_code(above, below, kw, i);
+                    let shp = self.raw_code(sa, sb, kw, i);
+                    self.special(x, code, shp);
+                } else if verts >> i & 1 == 1 {
+                    let code = bit(a, i) | bit(b, i) << 1 | bit(c, i) << 2 | bit(d, i) << 3;
                     self.plain(x, code);
+                }
+                if sub >> i & 1 == 1 {
+                    let code = self.raw_code(above, below, kw, i);
+                    let shp = bit(s_a, i) | bit(sbw, i) << 1 | bit(s_c, i) << 2 | bit(sdw, i) << 3;
+                    let kb = self.kind_at(0, x as i64, code & 2, shp & 2);
+                    let kd = self.kind_at(1, x as i64, code & 8, shp & 8);
+                    self.row_points(x, kb, kd, shp);
                 }
             }
         }
+    }
+
+    /// The four cells' bits around lattice point `64 kw + i` of this row,
+    /// from the rows above and below (a = 1, b = 2, c = 4, d = 8).
+    #[inline(always)]
+    fn raw_code(&self, above: &[u64], below: &[u64], kw: usize, i: u32) -> u64 {
+        let x = kw * 64 + i as usize;
+        let get = |v: &[u64], x: usize| v.get(x / 64).map_or(0, |w| w >> (x % 64) & 1);
+        let left = |v: &[u64]| if x == 0 { 0 } else { get(v, x - 1) };
+        left(above) | get(above, x) << 1 | left(below) << 2 | get(below, x) << 3
     }
 
     /// The points of the shapes of cell row `self.y` between its lattice
@@ -1055,7 +1175,7 @@ pub(crate) fn trace(
         shaped,
         pos,
         next,
-        multi,
+        flags,
         cand,
         mcand,
         open,
@@ -1063,7 +1183,8 @@ pub(crate) fn trace(
         slot_base,
         row_start,
         band,
-        stack,
+        words,
+        seen,
         points,
         pnode,
         starts,
@@ -1089,7 +1210,7 @@ pub(crate) fn trace(
     open.resize(w as usize + 1, NONE);
     pos.clear();
     next.clear();
-    multi.clear();
+    flags.clear();
     cand.clear();
     mcand.clear();
     let zero = vec![0u64; grid.words_per_row()];
@@ -1107,7 +1228,7 @@ pub(crate) fn trace(
         ok: true,
         pos,
         next,
-        multi,
+        flags,
         cand,
         mcand,
         open,
@@ -1115,7 +1236,6 @@ pub(crate) fn trace(
         arms: Vec::new(),
         made: Vec::new(),
         cur: [0; 2],
-        straight: 0,
     };
     for y in 0..=h {
         sw.y = y;
@@ -1129,7 +1249,7 @@ pub(crate) fn trace(
             && !busy(y as i64)
             && grid.row(y - 1) == grid.row(y);
         if !quiet {
-            sw.row(&zero);
+            sw.row(&zero, words);
         }
         if y < h && busy(y as i64) {
             sw.band(band);
@@ -1138,9 +1258,8 @@ pub(crate) fn trace(
             return None;
         }
     }
-    let straight = sw.straight;
     assemble(
-        grid, k, pos, next, multi, cand, mcand, stack, points, pnode, starts, first, straight,
+        grid, k, pos, next, flags, cand, mcand, seen, points, pnode, starts, first,
     )
 }
 
@@ -1152,16 +1271,16 @@ fn assemble(
     k: u32,
     pos: &[Point],
     next: &mut [u32],
-    multi: &[bool],
-    cand: &[u32],
+    flags: &[u8],
+    cand: &[(u32, u32)],
     mcand: &[(u32, i64, i64, u32)],
-    stack: &mut Vec<u32>,
+    seen: &mut Vec<u32>,
     points: &mut Vec<Point>,
     pnode: &mut Vec<u32>,
     starts: &mut Vec<u32>,
     first: &mut Vec<u32>,
-    straight: u32,
 ) -> Option<Outlines> {
+    let multi = |n: usize| flags[n] & MULTI != 0;
     let len = pos.len();
     let line = |a: Point, b: Point, c: Point| {
         let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
@@ -1172,6 +1291,10 @@ fn assemble(
     // point twice (the stretch since the first pass handed back, met again
     // at its own smallest node), its straight nodes left out (a node of a
     // point of several nodes only once its polygon is known, below).
+    // `seen[n]`: the index of n's point in `points` (of the point before it
+    // if n is left out), or NONE.
+    seen.clear();
+    seen.resize(len, NONE);
     points.clear();
     points.resize(len, Point::default());
     pnode.clear();
@@ -1179,26 +1302,25 @@ fn assemble(
     starts.clear();
     starts.push(0);
     first.clear();
-    // Per point written in this ring, where its node is on `stack`.
-    let mut spos: Vec<u32> = Vec::new();
-    // Straight points of several nodes: (point, ring).
+    // Straight points of several nodes: (point, ring); this ring's points of several nodes.
     let mut mstraight: Vec<(u32, u32)> = Vec::new();
+    let mut mwritten: Vec<u32> = Vec::new();
     let mut kk = 0usize;
     let mut steps = 0usize;
     for f in 0..len {
-        if next[f] & VISITED != 0 {
+        if seen[f] != NONE {
             continue;
         }
         let ring_start = kk;
-        stack.clear();
-        spos.clear();
+        mwritten.clear();
         let mut i = f;
         loop {
             steps += 1;
-            if steps > 2 * len + 2 || next[i] == NONE {
+            if steps > 4 * len + 4 || next[i] == NONE {
                 return None;
             }
-            if multi[i] {
+            let fl = flags[i];
+            if fl & MULTI != 0 {
                 let p = pos[i];
                 let mut g = i;
                 while g > 0 && pos[g - 1] == p {
@@ -1206,29 +1328,32 @@ fn assemble(
                 }
                 let mut split = None;
                 while g < len && pos[g] == p {
-                    let ng = next[g];
-                    if g != i && ng & VISITED != 0 && (ng & !VISITED) as usize >= ring_start {
-                        split = Some((ng & !VISITED) as usize);
+                    if g != i && seen[g] != NONE && seen[g] as usize >= ring_start {
+                        split = Some(g);
                     }
                     g += 1;
                 }
-                if let Some(at) = split {
+                if let Some(j) = split {
                     // Second pass through this point: the stretch since the
-                    // first becomes a ring of its own, handed back.
-                    let rest = next[i];
-                    let sp = spos[at - ring_start] as usize;
-                    let stretch = &stack[sp + 1..];
-                    if stretch.is_empty() {
-                        return None;
+                    // first (j's successor on to i) becomes a ring of its
+                    // own, handed back unvisited; the ring goes on from j
+                    // by i's way out.
+                    let at = seen[j] as usize;
+                    next.swap(i, j);
+                    let rest = next[j];
+                    let mut q = next[i] as usize;
+                    while q != i {
+                        seen[q] = NONE;
+                        q = next[q] as usize;
+                        steps += 1;
+                        if steps > 4 * len + 4 {
+                            return None;
+                        }
                     }
-                    for win in stretch.windows(2) {
-                        next[win[0] as usize] = win[1];
-                    }
-                    next[*stretch.last().expect("a stretch") as usize] = i as u32;
-                    next[i] = stretch[0];
                     kk = at + 1;
-                    spos.truncate(kk - ring_start);
-                    stack.truncate(sp + 1);
+                    while mwritten.last().is_some_and(|&m| m as usize >= kk) {
+                        mwritten.pop();
+                    }
                     i = rest as usize;
                     if i == f {
                         break;
@@ -1237,20 +1362,19 @@ fn assemble(
                 }
             }
             let n = next[i] as usize;
-            let p = pos[i];
-            if i != f && !multi[i] && line(points[kk - 1], p, pos[n]) {
-                // Straight on: not a vertex (its mark names the point before).
-                stack.push(i as u32);
-                next[i] = VISITED | (kk - 1) as u32;
+            if fl == STRAIGHT {
+                // Straight on: not a vertex.
+                seen[i] = (kk - 1) as u32;
             } else {
-                spos.push(stack.len() as u32);
-                stack.push(i as u32);
-                points[kk] = p;
+                points[kk] = pos[i];
                 pnode[kk] = i as u32;
-                next[i] = VISITED | kk as u32;
+                if fl & MULTI != 0 {
+                    mwritten.push(kk as u32);
+                }
+                seen[i] = kk as u32;
                 kk += 1;
             }
-            if n != f && next[n] & VISITED != 0 {
+            if n != f && seen[n] != NONE {
                 return None;
             }
             i = n;
@@ -1261,16 +1385,13 @@ fn assemble(
         if kk - ring_start < 3 {
             return None;
         }
-        if straight > 0 {
-            let r = first.len() as u32;
-            for j in ring_start..kk {
-                if multi[pnode[j] as usize] {
-                    let a = if j == ring_start { kk - 1 } else { j - 1 };
-                    let c = if j + 1 == kk { ring_start } else { j + 1 };
-                    if line(points[a], points[j], points[c]) {
-                        mstraight.push((j as u32, r));
-                    }
-                }
+        let r = first.len() as u32;
+        for &j in &mwritten {
+            let j = j as usize;
+            let a = if j == ring_start { kk - 1 } else { j - 1 };
+            let c = if j + 1 == kk { ring_start } else { j + 1 };
+            if line(points[a], points[j], points[c]) {
+                mstraight.push((j as u32, r));
             }
         }
         starts.push(kk as u32);
@@ -1308,7 +1429,7 @@ fn assemble(
             continue;
         }
         let f = first[r] as usize;
-        let w = if multi[f] {
+        let w = if multi(f) {
             // The point's first node, and the way out the ring leaves by.
             let mut g = f;
             while g > 0 && pos[g - 1] == pos[f] {
@@ -1324,12 +1445,13 @@ fn assemble(
                 })
                 .map_or(NONE, |e| e.3)
         } else {
-            cand[f]
+            cand.binary_search_by_key(&(f as u32), |e| e.0)
+                .map_or(NONE, |i| cand[i].1)
         };
-        if c == 0 || w == NONE || next[w as usize] & VISITED == 0 {
+        if c == 0 || w == NONE || seen[w as usize] == NONE {
             return None;
         }
-        let wr = ring_of(next[w as usize] & !VISITED);
+        let wr = ring_of(seen[w as usize]);
         let (a, b) = (find(&mut parent, r as u32), find(&mut parent, wr));
         parent[a as usize] = b;
     }
@@ -1364,7 +1486,7 @@ fn assemble(
         let mut touched = false;
         while g < len && pos[g] == pos[n] {
             if g != n {
-                let rg = ring_of(next[g] & !VISITED);
+                let rg = ring_of(seen[g]);
                 touched |= poly[rg as usize] == poly[r as usize];
             }
             g += 1;
