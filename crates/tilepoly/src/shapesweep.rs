@@ -197,22 +197,48 @@ const FULL_LIKE: u8 = 1;
 /// A shape's corner with an edge of its own, or one side covered.
 const SPECIAL: u8 = 2;
 
+/// A node of the sweep.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Node {
+    p: Point,
+    next: u32,
+    flags: u8,
+}
+
+/// A shape's point between two lattice rows: on a column (`tag` NONE,
+/// with the cells left and right of it) or inside its cell (`tag`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BandPt {
+    p: Point,
+    tag: u32,
+    l: Kind,
+    r: Kind,
+}
+
 /// Per lattice row, bit words of the shapes around its points (`Sweep::row`).
+/// Per word: the quadrants' full-like corners (0..4), their own corners
+/// (4..8), the sides with points (8). Only the words set are cleared.
 #[derive(Default, Debug)]
 pub(crate) struct Words {
-    full: [Vec<u64>; 4],
-    own: [Vec<u64>; 4],
-    sub: Vec<u64>,
+    w: Vec<[u64; 9]>,
+    touched: Vec<usize>,
 }
 
 impl Words {
     fn clear(&mut self, n: usize) {
-        for v in self.full.iter_mut().chain(self.own.iter_mut()) {
-            v.clear();
-            v.resize(n, 0);
+        if self.w.len() < n {
+            self.w.resize(n, [0; 9]);
         }
-        self.sub.clear();
-        self.sub.resize(n, 0);
+        for &t in &self.touched {
+            self.w[t] = [0; 9];
+        }
+        self.touched.clear();
+    }
+
+    fn set(&mut self, slot: usize, x: u32) {
+        let wd = x as usize / 64;
+        self.w[wd][slot] |= 1 << (x % 64);
+        self.touched.push(wd);
     }
 }
 
@@ -220,10 +246,8 @@ impl Words {
 #[derive(Debug)]
 pub(crate) struct Scratch {
     shaped: Grid,
-    pos: Vec<Point>,
-    next: Vec<u32>,
-    /// Per node: [`MULTI`], [`STRAIGHT`].
-    flags: Vec<u8>,
+    /// The nodes: point, successor, [`MULTI`] and [`STRAIGHT`].
+    nodes: Vec<Node>,
     /// (node, witness) of the holes' possible first nodes of one way out, by node.
     cand: Vec<(u32, u32)>,
     mcand: Vec<(u32, i64, i64, u32)>,
@@ -231,11 +255,10 @@ pub(crate) struct Scratch {
     slots: Vec<u32>,
     slot_base: Vec<u32>,
     row_start: Vec<u32>,
-    band: Vec<(Point, u32)>,
+    band: Vec<BandPt>,
     words: Words,
     seen: Vec<u32>,
     points: Vec<Point>,
-    pnode: Vec<u32>,
     starts: Vec<u32>,
     first: Vec<u32>,
 }
@@ -244,9 +267,7 @@ impl Default for Scratch {
     fn default() -> Scratch {
         Scratch {
             shaped: Grid::new(0, 0).expect("an empty grid"),
-            pos: Vec::new(),
-            next: Vec::new(),
-            flags: Vec::new(),
+            nodes: Vec::new(),
             cand: Vec::new(),
             mcand: Vec::new(),
             open: Vec::new(),
@@ -257,7 +278,6 @@ impl Default for Scratch {
             words: Words::default(),
             seen: Vec::new(),
             points: Vec::new(),
-            pnode: Vec::new(),
             starts: Vec::new(),
             first: Vec::new(),
         }
@@ -266,7 +286,7 @@ impl Default for Scratch {
 
 /// What a cell is.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum Kind {
+pub(crate) enum Kind {
     Empty,
     Full,
     /// Index into the shaped cells.
@@ -290,10 +310,59 @@ enum Via {
 
 #[derive(Clone, Copy, Debug)]
 struct A {
-    dx: i64,
-    dy: i64,
+    dx: i32,
+    dy: i32,
     out: bool,
     via: Via,
+}
+
+/// The arms of the point at hand, in place (no allocation); more than fit
+/// make the trace give up (`over`), which no cell-contained map needs.
+#[derive(Clone, Copy, Debug)]
+struct Arms {
+    a: [A; 12],
+    n: u8,
+    over: bool,
+}
+
+impl Arms {
+    const NO: A = A {
+        dx: 0,
+        dy: 0,
+        out: false,
+        via: Via::Left,
+    };
+
+    fn new() -> Arms {
+        Arms {
+            a: [Arms::NO; 12],
+            n: 0,
+            over: false,
+        }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, a: A) {
+        if (self.n as usize) < self.a.len() {
+            self.a[self.n as usize] = a;
+            self.n += 1;
+        } else {
+            self.over = true;
+        }
+    }
+
+    fn clear(&mut self) {
+        self.n = 0;
+        self.over = false;
+    }
+
+    fn len(&self) -> usize {
+        self.n as usize
+    }
+
+    fn as_slice(&self) -> &[A] {
+        &self.a[..self.n as usize]
+    }
 }
 
 /// Where the ray to the left from a point starts: entering cell `cx` from
@@ -318,9 +387,7 @@ struct Sweep<'a> {
     y: u32,
     pending: u32,
     ok: bool,
-    pos: &'a mut Vec<Point>,
-    next: &'a mut Vec<u32>,
-    flags: &'a mut Vec<u8>,
+    nodes: &'a mut Vec<Node>,
     cand: &'a mut Vec<(u32, u32)>,
     /// At points of several nodes, where the walk may swap their ways out
     /// to split a ring: (the point's first node, a way out, the witness of
@@ -328,8 +395,7 @@ struct Sweep<'a> {
     mcand: &'a mut Vec<(u32, i64, i64, u32)>,
     open: &'a mut [u32],
     slots: &'a mut [u32],
-    arms: Vec<A>,
-    made: Vec<u32>,
+    arms: Arms,
     /// The first shaped cell of the cell row above (0) and below (1) this
     /// lattice row not left of the point at hand.
     cur: [usize; 2],
@@ -403,10 +469,12 @@ impl<'a> Sweep<'a> {
 
     fn node(&mut self, p: Point, multi: bool) -> u32 {
         let flags = if multi { MULTI } else { 0 };
-        let n = self.pos.len() as u32;
-        self.pos.push(p);
-        self.next.push(NONE);
-        self.flags.push(flags);
+        let n = self.nodes.len() as u32;
+        self.nodes.push(Node {
+            p,
+            next: NONE,
+            flags,
+        });
         n
     }
 
@@ -415,19 +483,21 @@ impl<'a> Sweep<'a> {
             self.ok = false;
             return;
         }
-        self.next[src as usize] = dst;
+        self.nodes[src as usize].next = dst;
     }
 
     /// The free arms of shaped cell `k` (if shaped) in `arms`, as `A`s.
     fn push_free(&mut self, k: Kind, arms: &[Arm]) {
         if let Kind::Shape(i) = k {
             let base = self.slot_base[i as usize];
-            self.arms.extend(arms.iter().map(|a| A {
-                dx: a.dx as i64,
-                dy: a.dy as i64,
-                out: a.out,
-                via: Via::Free(base + a.edge),
-            }));
+            for a in arms {
+                self.arms.push(A {
+                    dx: a.dx,
+                    dy: a.dy,
+                    out: a.out,
+                    via: Via::Free(base + a.edge),
+                });
+            }
         }
     }
 
@@ -472,7 +542,7 @@ impl<'a> Sweep<'a> {
     fn resolve(&mut self, p: Point, col: u32, ray: Ray) {
         if self.arms.len() == 2 {
             // One way in, one out (most points): one node.
-            let (a0, a1) = (self.arms[0], self.arms[1]);
+            let (a0, a1) = (self.arms.a[0], self.arms.a[1]);
             self.arms.clear();
             if a0.out == a1.out {
                 self.ok = false;
@@ -494,7 +564,7 @@ impl<'a> Sweep<'a> {
             if i.dx as i128 * o.dy as i128 == i.dy as i128 * o.dx as i128 {
                 // Straight on (a shape's edges in line across a side): the
                 // walk leaves it out.
-                self.flags[n as usize] |= STRAIGHT;
+                self.nodes[n as usize].flags |= STRAIGHT;
             }
             // What reads the row's or column's open node before what sets it.
             let sets = |a: &A| matches!(a.via, Via::Right | Via::Down);
@@ -502,8 +572,8 @@ impl<'a> Sweep<'a> {
             self.link_arm(n, first, col);
             self.link_arm(n, second, col);
             let after = |d: (i64, i64)| d.1 > 0 || (d.1 == 0 && d.0 > 0);
-            let (pd, nd) = ((i.dx, i.dy), (o.dx, o.dy));
-            if after(pd) && after(nd) && pd.0 as i128 * nd.1 as i128 > pd.1 as i128 * nd.0 as i128 {
+            let (pd, nd) = ((i.dx as i64, i.dy as i64), (o.dx as i64, o.dy as i64));
+            if after(pd) && after(nd) && pd.0 * nd.1 > pd.1 * nd.0 {
                 let w = self.witness(ray, p);
                 if w == NONE {
                     self.ok = false;
@@ -512,21 +582,24 @@ impl<'a> Sweep<'a> {
             }
             return;
         }
-        let arms = std::mem::take(&mut self.arms);
+        let all = self.arms;
+        self.arms.clear();
+        if all.over {
+            self.ok = false;
+            return;
+        }
+        let arms = all.as_slice();
         let ins = arms.iter().filter(|a| !a.out).count();
         if ins * 2 != arms.len() {
             self.ok = false;
         }
         if ins == 0 || !self.ok {
-            self.arms = arms;
-            self.arms.clear();
             return;
         }
         let multi = ins > 1;
-        let dir = |a: &A| (a.dx, a.dy);
+        let dir = |a: &A| (a.dx as i64, a.dy as i64);
         // Per arm, the node of its pair.
-        self.made.clear();
-        self.made.resize(arms.len(), NONE);
+        let mut made = [NONE; 12];
         let mut pairs: [(usize, usize); 8] = [(0, 0); 8];
         let mut np = 0;
         for (i, a) in arms.iter().enumerate() {
@@ -546,26 +619,24 @@ impl<'a> Sweep<'a> {
                 }
                 best
             };
-            if self.made[o] != NONE || np == pairs.len() {
+            if made[o] != NONE || np == pairs.len() {
                 self.ok = false;
                 break;
             }
             let n = self.node(p, multi);
-            self.made[i] = n;
-            self.made[o] = n;
+            made[i] = n;
+            made[o] = n;
             pairs[np] = (i, o);
             np += 1;
         }
         if !self.ok {
-            self.arms = arms;
-            self.arms.clear();
             return;
         }
         // Links that read the open nodes first, then those that set them.
         for pass in 0..2 {
             for (j, &a) in arms.iter().enumerate() {
                 if matches!(a.via, Via::Right | Via::Down) == (pass == 1) {
-                    self.link_arm(self.made[j], a, col);
+                    self.link_arm(made[j], a, col);
                 }
             }
         }
@@ -576,7 +647,7 @@ impl<'a> Sweep<'a> {
         let after = |d: (i64, i64)| d.1 > 0 || (d.1 == 0 && d.0 > 0);
         let cross =
             |a: (i64, i64), b: (i64, i64)| a.0 as i128 * b.1 as i128 - a.1 as i128 * b.0 as i128;
-        let group = self.made.iter().copied().min().unwrap_or(NONE);
+        let group = made[..arms.len()].iter().copied().min().unwrap_or(NONE);
         for (o, b) in arms.iter().enumerate() {
             let nd = dir(b);
             if !b.out || !after(nd) {
@@ -604,7 +675,7 @@ impl<'a> Sweep<'a> {
                 }
             }
             let w = match first {
-                Some(j) if !arms[j].out => self.made[j],
+                Some(j) if !arms[j].out => made[j],
                 Some(_) => NONE,
                 None => self.witness(ray, p),
             };
@@ -614,12 +685,10 @@ impl<'a> Sweep<'a> {
             if multi {
                 self.mcand.push((group, nd.0, nd.1, w));
             } else {
-                let n = self.made[o];
+                let n = made[o];
                 self.cand.push((n, w));
             }
         }
-        self.arms = arms;
-        self.arms.clear();
     }
 
     /// The node of the first boundary a ray to the left meets, at height
@@ -953,23 +1022,22 @@ impl<'a> Sweep<'a> {
         // at its bottom-right corner; b: up and right, bottom-left; c: down
         // and left, top-right; d: down and right, top-left.
         let busy = up.0 != up.1 || down.0 != down.1;
+        words.clear(nwords);
         if busy {
-            words.clear(nwords);
             for (cells, corners, side) in [(up, [3, 2], 3), (down, [1, 0], 2)] {
                 for i in cells.0..cells.1 {
                     let (cx, _, sh) = self.cells[i];
                     let kit = &self.kits[sh as usize];
-                    let (wd, bit) = (cx as usize / 64, 1u64 << (cx % 64));
                     let q = if side == 3 { 0 } else { 2 };
                     for (j, &c) in corners.iter().enumerate() {
                         match kit.class[c] {
-                            FULL_LIKE => words.full[q + j][wd] |= bit,
-                            SPECIAL => words.own[q + j][wd] |= bit,
+                            FULL_LIKE => words.set(q + j, cx),
+                            SPECIAL => words.set(4 + q + j, cx),
                             _ => {}
                         }
                     }
                     if !kit.side[side].is_empty() {
-                        words.sub[wd] |= bit;
+                        words.set(8, cx);
                     }
                 }
             }
@@ -981,21 +1049,7 @@ impl<'a> Sweep<'a> {
         let (mut carry_sa, mut carry_sc) = (0u64, 0u64);
         for kw in 0..nwords {
             let (ra, rc) = (at(above, kw), at(below, kw));
-            let (xa, xb, xc, xd, oa, ob, oc, od, sub) = if busy {
-                (
-                    words.full[0][kw],
-                    words.full[1][kw],
-                    words.full[2][kw],
-                    words.full[3][kw],
-                    words.own[0][kw],
-                    words.own[1][kw],
-                    words.own[2][kw],
-                    words.own[3][kw],
-                    words.sub[kw],
-                )
-            } else {
-                (0, 0, 0, 0, 0, 0, 0, 0, 0)
-            };
+            let [xa, xb, xc, xd, oa, ob, oc, od, sub] = if busy { words.w[kw] } else { [0; 9] };
             // Effective cells: whole cells and the shapes' corners like them.
             let (left_a, left_c) = (ra | xa, rc | xc);
             let a = left_a << 1 | carry_a;
@@ -1058,41 +1112,61 @@ impl<'a> Sweep<'a> {
 
     /// The points of the shapes of cell row `self.y` between its lattice
     /// rows, in (y, x) order: on their left and right sides, and inside.
-    fn band(&mut self, band: &mut Vec<(Point, u32)>) {
+    fn band(&mut self, band: &mut Vec<BandPt>) {
         let y = self.y as usize;
         let (from, to) = (self.row_start[y] as usize, self.row_start[y + 1] as usize);
         band.clear();
         let (u, k) = (self.u, self.k);
+        let yi = y as i64;
         for i in from..to {
             let (cx, cy, s) = self.cells[i];
             let kit = &self.kits[s as usize];
             let o = Point::new((cx as i32) << k, (cy as i32) << k);
-            // Tag: the cell for a point inside it, else NONE (a column point).
-            band.extend(
-                kit.side[0]
-                    .iter()
-                    .map(|e| (Point::new(o.x, o.y + e.0), NONE)),
-            );
-            band.extend(
-                kit.side[1]
-                    .iter()
-                    .map(|e| (Point::new(o.x + u, o.y + e.0), NONE)),
-            );
-            band.extend(
-                kit.inner
-                    .iter()
-                    .map(|e| (Point::new(o.x + e.0.x, o.y + e.0.y), i as u32)),
-            );
+            let xi = cx as i64;
+            // The cells beside it: shaped ones are its neighbours in the row.
+            let beside = |x: i64, j: usize| {
+                if self.grid.get_i(x, yi) {
+                    Kind::Full
+                } else if j >= from && j < to && self.cells[j].0 as i64 == x {
+                    Kind::Shape(j as u32)
+                } else {
+                    Kind::Empty
+                }
+            };
+            if !kit.side[0].is_empty() {
+                let l = beside(xi - 1, i.wrapping_sub(1));
+                band.extend(kit.side[0].iter().map(|e| BandPt {
+                    p: Point::new(o.x, o.y + e.0),
+                    tag: NONE,
+                    l,
+                    r: Kind::Shape(i as u32),
+                }));
+            }
+            if !kit.side[1].is_empty() {
+                let r = beside(xi + 1, i + 1);
+                band.extend(kit.side[1].iter().map(|e| BandPt {
+                    p: Point::new(o.x + u, o.y + e.0),
+                    tag: NONE,
+                    l: Kind::Shape(i as u32),
+                    r,
+                }));
+            }
+            band.extend(kit.inner.iter().map(|e| BandPt {
+                p: Point::new(o.x + e.0.x, o.y + e.0.y),
+                tag: i as u32,
+                l: Kind::Empty,
+                r: Kind::Empty,
+            }));
         }
         if band.is_empty() {
             return;
         }
-        band.sort_unstable_by_key(|e| (e.0.y, e.0.x, e.1));
-        band.dedup();
-        let yi = self.y as i64;
+        band.sort_unstable_by_key(|e| (e.p.y, e.p.x, e.tag));
+        // A point on the side between two shaped cells comes from both.
+        band.dedup_by(|a, b| a.p == b.p && a.tag == b.tag);
         let kits = self.kits;
         let cells = self.cells;
-        for &(p, tag) in band.iter() {
+        for &BandPt { p, tag, l, r } in band.iter() {
             let t = p.y - ((self.y as i32) << k);
             if tag != NONE {
                 let (cx, _, s) = cells[tag as usize];
@@ -1112,7 +1186,6 @@ impl<'a> Sweep<'a> {
                 continue;
             }
             let col = (p.x >> k) as u32;
-            let (l, r) = (self.kind(col as i64 - 1, yi), self.kind(col as i64, yi));
             let (lc, rc) = (self.covers(l, 1, t, false), self.covers(r, 0, t, false));
             if lc != rc {
                 self.arms.push(A {
@@ -1173,9 +1246,7 @@ pub(crate) fn trace(
     let kits: Vec<Kit> = palette.iter().map(|r| Kit::new(r, unit)).collect();
     let Scratch {
         shaped,
-        pos,
-        next,
-        flags,
+        nodes,
         cand,
         mcand,
         open,
@@ -1186,7 +1257,6 @@ pub(crate) fn trace(
         words,
         seen,
         points,
-        pnode,
         starts,
         first,
     } = scratch;
@@ -1208,9 +1278,7 @@ pub(crate) fn trace(
     slots.resize(total as usize, NONE);
     open.clear();
     open.resize(w as usize + 1, NONE);
-    pos.clear();
-    next.clear();
-    flags.clear();
+    nodes.clear();
     cand.clear();
     mcand.clear();
     let zero = vec![0u64; grid.words_per_row()];
@@ -1226,15 +1294,12 @@ pub(crate) fn trace(
         y: 0,
         pending: NONE,
         ok: true,
-        pos,
-        next,
-        flags,
+        nodes,
         cand,
         mcand,
         open,
         slots,
-        arms: Vec::new(),
-        made: Vec::new(),
+        arms: Arms::new(),
         cur: [0; 2],
     };
     for y in 0..=h {
@@ -1258,9 +1323,7 @@ pub(crate) fn trace(
             return None;
         }
     }
-    assemble(
-        grid, k, pos, next, flags, cand, mcand, seen, points, pnode, starts, first,
-    )
+    assemble(grid, k, nodes, cand, mcand, seen, points, starts, first)
 }
 
 /// The swept nodes walked into rings, the holes put in their polygons, the
@@ -1269,19 +1332,15 @@ pub(crate) fn trace(
 fn assemble(
     grid: &Grid,
     k: u32,
-    pos: &[Point],
-    next: &mut [u32],
-    flags: &[u8],
+    nodes: &mut [Node],
     cand: &[(u32, u32)],
     mcand: &[(u32, i64, i64, u32)],
     seen: &mut Vec<u32>,
     points: &mut Vec<Point>,
-    pnode: &mut Vec<u32>,
     starts: &mut Vec<u32>,
     first: &mut Vec<u32>,
 ) -> Option<Outlines> {
-    let multi = |n: usize| flags[n] & MULTI != 0;
-    let len = pos.len();
+    let len = nodes.len();
     let line = |a: Point, b: Point, c: Point| {
         let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
         let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
@@ -1296,15 +1355,14 @@ fn assemble(
     seen.clear();
     seen.resize(len, NONE);
     points.clear();
-    points.resize(len, Point::default());
-    pnode.clear();
-    pnode.resize(len, NONE);
+    points.reserve(len);
     starts.clear();
     starts.push(0);
     first.clear();
-    // Straight points of several nodes: (point, ring); this ring's points of several nodes.
-    let mut mstraight: Vec<(u32, u32)> = Vec::new();
-    let mut mwritten: Vec<u32> = Vec::new();
+    // Straight points of several nodes: (point, node, ring); this ring's
+    // points of several nodes: (point, node).
+    let mut mstraight: Vec<(u32, u32, u32)> = Vec::new();
+    let mut mwritten: Vec<(u32, u32)> = Vec::new();
     let mut kk = 0usize;
     let mut steps = 0usize;
     for f in 0..len {
@@ -1315,19 +1373,18 @@ fn assemble(
         mwritten.clear();
         let mut i = f;
         loop {
-            steps += 1;
-            if steps > 4 * len + 4 || next[i] == NONE {
+            if nodes[i].next == NONE {
                 return None;
             }
-            let fl = flags[i];
+            let fl = nodes[i].flags;
             if fl & MULTI != 0 {
-                let p = pos[i];
+                let p = nodes[i].p;
                 let mut g = i;
-                while g > 0 && pos[g - 1] == p {
+                while g > 0 && nodes[g - 1].p == p {
                     g -= 1;
                 }
                 let mut split = None;
-                while g < len && pos[g] == p {
+                while g < len && nodes[g].p == p {
                     if g != i && seen[g] != NONE && seen[g] as usize >= ring_start {
                         split = Some(g);
                     }
@@ -1339,19 +1396,22 @@ fn assemble(
                     // own, handed back unvisited; the ring goes on from j
                     // by i's way out.
                     let at = seen[j] as usize;
-                    next.swap(i, j);
-                    let rest = next[j];
-                    let mut q = next[i] as usize;
+                    let (ni, nj) = (nodes[i].next, nodes[j].next);
+                    nodes[i].next = nj;
+                    nodes[j].next = ni;
+                    let rest = nodes[j].next;
+                    let mut q = nodes[i].next as usize;
                     while q != i {
                         seen[q] = NONE;
-                        q = next[q] as usize;
+                        q = nodes[q].next as usize;
                         steps += 1;
                         if steps > 4 * len + 4 {
                             return None;
                         }
                     }
                     kk = at + 1;
-                    while mwritten.last().is_some_and(|&m| m as usize >= kk) {
+                    points.truncate(kk);
+                    while mwritten.last().is_some_and(|m| m.0 as usize >= kk) {
                         mwritten.pop();
                     }
                     i = rest as usize;
@@ -1361,15 +1421,14 @@ fn assemble(
                     continue;
                 }
             }
-            let n = next[i] as usize;
+            let n = nodes[i].next as usize;
             if fl == STRAIGHT {
                 // Straight on: not a vertex.
                 seen[i] = (kk - 1) as u32;
             } else {
-                points[kk] = pos[i];
-                pnode[kk] = i as u32;
+                points.push(nodes[i].p);
                 if fl & MULTI != 0 {
-                    mwritten.push(kk as u32);
+                    mwritten.push((kk as u32, i as u32));
                 }
                 seen[i] = kk as u32;
                 kk += 1;
@@ -1386,12 +1445,12 @@ fn assemble(
             return None;
         }
         let r = first.len() as u32;
-        for &j in &mwritten {
+        for &(j, n) in &mwritten {
             let j = j as usize;
             let a = if j == ring_start { kk - 1 } else { j - 1 };
             let c = if j + 1 == kk { ring_start } else { j + 1 };
             if line(points[a], points[j], points[c]) {
-                mstraight.push((j as u32, r));
+                mstraight.push((j as u32, n, r));
             }
         }
         starts.push(kk as u32);
@@ -1429,10 +1488,10 @@ fn assemble(
             continue;
         }
         let f = first[r] as usize;
-        let w = if multi(f) {
+        let w = if nodes[f].flags & MULTI != 0 {
             // The point's first node, and the way out the ring leaves by.
             let mut g = f;
-            while g > 0 && pos[g - 1] == pos[f] {
+            while g > 0 && nodes[g - 1].p == nodes[f].p {
                 g -= 1;
             }
             let from = mcand.partition_point(|e| (e.0 as usize) < g);
@@ -1477,14 +1536,14 @@ fn assemble(
     // A straight point of several nodes stays where another ring of its
     // polygon passes it too (rings touching there), else it goes.
     let mut drop: Vec<u32> = Vec::new();
-    for &(j, r) in &mstraight {
-        let n = pnode[j as usize] as usize;
+    for &(j, n, r) in &mstraight {
+        let n = n as usize;
         let mut g = n;
-        while g > 0 && pos[g - 1] == pos[n] {
+        while g > 0 && nodes[g - 1].p == nodes[n].p {
             g -= 1;
         }
         let mut touched = false;
-        while g < len && pos[g] == pos[n] {
+        while g < len && nodes[g].p == nodes[n].p {
             if g != n {
                 let rg = ring_of(seen[g]);
                 touched |= poly[rg as usize] == poly[r as usize];
@@ -1496,25 +1555,22 @@ fn assemble(
         }
     }
     if !drop.is_empty() {
-        // Closed up in place, ring by ring.
-        let mut d = 0;
-        let mut wr = 0usize;
-        let mut at = 0usize;
-        for r in 0..nr {
-            let (a, b) = (starts[r] as usize, starts[r + 1] as usize);
-            for j in a..b {
-                if d < drop.len() && drop[d] as usize == j {
-                    d += 1;
-                    continue;
-                }
-                points[wr] = points[j];
-                wr += 1;
-            }
-            starts[r] = at as u32;
-            at = wr;
+        // Closed up in place: the stretches between dropped points moved
+        // down, and each ring's start by the drops before it.
+        drop.sort_unstable();
+        for (d, &j) in drop.iter().enumerate() {
+            let end = drop.get(d + 1).map_or(kk, |&e| e as usize);
+            // `d` points dropped before this one.
+            points.copy_within(j as usize + 1..end, j as usize - d);
         }
-        starts[nr] = wr as u32;
-        kk = wr;
+        let mut d = 0;
+        for st in starts.iter_mut().skip(1) {
+            while d < drop.len() && drop[d] < *st {
+                d += 1;
+            }
+            *st -= d as u32;
+        }
+        kk -= drop.len();
     }
     points.truncate(kk);
     // Rings that start at one point: ordered by their whole rings
