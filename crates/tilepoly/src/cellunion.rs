@@ -23,6 +23,11 @@
 //! Everything is kept in flat buffers (points, offsets), nothing allocated
 //! per edge or per ring: a shaped map's cost is the tracer's plus about the
 //! traced vertices and the shaped cells once more (`benches/shapes.rs`).
+//!
+//! `shaped_outlines` takes this path with 8-connectivity only (with 4 the
+//! sweep of `shapesweep.rs` traces full cells and shapes at once, ring for
+//! ring the same); the piece modes' labelled union (`shapes::union`), which
+//! needs to know which polygons a shape touched, always does.
 
 use crate::geom::Point;
 use crate::{Grid, Outlines};

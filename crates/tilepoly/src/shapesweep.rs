@@ -1422,8 +1422,9 @@ fn assemble(
                 }
             }
             let n = nodes[i].next as usize;
-            if fl == STRAIGHT {
-                // Straight on: not a vertex.
+            if fl == STRAIGHT && i != f {
+                // Straight on: not a vertex (a ring's first node, its
+                // smallest, never is).
                 seen[i] = (kk - 1) as u32;
             } else {
                 points.push(nodes[i].p);
