@@ -1,14 +1,18 @@
 //! Arbitrary bytes as a Tiled map (XML if the first byte is even, else
 //! JSON, from the second byte on), read with tile collision shapes and every
-//! object layer as collision: never a panic; every class that has shapes
-//! builds in every mode, and every mode covers the outlines' area exactly
-//! (docs/shapes.md).
+//! object layer as collision: never a panic; the outlines are i_overlay's
+//! union of it all, ring for ring (however they were made: one sweep,
+//! splice or general union); every class that has shapes builds in every
+//! mode, and every mode covers the outlines' area exactly (docs/shapes.md).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use tilepoly::{build_shaped, signed_area2, BuildOptions, Connectivity, Geometry, Mode};
+use tilepoly::{
+    build_shaped, shaped_outlines, signed_area2, BuildOptions, Connectivity, Geometry, Mode,
+    OutlineOptions,
+};
 use tilepoly_formats::{InputFormat, ReadOptions};
 
 fuzz_target!(|data: &[u8]| {
@@ -41,6 +45,12 @@ fuzz_target!(|data: &[u8]| {
             } else {
                 Connectivity::Eight
             };
+            let oopts = OutlineOptions::default().with_connectivity(conn);
+            assert_eq!(
+                shaped_outlines(&shaped, &oopts),
+                tilepoly::internals::shaped_outlines_general(&shaped, &oopts),
+                "the outlines are not the general union's"
+            );
             let opts = BuildOptions::default().with_connectivity(conn);
             let outlines = build_shaped(&shaped, &opts);
             let mut area = 0i128;
