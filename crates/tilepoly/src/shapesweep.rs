@@ -1669,3 +1669,39 @@ fn assemble(
     out.drop_identity();
     Some(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BuiltinShape, Corner, SUBTILE};
+
+    fn classes(b: BuiltinShape) -> [u8; 4] {
+        Kit::new(b.shape().rings(), SUBTILE).class
+    }
+
+    #[test]
+    fn corners_without_an_edge_of_their_own_are_whole_cells_to_the_boundary() {
+        // Corners: top-left, top-right, bottom-left, bottom-right.
+        // A floor rising to the left: its diagonal leaves the top-left and
+        // bottom-right corners; the top-right is outside it, the bottom-left
+        // inside both sides.
+        assert_eq!(
+            classes(BuiltinShape::Slope45(Corner::BottomLeft)),
+            [SPECIAL, EMPTY_LIKE, FULL_LIKE, SPECIAL]
+        );
+        // A top half covers both sides at its top corners and neither at
+        // the bottom ones; its edge across the cell ends in mid-side.
+        assert_eq!(
+            classes(BuiltinShape::HalfTop),
+            [FULL_LIKE, FULL_LIKE, EMPTY_LIKE, EMPTY_LIKE]
+        );
+        assert_eq!(classes(BuiltinShape::Full), [FULL_LIKE; 4]);
+        let kit = Kit::new(BuiltinShape::HalfTop.shape().rings(), SUBTILE);
+        assert_eq!(
+            kit.side[0].len() + kit.side[1].len(),
+            2,
+            "a point on each side"
+        );
+        assert_eq!(kit.free.len(), 1, "one edge across the cell");
+    }
+}
