@@ -522,38 +522,30 @@ impl Tracer {
         if shaped.num_shaped() == 0 {
             return self.outlines(&shaped.grid, options);
         }
-        let mut cells = shaped.cells.clone();
-        cells.sort_unstable();
-        cells.dedup();
-        let local = cell_contained(shaped, &cells);
-        let placed = local.as_ref().map(|_| partial_cells(&shaped.grid, &cells));
-        if let (Some(local), Some(placed), Connectivity::Four) =
-            (&local, &placed, options.connectivity)
-        {
+        let contained = in_cells(shaped);
+        if let (Some((palette, placed)), Connectivity::Four) = (&contained, options.connectivity) {
             // One sweep over cells and shapes (`shapesweep.rs`).
             let swept =
-                crate::shapesweep::trace(&shaped.grid, placed, local, SUBTILE, &mut self.sweep);
+                crate::shapesweep::trace(&shaped.grid, placed, palette, SUBTILE, &mut self.sweep);
             if let Some(out) = swept {
                 return out;
             }
         }
-        self.spliced(shaped, options, local, placed)
+        self.spliced(shaped, options, contained)
     }
 
     /// [`Tracer::shaped_outlines`] by the one sweep of `shapesweep.rs`
     /// alone: `None` where it would leave the map to the splice (shapes not
-    /// all in their cells, 8-connectivity, or an inconsistency).
+    /// all in their cells, or an inconsistency); always 4-connected.
+    #[cfg(feature = "internals")]
     pub(crate) fn shaped_swept(&mut self, shaped: &ShapedGrid) -> Option<Outlines> {
-        let mut cells = shaped.cells.clone();
-        cells.sort_unstable();
-        cells.dedup();
-        let local = cell_contained(shaped, &cells)?;
-        let placed = partial_cells(&shaped.grid, &cells);
-        crate::shapesweep::trace(&shaped.grid, &placed, &local, SUBTILE, &mut self.sweep)
+        let (palette, placed) = in_cells(shaped)?;
+        crate::shapesweep::trace(&shaped.grid, &placed, &palette, SUBTILE, &mut self.sweep)
     }
 
     /// [`Tracer::shaped_outlines`] without the one sweep: the splice of
     /// `cellunion.rs` (or the general union).
+    #[cfg(feature = "internals")]
     pub(crate) fn shaped_spliced(
         &mut self,
         shaped: &ShapedGrid,
@@ -562,23 +554,19 @@ impl Tracer {
         if shaped.num_shaped() == 0 {
             return self.outlines(&shaped.grid, options);
         }
-        let mut cells = shaped.cells.clone();
-        cells.sort_unstable();
-        cells.dedup();
-        let local = cell_contained(shaped, &cells);
-        let placed = local.as_ref().map(|_| partial_cells(&shaped.grid, &cells));
-        self.spliced(shaped, options, local, placed)
+        let contained = in_cells(shaped);
+        self.spliced(shaped, options, contained)
     }
 
+    /// The splice (shapes in their cells: `contained`), else the general union.
     fn spliced(
         &mut self,
         shaped: &ShapedGrid,
         options: &OutlineOptions,
-        local: Option<Vec<Poly>>,
-        placed: Option<Vec<crate::cellunion::Cell>>,
+        contained: Option<(Vec<Poly>, Vec<crate::cellunion::Cell>)>,
     ) -> Outlines {
         let full = self.outlines(&shaped.grid, options);
-        if let (Some(local), Some(placed)) = (local, placed) {
+        if let Some((local, placed)) = contained {
             // Only the outlines: no polygon labels, the polygons a shape
             // meets found along their rings.
             let cu = crate::cellunion::union(
@@ -769,6 +757,16 @@ pub(crate) fn union_by(
         origin,
         whole,
     }
+}
+
+/// When every partial shape lies in its own cell: the cleaned palette
+/// ([`cell_contained`]) and the partial cells ([`partial_cells`]).
+fn in_cells(shaped: &ShapedGrid) -> Option<(Vec<Poly>, Vec<crate::cellunion::Cell>)> {
+    let mut cells = shaped.cells.clone();
+    cells.sort_unstable();
+    cells.dedup();
+    let palette = cell_contained(shaped, &cells)?;
+    Some((palette, partial_cells(&shaped.grid, &cells)))
 }
 
 /// The shaped cells that are not full, as (x, y, shape) in (y, x) order

@@ -486,6 +486,21 @@ impl<'a> Sweep<'a> {
         self.nodes[src as usize].next = dst;
     }
 
+    /// The arm along a side of the point where exactly one of its two cells
+    /// covers it next to the point (`covers`); it leaves the point if that
+    /// one is the first and `leaves_if_first`, or the second and not.
+    #[inline(always)]
+    fn along(&mut self, covers: [bool; 2], leaves_if_first: bool, dx: i32, dy: i32, via: Via) {
+        if covers[0] != covers[1] {
+            self.arms.push(A {
+                dx,
+                dy,
+                out: covers[0] == leaves_if_first,
+                via,
+            });
+        }
+    }
+
     /// The free arms of shaped cell `k` (if shaped) in `arms`, as `A`s.
     fn push_free(&mut self, k: Kind, arms: &[Arm]) {
         if let Kind::Shape(i) = k {
@@ -791,41 +806,13 @@ impl<'a> Sweep<'a> {
         let (ea, eb, ec, ed) = (self.ends(ka), self.ends(kb), self.ends(kc), self.ends(kd));
         let bit = |e: u8, s: u32, hi: u32| e >> (2 * s + hi) & 1 == 1;
         let (a, c) = (bit(ea, 3, 1), bit(ec, 2, 1));
-        if a != c {
-            self.arms.push(A {
-                dx: -1,
-                dy: 0,
-                out: a,
-                via: Via::Left,
-            });
-        }
+        self.along([a, c], true, -1, 0, Via::Left);
         let (b, d) = (bit(eb, 3, 0), bit(ed, 2, 0));
-        if b != d {
-            self.arms.push(A {
-                dx: 1,
-                dy: 0,
-                out: d,
-                via: Via::Right,
-            });
-        }
+        self.along([b, d], false, 1, 0, Via::Right);
         let (au, bu) = (bit(ea, 1, 1), bit(eb, 0, 1));
-        if au != bu {
-            self.arms.push(A {
-                dx: 0,
-                dy: -1,
-                out: bu,
-                via: Via::Up,
-            });
-        }
+        self.along([au, bu], false, 0, -1, Via::Up);
         let (cd, dd) = (bit(ec, 1, 0), bit(ed, 0, 0));
-        if cd != dd {
-            self.arms.push(A {
-                dx: 0,
-                dy: 1,
-                out: cd,
-                via: Via::Down,
-            });
-        }
+        self.along([cd, dd], true, 0, 1, Via::Down);
         let kits = self.kits;
         let cells = self.cells;
         let corner_arms = |k: Kind, c: usize| -> &[Arm] {
@@ -880,23 +867,9 @@ impl<'a> Sweep<'a> {
                 (None, None) => unreachable!(),
             };
             let (a, c) = (self.covers(kb, 3, t, false), self.covers(kd, 2, t, false));
-            if a != c {
-                self.arms.push(A {
-                    dx: -1,
-                    dy: 0,
-                    out: a,
-                    via: Via::Left,
-                });
-            }
+            self.along([a, c], true, -1, 0, Via::Left);
             let (b, d) = (self.covers(kb, 3, t, true), self.covers(kd, 2, t, true));
-            if b != d {
-                self.arms.push(A {
-                    dx: 1,
-                    dy: 0,
-                    out: d,
-                    via: Via::Right,
-                });
-            }
+            self.along([b, d], false, 1, 0, Via::Right);
             if above.get(i).is_some_and(|e| e.0 == t) {
                 self.push_free(kb, &above[i].1);
                 i += 1;
@@ -1187,23 +1160,9 @@ impl<'a> Sweep<'a> {
             }
             let col = (p.x >> k) as u32;
             let (lc, rc) = (self.covers(l, 1, t, false), self.covers(r, 0, t, false));
-            if lc != rc {
-                self.arms.push(A {
-                    dx: 0,
-                    dy: -1,
-                    out: rc,
-                    via: Via::Up,
-                });
-            }
+            self.along([lc, rc], false, 0, -1, Via::Up);
             let (lc, rc) = (self.covers(l, 1, t, true), self.covers(r, 0, t, true));
-            if lc != rc {
-                self.arms.push(A {
-                    dx: 0,
-                    dy: 1,
-                    out: lc,
-                    via: Via::Down,
-                });
-            }
+            self.along([lc, rc], true, 0, 1, Via::Down);
             let side_arms = |kd: Kind, s: usize| -> &[Arm] {
                 match kd {
                     Kind::Shape(i) => {
