@@ -1,9 +1,10 @@
 //! Tile shapes (`docs/shapes.md`): a 1024² testkit platformer traced with
 //! full tiles, against the same map where 10 % of the solid tiles (chosen at
 //! random, seeded) are slopes and half tiles (a random one of the 16 partial
-//! built-ins each), traced by `shaped_outlines`, and where as many 45° slopes
-//! lie on its surface only; and a map without shapes through
-//! `shaped_outlines`, which must cost what `outlines` costs.
+//! built-ins each), traced by `shaped_outlines` (one sweep, 4-connectivity)
+//! and by the splice it replaced, and where as many 45° slopes lie on its
+//! surface only; and a map without shapes through `shaped_outlines`, which
+//! must cost what `outlines` costs.
 //!
 //! Run: `cargo bench -p tilepoly --bench shapes`.
 
@@ -84,6 +85,17 @@ fn bench(c: &mut Criterion) {
     g.bench_function("slopes_10pct/shaped_outlines", |b| {
         b.iter(|| black_box(tracer.shaped_outlines(&shaped, &opts)))
     });
+    // The splice the sweep replaced with 4-connectivity (still 8's path):
+    // the same rings, timed in the same run.
+    g.bench_function("slopes_10pct/splice", |b| {
+        b.iter(|| {
+            black_box(tilepoly::internals::shaped_outlines_spliced(
+                &mut tracer,
+                &shaped,
+                &opts,
+            ))
+        })
+    });
     g.bench_function("slopes_10pct/general_union", |b| {
         b.iter(|| black_box(tilepoly::internals::shaped_outlines_general(&shaped, &opts)))
     });
@@ -113,6 +125,15 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("surface_slopes/shaped_outlines", |b| {
         b.iter(|| black_box(tracer.shaped_outlines(&sparse, &opts)))
+    });
+    g.bench_function("surface_slopes/splice", |b| {
+        b.iter(|| {
+            black_box(tilepoly::internals::shaped_outlines_spliced(
+                &mut tracer,
+                &sparse,
+                &opts,
+            ))
+        })
     });
     g.bench_function("surface_slopes/general_union", |b| {
         b.iter(|| black_box(tilepoly::internals::shaped_outlines_general(&sparse, &opts)))

@@ -516,13 +516,14 @@ pub mod internals {
         crate::Tracer::new().shaped_swept(shaped)
     }
 
-    /// [`crate::shaped_outlines`] without its one sweep: the splice of the
-    /// full cells' outlines (`cellunion.rs`), or the general union.
+    /// [`crate::Tracer::shaped_outlines`] without its one sweep: the splice
+    /// of the full cells' outlines (`cellunion.rs`), or the general union.
     pub fn shaped_outlines_spliced(
+        tracer: &mut crate::Tracer,
         shaped: &crate::ShapedGrid,
         options: &OutlineOptions,
     ) -> Outlines {
-        crate::Tracer::new().shaped_spliced(shaped, options)
+        tracer.shaped_spliced(shaped, options)
     }
 
     /// [`crate::shaped_outlines`] through i_overlay over every touched

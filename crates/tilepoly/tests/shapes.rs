@@ -509,7 +509,11 @@ fn check_modes(
 /// to the splice) and the splice of the full cells' outlines both give
 /// `general`, i_overlay's union.
 fn same_three_ways(m: &ShapedGrid, conn: Connectivity, general: &Outlines) -> Result<(), String> {
-    let spliced = tilepoly::internals::shaped_outlines_spliced(m, &four().with_connectivity(conn));
+    let spliced = tilepoly::internals::shaped_outlines_spliced(
+        &mut tilepoly::Tracer::new(),
+        m,
+        &four().with_connectivity(conn),
+    );
     if &spliced != general {
         return Err("the splice differs from the general union".into());
     }
