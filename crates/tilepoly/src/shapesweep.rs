@@ -608,40 +608,33 @@ impl<'a> Sweep<'a> {
         if ins * 2 != arms.len() {
             self.ok = false;
         }
-        if ins == 0 || !self.ok {
+        // Two arms took the way above: here there are two ways in or more
+        // (or none: nothing to make).
+        if ins < 2 || !self.ok {
             return;
         }
-        let multi = ins > 1;
         let dir = |a: &A| (a.dx as i64, a.dy as i64);
         // Per arm, the node of its pair.
         let mut made = [NONE; 12];
-        let mut pairs: [(usize, usize); 8] = [(0, 0); 8];
+        // Pairs made (at most eight: more makes the trace give up).
         let mut np = 0;
         for (i, a) in arms.iter().enumerate() {
             if a.out {
                 continue;
             }
-            let o = if !multi {
-                arms.iter().position(|b| b.out).expect("one way out")
-            } else {
-                let mut best = usize::MAX;
-                for (j, b) in arms.iter().enumerate() {
-                    if b.out
-                        && (best == usize::MAX || cw_cmp(dir(a), dir(b), dir(&arms[best])).is_lt())
-                    {
-                        best = j;
-                    }
+            let mut o = usize::MAX;
+            for (j, b) in arms.iter().enumerate() {
+                if b.out && (o == usize::MAX || cw_cmp(dir(a), dir(b), dir(&arms[o])).is_lt()) {
+                    o = j;
                 }
-                best
-            };
-            if made[o] != NONE || np == pairs.len() {
+            }
+            if made[o] != NONE || np == 8 {
                 self.ok = false;
                 break;
             }
-            let n = self.node(p, multi);
+            let n = self.node(p, true);
             made[i] = n;
             made[o] = n;
-            pairs[np] = (i, o);
             np += 1;
         }
         if !self.ok {
@@ -663,18 +656,14 @@ impl<'a> Sweep<'a> {
         let cross =
             |a: (i64, i64), b: (i64, i64)| a.0 as i128 * b.1 as i128 - a.1 as i128 * b.0 as i128;
         let group = made[..arms.len()].iter().copied().min().unwrap_or(NONE);
-        for (o, b) in arms.iter().enumerate() {
+        for b in arms.iter() {
             let nd = dir(b);
             if !b.out || !after(nd) {
                 continue;
             }
-            let hole = if multi {
-                arms.iter()
-                    .any(|a| !a.out && after(dir(a)) && cross(dir(a), nd) > 0)
-            } else {
-                let i = pairs[0].0;
-                after(dir(&arms[i])) && cross(dir(&arms[i]), nd) > 0
-            };
+            let hole = arms
+                .iter()
+                .any(|a| !a.out && after(dir(a)) && cross(dir(a), nd) > 0);
             if !hole {
                 continue;
             }
@@ -697,12 +686,7 @@ impl<'a> Sweep<'a> {
             if w == NONE {
                 self.ok = false;
             }
-            if multi {
-                self.mcand.push((group, nd.0, nd.1, w));
-            } else {
-                let n = made[o];
-                self.cand.push((n, w));
-            }
+            self.mcand.push((group, nd.0, nd.1, w));
         }
     }
 
