@@ -1251,6 +1251,14 @@ fn bucket_shift(boxes: &[(Point, Point)]) -> u32 {
     shift
 }
 
+/// Whether `b` lies on the way straight on from `a` to `c` (in line, not
+/// turning back).
+pub(crate) fn straight(a: Point, b: Point, c: Point) -> bool {
+    let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
+    let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
+    ux * vy == uy * vx && ux * vx + uy * vy > 0
+}
+
 /// The ring without its collinear points, except those `keep` says (where
 /// it touches another ring of its polygon, or itself), appended to `out`.
 /// Dropping a straight point leaves its neighbours as straight as they were,
@@ -1261,11 +1269,6 @@ pub(crate) fn corners(ring: &[Point], keep: impl Fn(Point) -> bool, out: &mut Ve
         out.extend_from_slice(ring);
         return;
     }
-    let straight = |a: Point, b: Point, c: Point| {
-        let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
-        let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
-        ux * vy == uy * vx && ux * vx + uy * vy > 0
-    };
     let mut a = ring[n - 1];
     for i in 0..n {
         let (b, c) = (ring[i], ring[if i + 1 == n { 0 } else { i + 1 }]);

@@ -30,7 +30,7 @@
 //! (an inconsistency that would be a bug) makes it return `None`, and the
 //! caller takes the splice.
 
-use crate::cellunion::{cw_cmp, Cell, Poly};
+use crate::cellunion::{cw_cmp, straight, Cell, Poly};
 use crate::geom::{FlatRings, Source};
 use crate::grid::run_start_in;
 use crate::{Grid, Outlines, Point};
@@ -1284,11 +1284,6 @@ fn assemble(
     first: &mut Vec<u32>,
 ) -> Option<Outlines> {
     let len = nodes.len();
-    let line = |a: Point, b: Point, c: Point| {
-        let (ux, uy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
-        let (vx, vy) = (c.x as i64 - b.x as i64, c.y as i64 - b.y as i64);
-        ux * vy == uy * vx && ux * vx + uy * vy > 0
-    };
     // The walk: every ring from its smallest node, split where it passes a
     // point twice (the stretch since the first pass handed back, met again
     // at its own smallest node), its straight nodes left out (a node of a
@@ -1393,7 +1388,7 @@ fn assemble(
             let j = j as usize;
             let a = if j == ring_start { kk - 1 } else { j - 1 };
             let c = if j + 1 == kk { ring_start } else { j + 1 };
-            if line(points[a], points[j], points[c]) {
+            if straight(points[a], points[j], points[c]) {
                 mstraight.push((j as u32, n, r));
             }
         }
