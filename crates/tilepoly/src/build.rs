@@ -513,7 +513,17 @@ pub mod internals {
         if shaped.num_shaped() == 0 {
             return None;
         }
-        crate::Tracer::new().shaped_swept(shaped)
+        crate::Tracer::new().shaped_swept(shaped, true)
+    }
+
+    /// [`shaped_outlines_swept`] with every point's arms paired afresh
+    /// instead of by the plan remembered for its cells' arrangement (which
+    /// palettes of 2^15 - 2 shapes or more always take).
+    pub fn shaped_outlines_swept_afresh(shaped: &crate::ShapedGrid) -> Option<Outlines> {
+        if shaped.num_shaped() == 0 {
+            return None;
+        }
+        crate::Tracer::new().shaped_swept(shaped, false)
     }
 
     /// [`crate::Tracer::shaped_outlines`] without its one sweep: the splice

@@ -525,8 +525,14 @@ impl Tracer {
         let contained = in_cells(shaped);
         if let (Some((palette, placed)), Connectivity::Four) = (&contained, options.connectivity) {
             // One sweep over cells and shapes (`shapesweep.rs`).
-            let swept =
-                crate::shapesweep::trace(&shaped.grid, placed, palette, SUBTILE, &mut self.sweep);
+            let swept = crate::shapesweep::trace(
+                &shaped.grid,
+                placed,
+                palette,
+                SUBTILE,
+                &mut self.sweep,
+                true,
+            );
             if let Some(out) = swept {
                 return out;
             }
@@ -538,9 +544,10 @@ impl Tracer {
     /// alone: `None` where it would leave the map to the splice (shapes not
     /// all in their cells, or an inconsistency); always 4-connected.
     #[cfg(feature = "internals")]
-    pub(crate) fn shaped_swept(&mut self, shaped: &ShapedGrid) -> Option<Outlines> {
+    pub(crate) fn shaped_swept(&mut self, shaped: &ShapedGrid, remember: bool) -> Option<Outlines> {
         let (palette, placed) = in_cells(shaped)?;
-        crate::shapesweep::trace(&shaped.grid, &placed, &palette, SUBTILE, &mut self.sweep)
+        let scratch = &mut self.sweep;
+        crate::shapesweep::trace(&shaped.grid, &placed, &palette, SUBTILE, scratch, remember)
     }
 
     /// [`Tracer::shaped_outlines`] without the one sweep: the splice of

@@ -35,6 +35,9 @@ use crate::geom::{FlatRings, Source};
 use crate::grid::run_start_in;
 use crate::{Grid, Outlines, Point};
 
+/// A hash map with a fast fixed-seed hasher (foldhash).
+type FastMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
+
 const NONE: u32 = u32::MAX;
 /// A node of a point with several.
 const MULTI: u8 = 1;
@@ -261,6 +264,9 @@ pub(crate) struct Scratch {
     points: Vec<Point>,
     starts: Vec<u32>,
     first: Vec<u32>,
+    /// Plans by arrangement (`Sweep::memo`), kept for their capacity.
+    memo: FastMap<u64, u32>,
+    plans: Vec<Plan>,
 }
 
 impl Default for Scratch {
@@ -280,6 +286,8 @@ impl Default for Scratch {
             points: Vec::new(),
             starts: Vec::new(),
             first: Vec::new(),
+            memo: FastMap::default(),
+            plans: Vec::new(),
         }
     }
 }
@@ -293,6 +301,14 @@ pub(crate) enum Kind {
     Shape(u32),
 }
 
+/// A shaped cell's index, or NONE.
+fn cell_of(k: Kind) -> u32 {
+    match k {
+        Kind::Shape(i) => i,
+        _ => NONE,
+    }
+}
+
 /// How an arm of a point links.
 #[derive(Clone, Copy, Debug)]
 enum Via {
@@ -304,8 +320,9 @@ enum Via {
     Up,
     /// Down the column: leaves the point open in the column.
     Down,
-    /// A shape's own edge: its slot.
-    Free(u32),
+    /// A shape's own edge: the point's cell it belongs to (an index into
+    /// `Sweep::quad`) and the edge's index among that shape's free edges.
+    Free(u8, u32),
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -365,6 +382,191 @@ impl Arms {
     }
 }
 
+/// Where a hole's witness comes from, in a [`Plan`].
+#[derive(Clone, Copy, Debug)]
+enum Wit {
+    /// A node of the point itself (the plan's own index).
+    Node(u8),
+    /// Nowhere: the trace gives up.
+    Fail,
+    /// The ray to the left from the point.
+    Ray,
+}
+
+/// What a point's arms make, worked out once per arrangement of the cells
+/// around it ([`plan`]) and replayed at every point alike ([`Sweep::apply`]):
+/// the arms depend only on the kinds of those cells (empty, full, or which
+/// palette shape) and the point's place on them, never on where the point is.
+#[derive(Clone, Copy, Debug)]
+struct Plan {
+    /// The arms are inconsistent: the trace gives up.
+    fail: bool,
+    /// Nodes to make (none where the boundary runs straight through along
+    /// the row or column), with these flags.
+    nodes: u8,
+    flags: u8,
+    /// Links in order: the plan's node, the arm's way and whether it leaves.
+    links: [(u8, Via, bool); 12],
+    nlinks: u8,
+    /// One node: it may be a hole's first vertex (a witness for `cand`).
+    cand: bool,
+    /// Several nodes: per way out that may close a hole, its direction and
+    /// where its witness comes from (for `mcand`).
+    mc: [(i32, i32, Wit); 12],
+    nmc: u8,
+}
+
+impl Plan {
+    const NOTHING: Plan = Plan {
+        fail: false,
+        nodes: 0,
+        flags: 0,
+        links: [(0, Via::Left, false); 12],
+        nlinks: 0,
+        cand: false,
+        mc: [(0, 0, Wit::Fail); 12],
+        nmc: 0,
+    };
+
+    const FAIL: Plan = Plan {
+        fail: true,
+        ..Plan::NOTHING
+    };
+
+    fn link(&mut self, n: u8, a: A) {
+        self.links[self.nlinks as usize] = (n, a.via, a.out);
+        self.nlinks += 1;
+    }
+}
+
+/// Pairs the arms gathered at a point into nodes: each way in with the first
+/// way out clockwise from it (one node for one way in and one out), the
+/// links that read the row's or column's open node before those that set
+/// it, and where the holes that may start at the point find their witness.
+fn plan(all: &Arms) -> Plan {
+    let after = |d: (i64, i64)| d.1 > 0 || (d.1 == 0 && d.0 > 0);
+    let dir = |a: &A| (a.dx as i64, a.dy as i64);
+    if all.len() == 2 {
+        // One way in, one out (most points): one node.
+        let (a0, a1) = (all.a[0], all.a[1]);
+        if a0.out == a1.out {
+            return Plan::FAIL;
+        }
+        let (i, o) = if a0.out { (a1, a0) } else { (a0, a1) };
+        // Straight on along the row or the column: no vertex, the open
+        // node stays open.
+        if matches!(
+            (i.via, o.via),
+            (Via::Left, Via::Right)
+                | (Via::Right, Via::Left)
+                | (Via::Up, Via::Down)
+                | (Via::Down, Via::Up)
+        ) {
+            return Plan::NOTHING;
+        }
+        let mut pl = Plan {
+            nodes: 1,
+            ..Plan::NOTHING
+        };
+        if i.dx as i128 * o.dy as i128 == i.dy as i128 * o.dx as i128 {
+            // Straight on (a shape's edges in line across a side): the
+            // walk leaves it out.
+            pl.flags = STRAIGHT;
+        }
+        // What reads the row's or column's open node before what sets it.
+        let sets = |a: &A| matches!(a.via, Via::Right | Via::Down);
+        let (first, second) = if sets(&i) { (o, i) } else { (i, o) };
+        pl.link(0, first);
+        pl.link(0, second);
+        let (pd, nd) = (dir(&i), dir(&o));
+        pl.cand = after(pd) && after(nd) && pd.0 * nd.1 > pd.1 * nd.0;
+        return pl;
+    }
+    if all.over {
+        return Plan::FAIL;
+    }
+    let arms = all.as_slice();
+    let ins = arms.iter().filter(|a| !a.out).count();
+    if ins * 2 != arms.len() {
+        return Plan::FAIL;
+    }
+    // Two arms took the way above: here there are two ways in or more
+    // (or none: nothing to make).
+    if ins < 2 {
+        return Plan::NOTHING;
+    }
+    // Per arm, the node of its pair; pairs made (at most eight: more makes
+    // the trace give up).
+    let mut made = [u8::MAX; 12];
+    let mut np = 0u8;
+    for (i, a) in arms.iter().enumerate() {
+        if a.out {
+            continue;
+        }
+        let mut o = usize::MAX;
+        for (j, b) in arms.iter().enumerate() {
+            if b.out && (o == usize::MAX || cw_cmp(dir(a), dir(b), dir(&arms[o])).is_lt()) {
+                o = j;
+            }
+        }
+        if made[o] != u8::MAX || np == 8 {
+            return Plan::FAIL;
+        }
+        made[i] = np;
+        made[o] = np;
+        np += 1;
+    }
+    let mut pl = Plan {
+        nodes: np,
+        flags: MULTI,
+        ..Plan::NOTHING
+    };
+    // Links that read the open nodes first, then those that set them.
+    for pass in 0..2 {
+        for (j, &a) in arms.iter().enumerate() {
+            if matches!(a.via, Via::Right | Via::Down) == (pass == 1) {
+                pl.link(made[j], a);
+            }
+        }
+    }
+    // Hole candidates: both ways lead after p in (y, x) order, the empty
+    // side between them (a hole's first vertex, if it is its ring's). At a
+    // point of several nodes the walk may give a node another's way out, so
+    // there each way out that can close a hole gets its witness.
+    let cross =
+        |a: (i64, i64), b: (i64, i64)| a.0 as i128 * b.1 as i128 - a.1 as i128 * b.0 as i128;
+    for b in arms.iter() {
+        let nd = dir(b);
+        if !b.out || !after(nd) {
+            continue;
+        }
+        let hole = arms
+            .iter()
+            .any(|a| !a.out && after(dir(a)) && cross(dir(a), nd) > 0);
+        if !hole {
+            continue;
+        }
+        // The ray to the left meets another arm here first, if one lies
+        // between the way out and the left (a way in: ways in and out
+        // alternate around a point, and ways in stay with their nodes).
+        let mut first: Option<usize> = None;
+        for (j, c) in arms.iter().enumerate() {
+            let d = dir(c);
+            if d.1 > 0 && cross(nd, d) > 0 && first.is_none_or(|f| cross(d, dir(&arms[f])) > 0) {
+                first = Some(j);
+            }
+        }
+        let w = match first {
+            Some(j) if !arms[j].out => Wit::Node(made[j]),
+            Some(_) => Wit::Fail,
+            None => Wit::Ray,
+        };
+        pl.mc[pl.nmc as usize] = (b.dx, b.dy, w);
+        pl.nmc += 1;
+    }
+    pl
+}
+
 /// Where the ray to the left from a point starts: entering cell `cx` from
 /// its right side, or inside it at local `x`; at local height `h` of the
 /// cell row.
@@ -396,6 +598,13 @@ struct Sweep<'a> {
     open: &'a mut [u32],
     slots: &'a mut [u32],
     arms: Arms,
+    /// The cells of the point at hand that its arms' `Via::Free` name.
+    quad: [u32; 4],
+    /// Plans by the arrangement of cells around a point, and whether
+    /// arrangements have keys (a palette under 2^15 - 2 shapes).
+    memo: &'a mut FastMap<u64, u32>,
+    plans: &'a mut Vec<Plan>,
+    memo_on: bool,
     /// The first shaped cell of the cell row above (0) and below (1) this
     /// lattice row not left of the point at hand.
     cur: [usize; 2],
@@ -501,31 +710,29 @@ impl<'a> Sweep<'a> {
         }
     }
 
-    /// The free arms of shaped cell `k` (if shaped) in `arms`, as `A`s.
-    fn push_free(&mut self, k: Kind, arms: &[Arm]) {
-        if let Kind::Shape(i) = k {
-            let base = self.slot_base[i as usize];
+    /// The free arms of shaped cell `k` (if shaped) in `arms`, as `A`s;
+    /// the cell is the point's `c`-th (`self.quad[c]`).
+    fn push_free(&mut self, c: u8, k: Kind, arms: &[Arm]) {
+        if let Kind::Shape(_) = k {
             for a in arms {
                 self.arms.push(A {
                     dx: a.dx,
                     dy: a.dy,
                     out: a.out,
-                    via: Via::Free(base + a.edge),
+                    via: Via::Free(c, a.edge),
                 });
             }
         }
     }
 
-    /// Pairs the arms gathered in `self.arms` at `p` into nodes and links
-    /// them; `col` is the lattice column of `p` (for `Up` and `Down`);
-    /// `ray` where a hole's witness ray starts from it.
-    /// Links node `n` by arm `a` (`col`: the point's lattice column).
+    /// Links node `n` by an arm's way `via` (leaving it if `out`; `col`:
+    /// the point's lattice column).
     #[inline(always)]
-    fn link_arm(&mut self, n: u32, a: A, col: u32) {
-        match a.via {
+    fn link_arm(&mut self, n: u32, via: Via, out: bool, col: u32) {
+        match via {
             Via::Left => {
                 let q = self.pending;
-                if a.out {
+                if out {
                     self.set_next(n, q)
                 } else {
                     self.set_next(q, n)
@@ -533,17 +740,18 @@ impl<'a> Sweep<'a> {
             }
             Via::Up => {
                 let q = self.open[col as usize];
-                if a.out {
+                if out {
                     self.set_next(n, q)
                 } else {
                     self.set_next(q, n)
                 }
             }
-            Via::Free(s) => {
-                let q = self.slots[s as usize];
+            Via::Free(c, e) => {
+                let s = (self.slot_base[self.quad[c as usize] as usize] + e) as usize;
+                let q = self.slots[s];
                 if q == NONE {
-                    self.slots[s as usize] = n;
-                } else if a.out {
+                    self.slots[s] = n;
+                } else if out {
                     self.set_next(n, q)
                 } else {
                     self.set_next(q, n)
@@ -554,139 +762,108 @@ impl<'a> Sweep<'a> {
         }
     }
 
-    fn resolve(&mut self, p: Point, col: u32, ray: Ray) {
-        if self.arms.len() == 2 {
-            // One way in, one out (most points): one node.
-            let (a0, a1) = (self.arms.a[0], self.arms.a[1]);
-            self.arms.clear();
-            if a0.out == a1.out {
-                self.ok = false;
-                return;
-            }
-            let (i, o) = if a0.out { (a1, a0) } else { (a0, a1) };
-            // Straight on along the row or the column: no vertex, the open
-            // node stays open.
-            if matches!(
-                (i.via, o.via),
-                (Via::Left, Via::Right)
-                    | (Via::Right, Via::Left)
-                    | (Via::Up, Via::Down)
-                    | (Via::Down, Via::Up)
-            ) {
-                return;
-            }
-            let n = self.node(p, false);
-            if i.dx as i128 * o.dy as i128 == i.dy as i128 * o.dx as i128 {
-                // Straight on (a shape's edges in line across a side): the
-                // walk leaves it out.
-                self.nodes[n as usize].flags |= STRAIGHT;
-            }
-            // What reads the row's or column's open node before what sets it.
-            let sets = |a: &A| matches!(a.via, Via::Right | Via::Down);
-            let (first, second) = if sets(&i) { (o, i) } else { (i, o) };
-            self.link_arm(n, first, col);
-            self.link_arm(n, second, col);
-            let after = |d: (i64, i64)| d.1 > 0 || (d.1 == 0 && d.0 > 0);
-            let (pd, nd) = ((i.dx as i64, i.dy as i64), (o.dx as i64, o.dy as i64));
-            if after(pd) && after(nd) && pd.0 * nd.1 > pd.1 * nd.0 {
-                let w = self.witness(ray, p);
-                if w == NONE {
-                    self.ok = false;
+    /// The point at `p` whose cells' arrangement is `key` ([`Sweep::key`]),
+    /// its cells in `self.quad`: the plan remembered for that arrangement,
+    /// else the one of the arms `gather` puts in `self.arms`; then applied
+    /// (`col`: the point's lattice column; `ray`: where a hole's witness ray
+    /// starts from it).
+    #[inline(always)]
+    fn resolve(
+        &mut self,
+        key: Option<u64>,
+        p: Point,
+        col: u32,
+        ray: Ray,
+        gather: impl FnOnce(&mut Self),
+    ) {
+        let known = key.and_then(|k| self.memo.get(&k).copied());
+        let i = match known {
+            Some(i) => i as usize,
+            None => {
+                gather(self);
+                let pl = plan(&self.arms);
+                self.arms.clear();
+                if let Some(k) = key {
+                    self.memo.insert(k, self.plans.len() as u32);
                 }
-                self.cand.push((n, w));
+                self.plans.push(pl);
+                self.plans.len() - 1
             }
-            return;
+        };
+        // Applied from the list taken out for the while (not copied).
+        let plans = std::mem::take(self.plans);
+        self.apply(&plans[i], p, col, ray);
+        *self.plans = plans;
+        if key.is_none() {
+            self.plans.pop();
         }
-        let all = self.arms;
-        self.arms.clear();
-        if all.over {
+    }
+
+    /// The key of an arrangement of cells around a point: `tag` (0 a
+    /// lattice point, 1 a point on a row's cell side, 2 one on a column's,
+    /// 3 one inside a cell) and three or four numbers under 2^15 (cell
+    /// kinds, [`Sweep::id`]) or 2^20 (positions along a side); `None` if
+    /// the palette is too large for keys.
+    #[inline(always)]
+    fn key(&self, tag: u64, parts: [u64; 4]) -> Option<u64> {
+        if !self.memo_on {
+            return None;
+        }
+        Some(if tag == 0 {
+            parts[0] | parts[1] << 15 | parts[2] << 30 | parts[3] << 45
+        } else {
+            tag << 60 | parts[0] | parts[1] << 20 | parts[2] << 40
+        })
+    }
+
+    /// A cell's kind as a number: 0 empty, 1 full, 2 + its palette shape.
+    #[inline(always)]
+    fn id(&self, k: Kind) -> u64 {
+        match k {
+            Kind::Empty => 0,
+            Kind::Full => 1,
+            Kind::Shape(i) => 2 + self.cells[i as usize].2 as u64,
+        }
+    }
+
+    /// Makes the nodes of plan `pl` at `p` and links them (`col`: the
+    /// point's lattice column; `ray`: where a hole's witness ray starts).
+    fn apply(&mut self, pl: &Plan, p: Point, col: u32, ray: Ray) {
+        if pl.fail {
             self.ok = false;
             return;
         }
-        let arms = all.as_slice();
-        let ins = arms.iter().filter(|a| !a.out).count();
-        if ins * 2 != arms.len() {
-            self.ok = false;
-        }
-        // Two arms took the way above: here there are two ways in or more
-        // (or none: nothing to make).
-        if ins < 2 || !self.ok {
+        if pl.nodes == 0 {
             return;
         }
-        let dir = |a: &A| (a.dx as i64, a.dy as i64);
-        // Per arm, the node of its pair.
-        let mut made = [NONE; 12];
-        // Pairs made (at most eight: more makes the trace give up).
-        let mut np = 0;
-        for (i, a) in arms.iter().enumerate() {
-            if a.out {
-                continue;
-            }
-            let mut o = usize::MAX;
-            for (j, b) in arms.iter().enumerate() {
-                if b.out && (o == usize::MAX || cw_cmp(dir(a), dir(b), dir(&arms[o])).is_lt()) {
-                    o = j;
-                }
-            }
-            if made[o] != NONE || np == 8 {
+        let base = self.nodes.len() as u32;
+        for _ in 0..pl.nodes {
+            self.nodes.push(Node {
+                p,
+                next: NONE,
+                flags: pl.flags,
+            });
+        }
+        for &(j, via, out) in &pl.links[..pl.nlinks as usize] {
+            self.link_arm(base + j as u32, via, out, col);
+        }
+        if pl.cand {
+            let w = self.witness(ray, p);
+            if w == NONE {
                 self.ok = false;
-                break;
             }
-            let n = self.node(p, true);
-            made[i] = n;
-            made[o] = n;
-            np += 1;
+            self.cand.push((base, w));
         }
-        if !self.ok {
-            return;
-        }
-        // Links that read the open nodes first, then those that set them.
-        for pass in 0..2 {
-            for (j, &a) in arms.iter().enumerate() {
-                if matches!(a.via, Via::Right | Via::Down) == (pass == 1) {
-                    self.link_arm(made[j], a, col);
-                }
-            }
-        }
-        // Hole candidates: both ways lead after p in (y, x) order, the empty
-        // side between them (a hole's first vertex, if it is its ring's). At
-        // a point of several nodes the walk may give a node another's way
-        // out, so there each way out that can close a hole gets its witness.
-        let after = |d: (i64, i64)| d.1 > 0 || (d.1 == 0 && d.0 > 0);
-        let cross =
-            |a: (i64, i64), b: (i64, i64)| a.0 as i128 * b.1 as i128 - a.1 as i128 * b.0 as i128;
-        let group = made[..arms.len()].iter().copied().min().unwrap_or(NONE);
-        for b in arms.iter() {
-            let nd = dir(b);
-            if !b.out || !after(nd) {
-                continue;
-            }
-            let hole = arms
-                .iter()
-                .any(|a| !a.out && after(dir(a)) && cross(dir(a), nd) > 0);
-            if !hole {
-                continue;
-            }
-            // The ray to the left meets another arm here first, if one lies
-            // between the way out and the left (a way in: ways in and out
-            // alternate around a point, and ways in stay with their nodes).
-            let mut first: Option<usize> = None;
-            for (j, c) in arms.iter().enumerate() {
-                let d = dir(c);
-                if d.1 > 0 && cross(nd, d) > 0 && first.is_none_or(|f| cross(d, dir(&arms[f])) > 0)
-                {
-                    first = Some(j);
-                }
-            }
-            let w = match first {
-                Some(j) if !arms[j].out => made[j],
-                Some(_) => NONE,
-                None => self.witness(ray, p),
+        for &(dx, dy, w) in &pl.mc[..pl.nmc as usize] {
+            let w = match w {
+                Wit::Node(j) => base + j as u32,
+                Wit::Fail => NONE,
+                Wit::Ray => self.witness(ray, p),
             };
             if w == NONE {
                 self.ok = false;
             }
-            self.mcand.push((group, nd.0, nd.1, w));
+            self.mcand.push((base, dx as i64, dy as i64, w));
         }
     }
 
@@ -787,43 +964,37 @@ impl<'a> Sweep<'a> {
             self.kind_at(1, xi - 1, code & 4, shp & 4),
             self.kind_at(1, xi, code & 8, shp & 8),
         );
-        let (ea, eb, ec, ed) = (self.ends(ka), self.ends(kb), self.ends(kc), self.ends(kd));
-        let bit = |e: u8, s: u32, hi: u32| e >> (2 * s + hi) & 1 == 1;
-        let (a, c) = (bit(ea, 3, 1), bit(ec, 2, 1));
-        self.along([a, c], true, -1, 0, Via::Left);
-        let (b, d) = (bit(eb, 3, 0), bit(ed, 2, 0));
-        self.along([b, d], false, 1, 0, Via::Right);
-        let (au, bu) = (bit(ea, 1, 1), bit(eb, 0, 1));
-        self.along([au, bu], false, 0, -1, Via::Up);
-        let (cd, dd) = (bit(ec, 1, 0), bit(ed, 0, 0));
-        self.along([cd, dd], true, 0, 1, Via::Down);
-        let kits = self.kits;
-        let cells = self.cells;
-        let corner_arms = |k: Kind, c: usize| -> &[Arm] {
-            match k {
-                Kind::Shape(i) => &kits[cells[i as usize].2 as usize].corner[c],
-                _ => &[],
-            }
-        };
-        if shp & 1 != 0 {
-            self.push_free(ka, corner_arms(ka, 3));
-        }
-        if shp & 2 != 0 {
-            self.push_free(kb, corner_arms(kb, 2));
-        }
-        if shp & 4 != 0 {
-            self.push_free(kc, corner_arms(kc, 1));
-        }
-        if shp & 8 != 0 {
-            self.push_free(kd, corner_arms(kd, 0));
-        }
+        self.quad = [ka, kb, kc, kd].map(cell_of);
+        let key = self.key(0, [ka, kb, kc, kd].map(|k| self.id(k)));
         let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
         let ray = Ray {
             cx: xi - 1,
             from: None,
             h: 0,
         };
-        self.resolve(p, x, ray);
+        self.resolve(key, p, x, ray, |sw| {
+            let (ea, eb, ec, ed) = (sw.ends(ka), sw.ends(kb), sw.ends(kc), sw.ends(kd));
+            let bit = |e: u8, s: u32, hi: u32| e >> (2 * s + hi) & 1 == 1;
+            let (a, c) = (bit(ea, 3, 1), bit(ec, 2, 1));
+            sw.along([a, c], true, -1, 0, Via::Left);
+            let (b, d) = (bit(eb, 3, 0), bit(ed, 2, 0));
+            sw.along([b, d], false, 1, 0, Via::Right);
+            let (au, bu) = (bit(ea, 1, 1), bit(eb, 0, 1));
+            sw.along([au, bu], false, 0, -1, Via::Up);
+            let (cd, dd) = (bit(ec, 1, 0), bit(ed, 0, 0));
+            sw.along([cd, dd], true, 0, 1, Via::Down);
+            let kits = sw.kits;
+            let cells = sw.cells;
+            let corner_arms = |k: Kind, c: usize| -> &[Arm] {
+                match k {
+                    Kind::Shape(i) => &kits[cells[i as usize].2 as usize].corner[c],
+                    _ => &[],
+                }
+            };
+            for (q, (k, c)) in [(ka, 3), (kb, 2), (kc, 1), (kd, 0)].into_iter().enumerate() {
+                sw.push_free(q as u8, k, corner_arms(k, c));
+            }
+        });
     }
 
     /// The shapes' points on the side from x to x + 1 of this row: of the
@@ -850,25 +1021,30 @@ impl<'a> Sweep<'a> {
                 (None, Some(q)) => q.0,
                 (None, None) => unreachable!(),
             };
-            let (a, c) = (self.covers(kb, 3, t, false), self.covers(kd, 2, t, false));
-            self.along([a, c], true, -1, 0, Via::Left);
-            let (b, d) = (self.covers(kb, 3, t, true), self.covers(kd, 2, t, true));
-            self.along([b, d], false, 1, 0, Via::Right);
-            if above.get(i).is_some_and(|e| e.0 == t) {
-                self.push_free(kb, &above[i].1);
-                i += 1;
-            }
-            if below.get(j).is_some_and(|e| e.0 == t) {
-                self.push_free(kd, &below[j].1);
-                j += 1;
-            }
+            let at_above = above.get(i).filter(|e| e.0 == t);
+            let at_below = below.get(j).filter(|e| e.0 == t);
+            i += at_above.is_some() as usize;
+            j += at_below.is_some() as usize;
+            self.quad = [cell_of(kb), cell_of(kd), NONE, NONE];
+            let key = self.key(1, [self.id(kb), self.id(kd), t as u64, 0]);
             let p = Point::new(((x as i32) << self.k) + t, (self.y as i32) << self.k);
             let ray = Ray {
                 cx: xi,
                 from: Some(t),
                 h: 0,
             };
-            self.resolve(p, x, ray);
+            self.resolve(key, p, x, ray, |sw| {
+                let (a, c) = (sw.covers(kb, 3, t, false), sw.covers(kd, 2, t, false));
+                sw.along([a, c], true, -1, 0, Via::Left);
+                let (b, d) = (sw.covers(kb, 3, t, true), sw.covers(kd, 2, t, true));
+                sw.along([b, d], false, 1, 0, Via::Right);
+                if let Some(e) = at_above {
+                    sw.push_free(0, kb, &e.1);
+                }
+                if let Some(e) = at_below {
+                    sw.push_free(1, kd, &e.1);
+                }
+            });
         }
     }
 
@@ -1129,44 +1305,50 @@ impl<'a> Sweep<'a> {
                 let (cx, _, s) = cells[tag as usize];
                 let kit = &kits[s as usize];
                 let local = Point::new(p.x - ((cx as i32) << k), t);
-                let e = kit
-                    .inner
-                    .binary_search_by_key(&local.yx(), |e| e.0.yx())
-                    .expect("an inner point");
-                self.push_free(Kind::Shape(tag), &kit.inner[e].1);
+                self.quad = [tag, NONE, NONE, NONE];
+                let key = self.key(3, [2 + s as u64, local.x as u64, t as u64, 0]);
                 let ray = Ray {
                     cx: cx as i64,
                     from: Some(local.x),
                     h: t,
                 };
-                self.resolve(p, 0, ray);
+                self.resolve(key, p, 0, ray, |sw| {
+                    let e = kit
+                        .inner
+                        .binary_search_by_key(&local.yx(), |e| e.0.yx())
+                        .expect("an inner point");
+                    sw.push_free(0, Kind::Shape(tag), &kit.inner[e].1);
+                });
                 continue;
             }
             let col = (p.x >> k) as u32;
-            let (lc, rc) = (self.covers(l, 1, t, false), self.covers(r, 0, t, false));
-            self.along([lc, rc], false, 0, -1, Via::Up);
-            let (lc, rc) = (self.covers(l, 1, t, true), self.covers(r, 0, t, true));
-            self.along([lc, rc], true, 0, 1, Via::Down);
-            let side_arms = |kd: Kind, s: usize| -> &[Arm] {
-                match kd {
-                    Kind::Shape(i) => {
-                        let list = &kits[cells[i as usize].2 as usize].side[s];
-                        match list.binary_search_by_key(&t, |e| e.0) {
-                            Ok(j) => &list[j].1,
-                            Err(_) => &[],
-                        }
-                    }
-                    _ => &[],
-                }
-            };
-            self.push_free(l, side_arms(l, 1));
-            self.push_free(r, side_arms(r, 0));
+            self.quad = [cell_of(l), cell_of(r), NONE, NONE];
+            let key = self.key(2, [self.id(l), self.id(r), t as u64, 0]);
             let ray = Ray {
                 cx: col as i64 - 1,
                 from: None,
                 h: t,
             };
-            self.resolve(p, col, ray);
+            self.resolve(key, p, col, ray, |sw| {
+                let (lc, rc) = (sw.covers(l, 1, t, false), sw.covers(r, 0, t, false));
+                sw.along([lc, rc], false, 0, -1, Via::Up);
+                let (lc, rc) = (sw.covers(l, 1, t, true), sw.covers(r, 0, t, true));
+                sw.along([lc, rc], true, 0, 1, Via::Down);
+                let side_arms = |kd: Kind, s: usize| -> &[Arm] {
+                    match kd {
+                        Kind::Shape(i) => {
+                            let list = &kits[cells[i as usize].2 as usize].side[s];
+                            match list.binary_search_by_key(&t, |e| e.0) {
+                                Ok(j) => &list[j].1,
+                                Err(_) => &[],
+                            }
+                        }
+                        _ => &[],
+                    }
+                };
+                sw.push_free(0, l, side_arms(l, 1));
+                sw.push_free(1, r, side_arms(r, 0));
+            });
         }
     }
 }
@@ -1183,6 +1365,7 @@ pub(crate) fn trace(
     palette: &[Poly],
     unit: i32,
     scratch: &mut Scratch,
+    remember: bool,
 ) -> Option<Outlines> {
     let (w, h) = (grid.width(), grid.height());
     let k = unit.trailing_zeros();
@@ -1202,7 +1385,11 @@ pub(crate) fn trace(
         points,
         starts,
         first,
+        memo,
+        plans,
     } = scratch;
+    memo.clear();
+    plans.clear();
     shaped.reset(w, h);
     row_start.clear();
     row_start.resize(h as usize + 2, 0);
@@ -1243,6 +1430,10 @@ pub(crate) fn trace(
         open,
         slots,
         arms: Arms::new(),
+        quad: [NONE; 4],
+        memo_on: remember && kits.len() + 2 < 1 << 15 && unit <= 1 << 19,
+        memo,
+        plans,
         cur: [0; 2],
     };
     for y in 0..=h {

@@ -527,6 +527,9 @@ fn same_three_ways(m: &ShapedGrid, conn: Connectivity, general: &Outlines) -> Re
             }
             Some(_) => {}
         }
+        if tilepoly::internals::shaped_outlines_swept_afresh(m).as_ref() != Some(general) {
+            return Err("the sweep without its remembered plans differs".into());
+        }
     }
     Ok(())
 }
