@@ -510,10 +510,19 @@ pub mod internals {
     /// [`crate::shaped_outlines`] by its one sweep alone (`shapesweep.rs`),
     /// or `None` where it leaves the map to the splice.
     pub fn shaped_outlines_swept(shaped: &crate::ShapedGrid) -> Option<Outlines> {
+        shaped_outlines_swept_by(&mut crate::Tracer::new(), shaped)
+    }
+
+    /// [`shaped_outlines_swept`] by `tracer`, whose sweep keeps the plans
+    /// it made for points while the palette stays the same.
+    pub fn shaped_outlines_swept_by(
+        tracer: &mut crate::Tracer,
+        shaped: &crate::ShapedGrid,
+    ) -> Option<Outlines> {
         if shaped.num_shaped() == 0 {
             return None;
         }
-        crate::Tracer::new().shaped_swept(shaped, true)
+        tracer.shaped_swept(shaped, true)
     }
 
     /// [`shaped_outlines_swept`] with every point's arms paired afresh

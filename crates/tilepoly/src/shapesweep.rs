@@ -264,9 +264,12 @@ pub(crate) struct Scratch {
     points: Vec<Point>,
     starts: Vec<u32>,
     first: Vec<u32>,
-    /// Plans by arrangement (`Sweep::memo`), kept for their capacity.
+    /// Plans by arrangement (`Sweep::memo`), for the palette and unit they
+    /// were made with.
     memo: FastMap<u64, u32>,
     plans: Vec<Plan>,
+    memo_palette: Vec<Poly>,
+    memo_unit: i32,
 }
 
 impl Default for Scratch {
@@ -288,6 +291,8 @@ impl Default for Scratch {
             first: Vec::new(),
             memo: FastMap::default(),
             plans: Vec::new(),
+            memo_palette: Vec::new(),
+            memo_unit: 0,
         }
     }
 }
@@ -1387,9 +1392,18 @@ pub(crate) fn trace(
         first,
         memo,
         plans,
+        memo_palette,
+        memo_unit,
     } = scratch;
-    memo.clear();
-    plans.clear();
+    // Plans hold palette indices: kept while the palette is the same (an
+    // engine re-tracing a level with one tileset), else started afresh.
+    if memo_palette.as_slice() != palette || *memo_unit != unit {
+        memo.clear();
+        plans.clear();
+        memo_palette.clear();
+        memo_palette.extend_from_slice(palette);
+        *memo_unit = unit;
+    }
     shaped.reset(w, h);
     row_start.clear();
     row_start.resize(h as usize + 2, 0);

@@ -534,6 +534,10 @@ fn same_three_ways(m: &ShapedGrid, conn: Connectivity, general: &Outlines) -> Re
     Ok(())
 }
 
+thread_local! {
+    static REUSED: std::cell::RefCell<tilepoly::Tracer> = std::cell::RefCell::new(tilepoly::Tracer::new());
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -545,6 +549,15 @@ proptest! {
         let out = shaped_outlines(&m, &four().with_connectivity(conn));
         if m.num_shaped() > 0 {
             prop_assert_eq!(check(w, &shapes, &out), Ok(()));
+        }
+        // A tracer kept from case to case (whose sweep keeps its plans
+        // while the palette stays the same) gives what a fresh one gives,
+        // by the sweep where a fresh one takes it.
+        let reused = REUSED.with(|t| t.borrow_mut().shaped_outlines(&m, &four().with_connectivity(conn)));
+        prop_assert_eq!(&reused, &out);
+        if !eight && m.num_shaped() > 0 {
+            let swept = REUSED.with(|t| tilepoly::internals::shaped_outlines_swept_by(&mut t.borrow_mut(), &m));
+            prop_assert_eq!(swept.as_ref(), Some(&out));
         }
         // Cell by cell and through i_overlay over everything: the same rings.
         let general = tilepoly::internals::shaped_outlines_general(&m, &four().with_connectivity(conn));
