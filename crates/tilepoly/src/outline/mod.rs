@@ -3,6 +3,7 @@
 pub(crate) mod assemble;
 mod par;
 pub(crate) mod scan;
+mod strips;
 mod window;
 
 use crate::geom::Source;
@@ -88,6 +89,7 @@ pub struct Tracer {
     threads: usize,
     par: par::Scratch,
     window: window::Scratch,
+    strips: strips::Scratch,
     /// Tests trace small grids in bands too (default: [`par::MIN_CELLS`]).
     #[cfg(test)]
     pub(crate) min_cells: Option<u64>,
@@ -95,6 +97,10 @@ pub struct Tracer {
     /// not (default: where [`window::pays`]).
     #[cfg(test)]
     pub(crate) window_cells: Option<u64>,
+    /// Tests cut grids into strips of other sizes: (the fewest nodes a
+    /// grid is cut at, the fewest a strip holds).
+    #[cfg(test)]
+    pub(crate) strip_sizes: Option<(u64, u64)>,
 }
 
 impl Tracer {
@@ -146,6 +152,14 @@ impl Tracer {
     /// As [`outlines`], writing into `out` (its buffers are reused).
     pub fn outlines_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Outlines) {
         out.source = Source::of(grid, options.connectivity);
+        // Large grids with rows no polygon crosses: strip by strip (`strips.rs`).
+        if !self.strips(grid, options, out) {
+            self.outlines_whole(grid, options, out);
+        }
+    }
+
+    /// [`Tracer::outlines_into`] without strips (its `out.source` unset).
+    fn outlines_whole(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Outlines) {
         #[cfg(test)]
         let min_cells = self.min_cells.unwrap_or(par::MIN_CELLS);
         #[cfg(not(test))]

@@ -514,6 +514,22 @@ mod tests {
                 one,
                 "windows, {conn:?}, reused"
             );
+            // Cut into strips at every cut after three nodes, on one
+            // thread and in bands (`strips.rs`).
+            for threads in [1, 3] {
+                let mut striped = banded(threads);
+                striped.strip_sizes = Some((0, 3));
+                assert_eq!(
+                    striped.outlines(grid, &opts),
+                    one,
+                    "strips, {threads} threads, {conn:?}, {grid:?}"
+                );
+                assert_eq!(
+                    striped.outlines(grid, &opts),
+                    one,
+                    "strips, {threads} threads, reused"
+                );
+            }
             let bridged = plain.bridged(grid, &opts);
             assert_eq!(
                 windowed.bridged(grid, &opts),

@@ -1,0 +1,282 @@
+//! Large grids cut into strips at lattice rows no polygon crosses, each
+//! strip traced on its own: the tracer's node arrays then hold one strip,
+//! not the map (a 4096² checkerboard's 33.5 M nodes took 402 MB beside its
+//! 302 MB of output).
+//!
+//! Lattice row y is a cut when no solid cell of row y - 1 is joined to one
+//! of row y: none stands over another (4-connectivity), nor diagonally next
+//! to one (8-connectivity). No polygon then has cells on both sides, so
+//! every ring lies on one side, and so does the ray to the left from a
+//! hole's first vertex; each strip's rings are the map's, and since every
+//! ring of a strip starts (at its smallest point) above the strip's last
+//! row and below its first, the strips' outputs put end to end are the
+//! map's in canonical order, byte for byte.
+
+use super::Tracer;
+use crate::{Connectivity, Grid, OutlineOptions, Outlines, Point};
+
+/// Grids with fewer nodes than this (or cells) are traced whole.
+pub(super) const MIN_NODES: u64 = 1 << 22;
+
+/// A strip ends at the first cut after this many nodes. Its arrays (12
+/// bytes a node, and 8 a point of its output) then stay near the size of
+/// the shared cache.
+pub(super) const STRIP_NODES: u64 = 1 << 20;
+
+/// Buffers kept between traces.
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    /// The lattice rows the strips end at (the last: the grid's height).
+    ends: Vec<u32>,
+    strip: Option<Grid>,
+    out: Outlines,
+}
+
+/// Whether lattice row `y` (strictly inside the grid) is a cut.
+fn is_cut(grid: &Grid, y: u32, four: bool) -> bool {
+    let (above, below) = (grid.row(y - 1), grid.row(y));
+    if four {
+        return above.iter().zip(below).all(|(a, b)| a & b == 0);
+    }
+    let mut carry = 0u64;
+    for k in 0..above.len() {
+        let b = below[k];
+        let after = below.get(k + 1).map_or(0, |n| n << 63);
+        // Cells of the row below at x - 1, x and x + 1 under cell x above.
+        let near = b | b << 1 | carry | b >> 1 | after;
+        carry = b >> 63;
+        if above[k] & near != 0 {
+            return false;
+        }
+    }
+    true
+}
+
+/// The strips of `grid`: where each ends, into `ends`, with the total
+/// number of nodes; no strips (`ends` empty) where the grid is small or
+/// none would end before the last row.
+fn plan(grid: &Grid, four: bool, sizes: (u64, u64), ends: &mut Vec<u32>) -> u64 {
+    let (min_nodes, strip_nodes) = sizes;
+    ends.clear();
+    let (w, h) = (grid.width(), grid.height());
+    if (w as u64 * h as u64) < min_nodes {
+        return 0;
+    }
+    let nwords = w as usize / 64 + 1;
+    // A first guess from a few rows spread over the grid, so that grids far
+    // from the size (caves, a solid map) cost no count of every row.
+    let samples = 32.min(h);
+    let guess: u64 = (0..samples)
+        .map(|j| {
+            let y = 1 + (j as u64 * h as u64 / samples as u64) as u32;
+            if y >= h {
+                return 0;
+            }
+            super::scan::count_row(grid.row(y - 1), grid.row(y), nwords) as u64
+        })
+        .sum();
+    if samples > 0 && guess * (h as u64 / samples as u64) < min_nodes / 2 {
+        return 0;
+    }
+    let zero = vec![0u64; grid.words_per_row()];
+    let row = |y: i64| {
+        if y >= 0 && y < h as i64 {
+            grid.row(y as u32)
+        } else {
+            &zero[..]
+        }
+    };
+    let (mut total, mut since) = (0u64, 0u64);
+    for y in 0..=h {
+        let (above, below) = (row(y as i64 - 1), row(y as i64));
+        // Two equal rows have no corner between them.
+        let n = if above == below {
+            0
+        } else {
+            super::scan::count_row(above, below, nwords) as u64
+        };
+        total += n;
+        since += n;
+        if since >= strip_nodes && y > 0 && y < h && is_cut(grid, y, four) {
+            ends.push(y);
+            since = 0;
+        }
+    }
+    if ends.is_empty() || total < min_nodes {
+        ends.clear();
+        return 0;
+    }
+    ends.push(h);
+    total
+}
+
+impl Tracer {
+    /// Traces `grid` strip by strip into `out` where it has strips that
+    /// pay ([`plan`]); returns whether it did.
+    pub(super) fn strips(
+        &mut self,
+        grid: &Grid,
+        options: &OutlineOptions,
+        out: &mut Outlines,
+    ) -> bool {
+        let four = options.connectivity == Connectivity::Four;
+        let mut s = std::mem::take(&mut self.strips);
+        #[cfg(test)]
+        let sizes = self.strip_sizes.unwrap_or((MIN_NODES, STRIP_NODES));
+        #[cfg(not(test))]
+        let sizes = (MIN_NODES, STRIP_NODES);
+        let total = plan(grid, four, sizes, &mut s.ends);
+        if s.ends.is_empty() {
+            self.strips = s;
+            return false;
+        }
+        let w = grid.width();
+        // Every node is one output point (4- and 8-connectivity alike).
+        let (points, starts) = (&mut out.flat.points, &mut out.flat.ring_starts);
+        points.clear();
+        points.reserve_exact(total as usize);
+        starts.clear();
+        starts.push(0);
+        out.polygon_rings.clear();
+        out.polygon_starts.clear();
+        // Polygon lists stay empty while every polygon is one ring.
+        let mut lists = false;
+        let mut polygons = 0u32;
+        let mut y0 = 0;
+        for &y1 in &s.ends {
+            let strip = match &mut s.strip {
+                Some(g) if g.width() == w && g.height() == y1 - y0 => g,
+                slot => slot.insert(Grid::new(w, y1 - y0).expect("a strip of a grid")),
+            };
+            grid.crop_into(0, y0, strip);
+            self.outlines_whole(strip, options, &mut s.out);
+            let o = &s.out;
+            let (base, ring_base) = (
+                out.flat.points.len() as u32,
+                out.flat.ring_starts.len() as u32 - 1,
+            );
+            let dy = y0 as i32;
+            out.flat
+                .points
+                .extend(o.flat.points.iter().map(|p| Point::new(p.x, p.y + dy)));
+            out.flat
+                .ring_starts
+                .extend(o.flat.ring_starts[1..].iter().map(|&e| base + e));
+            let strip_lists = !o.polygon_starts.is_empty();
+            if strip_lists && !lists {
+                // The polygons so far: one ring each.
+                out.polygon_rings.extend(0..ring_base);
+                out.polygon_starts.extend(0..=ring_base);
+                lists = true;
+            }
+            let rings = o.flat.ring_starts.len() as u32 - 1;
+            if lists {
+                let at = out.polygon_rings.len() as u32;
+                if strip_lists {
+                    out.polygon_rings
+                        .extend(o.polygon_rings.iter().map(|&r| ring_base + r));
+                    out.polygon_starts
+                        .extend(o.polygon_starts[1..].iter().map(|&e| at + e));
+                } else {
+                    out.polygon_rings.extend(ring_base..ring_base + rings);
+                    out.polygon_starts.extend(at + 1..=at + rings);
+                }
+            }
+            polygons += if strip_lists {
+                o.polygon_starts.len() as u32 - 1
+            } else {
+                rings
+            };
+            y0 = y1;
+        }
+        debug_assert!(!lists || out.polygon_starts.len() as u32 == polygons + 1);
+        self.strips = s;
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Outlines without strips.
+    fn whole(grid: &Grid, opts: &OutlineOptions) -> Outlines {
+        let mut t = Tracer::new();
+        t.strip_sizes = Some((u64::MAX, 0));
+        t.outlines(grid, opts)
+    }
+
+    #[test]
+    fn large_grids_in_strips_trace_as_whole_ones() {
+        // At the real sizes: a 2048² checkerboard (8.4 M nodes: 2^20 a
+        // strip), platforms, and noise, which has no cut (traced whole).
+        let checker = Grid::from_fn(2048, 2048, |x, y| (x + y) % 2 == 0).unwrap();
+        // Runs of three cells in rows between empty ones, and in a band of
+        // rows in the middle, holed blocks of 3×3 (so strips with holes and
+        // without).
+        let platforms = Grid::from_fn(4096, 2560, |x, y| {
+            let (bx, by) = (x % 4, y % 4);
+            if (1200..2000).contains(&y) {
+                bx < 3 && by < 3 && !(bx == 1 && by == 1)
+            } else {
+                bx < 3 && y % 2 == 0
+            }
+        })
+        .unwrap();
+        let mut rng = 0x9E37_79B9_7F4A_7C15u64;
+        let noise = Grid::from_fn(2048, 2048, |_, _| {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            rng & 1 == 1
+        })
+        .unwrap();
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            let opts = OutlineOptions::default().with_connectivity(conn);
+            for (name, grid) in [
+                ("checker", &checker),
+                ("platforms", &platforms),
+                ("noise", &noise),
+            ] {
+                let mut s = Vec::new();
+                let striped = plan(
+                    grid,
+                    conn == Connectivity::Four,
+                    (MIN_NODES, STRIP_NODES),
+                    &mut s,
+                ) > 0;
+                // The checkerboard has cuts at 4-connectivity only; the
+                // platforms at both; the noise at neither.
+                let expected = match name {
+                    "checker" => conn == Connectivity::Four,
+                    "platforms" => true,
+                    _ => false,
+                };
+                assert_eq!(striped, expected, "{name} {conn:?}");
+                let mut t = Tracer::new();
+                let out = t.outlines(grid, &opts);
+                assert_eq!(out, whole(grid, &opts), "{name} {conn:?}");
+                assert_eq!(t.outlines(grid, &opts), out, "{name} {conn:?}, reused");
+            }
+        }
+    }
+
+    #[test]
+    fn cuts_are_rows_no_solid_cell_joins_across() {
+        // Rows: a cell, a cell below-right of it, then one under that.
+        let grid = Grid::from_fn(130, 3, |x, y| {
+            (y, x) == (0, 63) || (y, x) == (1, 64) || (y, x) == (2, 64)
+        })
+        .unwrap();
+        // Between rows 0 and 1 the cells touch diagonally only (across a
+        // word boundary); between rows 1 and 2 one stands over the other.
+        assert!(is_cut(&grid, 1, true));
+        assert!(!is_cut(&grid, 1, false));
+        assert!(!is_cut(&grid, 2, true));
+        assert!(!is_cut(&grid, 2, false));
+        let mirrored =
+            Grid::from_fn(130, 2, |x, y| (y, x) == (0, 64) || (y, x) == (1, 63)).unwrap();
+        assert!(is_cut(&mirrored, 1, true));
+        assert!(!is_cut(&mirrored, 1, false));
+    }
+}
