@@ -115,7 +115,9 @@ impl Tracer {
     /// whatever the number (any number is taken; a trace is cut into at most
     /// 256 bands). Default: 1 (a library does not start threads unless asked). Grids under 2^18 cells are always traced on one
     /// thread, and without the `threads` feature (default on) the bands run
-    /// one after the other. Bridged output is traced on one thread.
+    /// one after the other. A large grid cut into strips at rows no polygon
+    /// crosses (a checkerboard's) is traced a strip per thread. Bridged
+    /// output is traced on one thread.
     ///
     /// # Examples
     ///

@@ -93,7 +93,7 @@ pub(crate) struct Scratch {
 
 /// Runs `f` on every job, on rayon's threads with the `threads` feature
 /// (else one after the other).
-fn run_all<T: Send>(jobs: Vec<T>, f: impl Fn(T) + Sync + Send) {
+pub(super) fn run_all<T: Send>(jobs: Vec<T>, f: impl Fn(T) + Sync + Send) {
     #[cfg(feature = "threads")]
     {
         use rayon::prelude::*;

@@ -28,8 +28,81 @@ pub(super) const STRIP_NODES: u64 = 1 << 20;
 pub(crate) struct Scratch {
     /// The lattice rows the strips end at (the last: the grid's height).
     ends: Vec<u32>,
+    /// One per thread.
+    workers: Vec<Worker>,
+}
+
+/// A thread's tracer, its strip (from cell row `y0`) and its output.
+#[derive(Debug, Default)]
+struct Worker {
+    tracer: Tracer,
     strip: Option<Grid>,
     out: Outlines,
+    y0: u32,
+}
+
+/// The strips' outputs put end to end.
+#[derive(Default)]
+struct Merge {
+    /// Whether the polygon lists are kept (they stay empty while every
+    /// polygon is one ring).
+    lists: bool,
+    polygons: u32,
+}
+
+impl Merge {
+    /// Appends strip output `o`, moved down `dy` rows (copying the points
+    /// on rayon's threads if `par`).
+    fn append(&mut self, out: &mut Outlines, o: &Outlines, dy: i32, par: bool) {
+        let (base, ring_base) = (
+            out.flat.points.len() as u32,
+            out.flat.ring_starts.len() as u32 - 1,
+        );
+        let moved = |p: &Point| Point::new(p.x, p.y + dy);
+        #[cfg(feature = "threads")]
+        if par {
+            // Their memory is touched for the first time here: on every thread.
+            use rayon::prelude::*;
+            out.flat
+                .points
+                .par_extend(o.flat.points.par_iter().map(moved));
+        } else {
+            out.flat.points.extend(o.flat.points.iter().map(moved));
+        }
+        #[cfg(not(feature = "threads"))]
+        {
+            let _ = par;
+            out.flat.points.extend(o.flat.points.iter().map(moved));
+        }
+        out.flat
+            .ring_starts
+            .extend(o.flat.ring_starts[1..].iter().map(|&e| base + e));
+        let strip_lists = !o.polygon_starts.is_empty();
+        if strip_lists && !self.lists {
+            // The polygons so far: one ring each.
+            out.polygon_rings.extend(0..ring_base);
+            out.polygon_starts.extend(0..=ring_base);
+            self.lists = true;
+        }
+        let rings = o.flat.ring_starts.len() as u32 - 1;
+        if self.lists {
+            let at = out.polygon_rings.len() as u32;
+            if strip_lists {
+                out.polygon_rings
+                    .extend(o.polygon_rings.iter().map(|&r| ring_base + r));
+                out.polygon_starts
+                    .extend(o.polygon_starts[1..].iter().map(|&e| at + e));
+            } else {
+                out.polygon_rings.extend(ring_base..ring_base + rings);
+                out.polygon_starts.extend(at + 1..=at + rings);
+            }
+        }
+        self.polygons += if strip_lists {
+            o.polygon_starts.len() as u32 - 1
+        } else {
+            rings
+        };
+    }
 }
 
 /// Whether lattice row `y` (strictly inside the grid) is a cut.
@@ -139,56 +212,39 @@ impl Tracer {
         starts.push(0);
         out.polygon_rings.clear();
         out.polygon_starts.clear();
-        // Polygon lists stay empty while every polygon is one ring.
-        let mut lists = false;
-        let mut polygons = 0u32;
-        let mut y0 = 0;
-        for &y1 in &s.ends {
-            let strip = match &mut s.strip {
-                Some(g) if g.width() == w && g.height() == y1 - y0 => g,
-                slot => slot.insert(Grid::new(w, y1 - y0).expect("a strip of a grid")),
-            };
-            grid.crop_into(0, y0, strip);
-            self.outlines_whole(strip, options, &mut s.out);
-            let o = &s.out;
-            let (base, ring_base) = (
-                out.flat.points.len() as u32,
-                out.flat.ring_starts.len() as u32 - 1,
-            );
-            let dy = y0 as i32;
-            out.flat
-                .points
-                .extend(o.flat.points.iter().map(|p| Point::new(p.x, p.y + dy)));
-            out.flat
-                .ring_starts
-                .extend(o.flat.ring_starts[1..].iter().map(|&e| base + e));
-            let strip_lists = !o.polygon_starts.is_empty();
-            if strip_lists && !lists {
-                // The polygons so far: one ring each.
-                out.polygon_rings.extend(0..ring_base);
-                out.polygon_starts.extend(0..=ring_base);
-                lists = true;
-            }
-            let rings = o.flat.ring_starts.len() as u32 - 1;
-            if lists {
-                let at = out.polygon_rings.len() as u32;
-                if strip_lists {
-                    out.polygon_rings
-                        .extend(o.polygon_rings.iter().map(|&r| ring_base + r));
-                    out.polygon_starts
-                        .extend(o.polygon_starts[1..].iter().map(|&e| at + e));
-                } else {
-                    out.polygon_rings.extend(ring_base..ring_base + rings);
-                    out.polygon_starts.extend(at + 1..=at + rings);
-                }
-            }
-            polygons += if strip_lists {
-                o.polygon_starts.len() as u32 - 1
-            } else {
-                rings
-            };
-            y0 = y1;
+        let mut merge = Merge::default();
+        // A batch of strips at a time, one per thread (each on a tracer of
+        // its own), then put in place in order.
+        let threads = self.threads.max(1).min(s.ends.len());
+        while s.workers.len() < threads {
+            s.workers.push(Worker::default());
         }
+        let mut y0 = 0;
+        for batch in s.ends.chunks(threads) {
+            let mut jobs = Vec::with_capacity(batch.len());
+            for (wk, &y1) in s.workers.iter_mut().zip(batch) {
+                jobs.push((wk, y0, y1));
+                y0 = y1;
+            }
+            let trace = |(wk, y0, y1): (&mut Worker, u32, u32)| {
+                let strip = match &mut wk.strip {
+                    Some(g) if g.width() == w && g.height() == y1 - y0 => g,
+                    slot => slot.insert(Grid::new(w, y1 - y0).expect("a strip of a grid")),
+                };
+                grid.crop_into(0, y0, strip);
+                wk.tracer.outlines_whole(strip, options, &mut wk.out);
+                wk.y0 = y0;
+            };
+            if threads > 1 {
+                super::par::run_all(jobs, trace);
+            } else {
+                jobs.into_iter().for_each(trace);
+            }
+            for wk in &s.workers[..batch.len()] {
+                merge.append(out, &wk.out, wk.y0 as i32, threads > 1);
+            }
+        }
+        let (lists, polygons) = (merge.lists, merge.polygons);
         debug_assert!(!lists || out.polygon_starts.len() as u32 == polygons + 1);
         self.strips = s;
         true
