@@ -514,21 +514,18 @@ mod tests {
                 one,
                 "windows, {conn:?}, reused"
             );
-            // Cut into strips at every cut after three nodes, on one
-            // thread and in bands (`strips.rs`).
+            // Cut into strips at every cut after three nodes, on one thread
+            // and a strip per thread (`strips.rs`); fresh, then reused.
             for threads in [1, 3] {
                 let mut striped = banded(threads);
                 striped.strip_sizes = Some((0, 3));
-                assert_eq!(
-                    striped.outlines(grid, &opts),
-                    one,
-                    "strips, {threads} threads, {conn:?}, {grid:?}"
-                );
-                assert_eq!(
-                    striped.outlines(grid, &opts),
-                    one,
-                    "strips, {threads} threads, reused"
-                );
+                for round in ["fresh", "reused"] {
+                    let got = striped.outlines(grid, &opts);
+                    assert_eq!(
+                        got, one,
+                        "strips, {threads} threads, {round}, {conn:?}, {grid:?}"
+                    );
+                }
             }
             let bridged = plain.bridged(grid, &opts);
             assert_eq!(
