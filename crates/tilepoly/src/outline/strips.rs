@@ -8,9 +8,9 @@
 //! to one (8-connectivity). No polygon then has cells on both sides, so
 //! every ring lies on one side, and so does the ray to the left from a
 //! hole's first vertex; each strip's rings are the map's, and since every
-//! ring of a strip starts (at its smallest point) above the strip's last
-//! row and below its first, the strips' outputs put end to end are the
-//! map's in canonical order, byte for byte.
+//! ring of a strip starts (at its smallest point) on the strip's first
+//! lattice row or after it and before its last, the strips' outputs put
+//! end to end are the map's in canonical order, byte for byte.
 
 use super::Tracer;
 use crate::{Connectivity, Grid, OutlineOptions, Outlines, Point};
@@ -47,7 +47,6 @@ struct Merge {
     /// Whether the polygon lists are kept (they stay empty while every
     /// polygon is one ring).
     lists: bool,
-    polygons: u32,
 }
 
 impl Merge {
@@ -97,11 +96,6 @@ impl Merge {
                 out.polygon_starts.extend(at + 1..=at + rings);
             }
         }
-        self.polygons += if strip_lists {
-            o.polygon_starts.len() as u32 - 1
-        } else {
-            rings
-        };
     }
 }
 
@@ -244,8 +238,7 @@ impl Tracer {
                 merge.append(out, &wk.out, wk.y0 as i32, threads > 1);
             }
         }
-        let (lists, polygons) = (merge.lists, merge.polygons);
-        debug_assert!(!lists || out.polygon_starts.len() as u32 == polygons + 1);
+        debug_assert_eq!(out.flat.points.len() as u64, total, "the count is exact");
         self.strips = s;
         true
     }
