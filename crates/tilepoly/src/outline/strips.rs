@@ -288,12 +288,9 @@ mod tests {
                 ("noise", &noise),
             ] {
                 let mut s = Vec::new();
-                let striped = plan(
-                    grid,
-                    conn == Connectivity::Four,
-                    (MIN_NODES, STRIP_NODES),
-                    &mut s,
-                ) > 0;
+                let four = conn == Connectivity::Four;
+                let total = plan(grid, four, (MIN_NODES, STRIP_NODES), &mut s);
+                let striped = total > 0;
                 // The checkerboard has cuts at 4-connectivity only; the
                 // platforms at both; the noise at neither.
                 let expected = match name {
@@ -305,6 +302,10 @@ mod tests {
                 let mut t = Tracer::new();
                 let out = t.outlines(grid, &opts);
                 assert_eq!(out, whole(grid, &opts), "{name} {conn:?}");
+                if striped {
+                    // The output was sized by the plan's count: exactly.
+                    assert_eq!(total, out.num_vertices() as u64, "{name} {conn:?}");
+                }
                 assert_eq!(t.outlines(grid, &opts), out, "{name} {conn:?}, reused");
             }
         }
