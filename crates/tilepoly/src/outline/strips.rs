@@ -208,8 +208,13 @@ impl Tracer {
         out.polygon_starts.clear();
         let mut merge = Merge::default();
         // A batch of strips at a time, one per thread (each on a tracer of
-        // its own), then put in place in order.
-        let threads = self.threads.max(1).min(s.ends.len());
+        // its own), then put in place in order. No more at a time than
+        // threads run them: each batch's tracers hold their strips.
+        #[cfg(feature = "threads")]
+        let pool = rayon::current_num_threads();
+        #[cfg(not(feature = "threads"))]
+        let pool = 1;
+        let threads = self.threads.clamp(1, pool).min(s.ends.len());
         while s.workers.len() < threads {
             s.workers.push(Worker::default());
         }
