@@ -270,6 +270,8 @@ pub(crate) struct Scratch {
     plans: Vec<Plan>,
     memo_palette: Vec<Poly>,
     memo_unit: i32,
+    /// `memo_palette` taken apart.
+    kits: Vec<Kit>,
 }
 
 impl Default for Scratch {
@@ -293,6 +295,7 @@ impl Default for Scratch {
             plans: Vec::new(),
             memo_palette: Vec::new(),
             memo_unit: 0,
+            kits: Vec::new(),
         }
     }
 }
@@ -781,26 +784,20 @@ impl<'a> Sweep<'a> {
         ray: Ray,
         gather: impl FnOnce(&mut Self),
     ) {
-        let known = key.and_then(|k| self.memo.get(&k).copied());
-        let i = match known {
-            Some(i) => i as usize,
-            None => {
-                gather(self);
-                let pl = plan(&self.arms);
-                self.arms.clear();
-                if let Some(k) = key {
-                    self.memo.insert(k, self.plans.len() as u32);
-                }
-                self.plans.push(pl);
-                self.plans.len() - 1
-            }
-        };
-        // Applied from the list taken out for the while (not copied).
-        let plans = std::mem::take(self.plans);
-        self.apply(&plans[i], p, col, ray);
-        *self.plans = plans;
-        if key.is_none() {
-            self.plans.pop();
+        if let Some(&i) = key.and_then(|k| self.memo.get(&k)) {
+            // Applied from the list taken out for the while (not copied).
+            let plans = std::mem::take(self.plans);
+            self.apply(&plans[i as usize], p, col, ray);
+            *self.plans = plans;
+            return;
+        }
+        gather(self);
+        let pl = plan(&self.arms);
+        self.arms.clear();
+        self.apply(&pl, p, col, ray);
+        if let Some(k) = key {
+            self.memo.insert(k, self.plans.len() as u32);
+            self.plans.push(pl);
         }
     }
 
@@ -1374,7 +1371,6 @@ pub(crate) fn trace(
 ) -> Option<Outlines> {
     let (w, h) = (grid.width(), grid.height());
     let k = unit.trailing_zeros();
-    let kits: Vec<Kit> = palette.iter().map(|r| Kit::new(r, unit)).collect();
     let Scratch {
         shaped,
         nodes,
@@ -1394,16 +1390,21 @@ pub(crate) fn trace(
         plans,
         memo_palette,
         memo_unit,
+        kits,
     } = scratch;
-    // Plans hold palette indices: kept while the palette is the same (an
-    // engine re-tracing a level with one tileset), else started afresh.
+    // The palette taken apart, and the plans (which hold palette indices):
+    // kept while the palette is the same (an engine re-tracing a level with
+    // one tileset), else made afresh.
     if memo_palette.as_slice() != palette || *memo_unit != unit {
         memo.clear();
         plans.clear();
         memo_palette.clear();
         memo_palette.extend_from_slice(palette);
         *memo_unit = unit;
+        kits.clear();
+        kits.extend(palette.iter().map(|r| Kit::new(r, unit)));
     }
+    let kits = &kits[..];
     shaped.reset(w, h);
     row_start.clear();
     row_start.resize(h as usize + 2, 0);
@@ -1431,7 +1432,7 @@ pub(crate) fn trace(
         shaped,
         cells,
         row_start,
-        kits: &kits,
+        kits,
         slot_base,
         u: unit,
         k,
