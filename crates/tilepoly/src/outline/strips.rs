@@ -187,11 +187,15 @@ impl Tracer {
         out: &mut Outlines,
     ) -> bool {
         let four = options.connectivity == Connectivity::Four;
-        let mut s = std::mem::take(&mut self.strips);
         #[cfg(test)]
         let sizes = self.strip_sizes.unwrap_or((MIN_NODES, STRIP_NODES));
         #[cfg(not(test))]
         let sizes = (MIN_NODES, STRIP_NODES);
+        // Small grids (a live map's chunks, traced often) leave at once.
+        if (grid.width() as u64 * grid.height() as u64) < sizes.0 {
+            return false;
+        }
+        let mut s = std::mem::take(&mut self.strips);
         let total = plan(grid, four, sizes, &mut s.ends);
         if s.ends.is_empty() {
             self.strips = s;
