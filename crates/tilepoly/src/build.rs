@@ -370,6 +370,61 @@ impl Tracer {
     }
 }
 
+impl Tracer {
+    /// As [`Tracer::build`], handing the geometry to `part` in parts, in
+    /// order, so that a large map's output need not be held whole (a writer
+    /// writes each part and lets it go). Put end to end the parts are
+    /// [`build`]'s geometry: the same shapes in the same order, every part
+    /// of `options.mode`, with the grid's size and connectivity, in the
+    /// grid's coordinates.
+    ///
+    /// Outlines of a large grid cut into strips at rows no polygon crosses
+    /// (see [`Tracer::with_threads`]; a checkerboard's) come a batch of
+    /// strips at a time; everything else comes as one part, the whole. The
+    /// first error `part` returns stops the trace and is returned.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use tilepoly::{BuildOptions, Grid, Tracer};
+    /// let grid = Grid::from_fn(4, 3, |x, y| y != 1 && x != 2)?;
+    /// let mut shapes = 0;
+    /// Tracer::new().build_in_parts(&grid, &BuildOptions::default(), |part| {
+    ///     shapes += part.counts().0;
+    ///     Ok::<(), std::io::Error>(())
+    /// })?;
+    /// assert_eq!(shapes, 4);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn build_in_parts<E>(
+        &mut self,
+        grid: &Grid,
+        options: &BuildOptions,
+        mut part: impl FnMut(&Geometry) -> Result<(), E>,
+    ) -> Result<(), E> {
+        if options.mode != Mode::Outlines {
+            return part(&self.build(grid, options));
+        }
+        let mut error = None;
+        let mut give = |o: &mut Outlines| {
+            let g = Geometry::Outlines(std::mem::take(o));
+            let taken = part(&g);
+            if let Geometry::Outlines(back) = g {
+                *o = back;
+            }
+            match taken {
+                Ok(()) => true,
+                Err(e) => {
+                    error = Some(e);
+                    false
+                }
+            }
+        };
+        self.outlines_in_parts(grid, &options.outline_options(), &mut give);
+        error.map_or(Ok(()), Err)
+    }
+}
+
 /// The solid of a shaped map (full cells and [`crate::TileShape`]s) as a
 /// [`Geometry`] of `options.mode` (the contract: `docs/shapes.md`).
 ///

@@ -160,6 +160,25 @@ impl Tracer {
         }
     }
 
+    /// [`Tracer::outlines_into`] handing the output to `part` in parts
+    /// (strip batches on large grids with strips, else one part: the whole);
+    /// `part` may take the buffer it is given. Stops where `part` returns
+    /// false; returns whether it never did.
+    pub(crate) fn outlines_in_parts(
+        &mut self,
+        grid: &Grid,
+        options: &OutlineOptions,
+        part: &mut dyn FnMut(&mut Outlines) -> bool,
+    ) -> bool {
+        let mut buf = Outlines::default();
+        if let Some(taken) = self.strips_in_parts(grid, options, &mut buf, part) {
+            return taken;
+        }
+        buf.source = Source::of(grid, options.connectivity);
+        self.outlines_whole(grid, options, &mut buf);
+        part(&mut buf)
+    }
+
     /// [`Tracer::outlines_into`] without strips (its `out.source` unset).
     fn outlines_whole(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Outlines) {
         #[cfg(test)]

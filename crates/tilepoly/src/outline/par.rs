@@ -525,6 +525,17 @@ mod tests {
                         got, one,
                         "strips, {threads} threads, {round}, {conn:?}, {grid:?}"
                     );
+                    // In parts: put end to end, the same.
+                    let mut parts = Vec::new();
+                    assert!(striped.outlines_in_parts(grid, &opts, &mut |o| {
+                        parts.push(o.clone());
+                        true
+                    }));
+                    assert_eq!(
+                        super::super::strips::joined(&parts),
+                        one,
+                        "strips in parts, {threads} threads, {round}, {conn:?}, {grid:?}"
+                    );
                 }
             }
             let bridged = plain.bridged(grid, &opts);

@@ -186,6 +186,56 @@ impl Tracer {
         options: &OutlineOptions,
         out: &mut Outlines,
     ) -> bool {
+        let Some(mut s) = self.plan_strips(grid, options) else {
+            return false;
+        };
+        let total = s.total;
+        // Every node is one output point (4- and 8-connectivity alike).
+        clear(out, total as usize);
+        let mut merge = Merge::default();
+        self.trace_strips(grid, options, &mut s, |workers, par| {
+            for wk in workers {
+                merge.append(out, &wk.out, wk.y0 as i32, par);
+            }
+            true
+        });
+        debug_assert_eq!(out.flat.points.len() as u64, total, "the count is exact");
+        self.strips = s.scratch;
+        true
+    }
+
+    /// Traces `grid` strip by strip where it has strips that pay, handing
+    /// `part` the strips of each batch (as many as threads run) put end to
+    /// end in `buf`, moved into place (`part` may take it: the next part
+    /// then starts from an empty one); stops where `part` says so (returns
+    /// false). Returns `None` where the grid has no strips (nothing traced),
+    /// else whether every part was taken.
+    pub(super) fn strips_in_parts(
+        &mut self,
+        grid: &Grid,
+        options: &OutlineOptions,
+        buf: &mut Outlines,
+        part: &mut dyn FnMut(&mut Outlines) -> bool,
+    ) -> Option<bool> {
+        let mut s = self.plan_strips(grid, options)?;
+        let source = crate::geom::Source::of(grid, options.connectivity);
+        let taken = self.trace_strips(grid, options, &mut s, |workers, par| {
+            let size = workers.iter().map(|wk| wk.out.flat.points.len()).sum();
+            clear(buf, size);
+            buf.source = source;
+            let mut merge = Merge::default();
+            for wk in workers {
+                merge.append(buf, &wk.out, wk.y0 as i32, par);
+            }
+            part(buf)
+        });
+        self.strips = s.scratch;
+        Some(taken)
+    }
+
+    /// The strips of `grid` where it has some that pay ([`plan`]), with
+    /// the strips' scratch taken out of this tracer (put it back).
+    fn plan_strips(&mut self, grid: &Grid, options: &OutlineOptions) -> Option<Planned> {
         let four = options.connectivity == Connectivity::Four;
         #[cfg(test)]
         let sizes = self.strip_sizes.unwrap_or((MIN_NODES, STRIP_NODES));
@@ -193,27 +243,31 @@ impl Tracer {
         let sizes = (MIN_NODES, STRIP_NODES);
         // Small grids (a live map's chunks, traced often) leave at once.
         if (grid.width() as u64 * grid.height() as u64) < sizes.0 {
-            return false;
+            return None;
         }
-        let mut s = std::mem::take(&mut self.strips);
-        let total = plan(grid, four, sizes, &mut s.ends);
-        if s.ends.is_empty() {
-            self.strips = s;
-            return false;
+        let mut scratch = std::mem::take(&mut self.strips);
+        let total = plan(grid, four, sizes, &mut scratch.ends);
+        if scratch.ends.is_empty() {
+            self.strips = scratch;
+            return None;
         }
+        Some(Planned { scratch, total })
+    }
+
+    /// Traces the planned strips a batch at a time, one per thread (each
+    /// on a tracer of its own), handing each batch's workers in order to
+    /// `batch` (with whether to copy on every thread); stops where it
+    /// returns false, and returns whether it never did. No more at a time
+    /// than threads run them: each batch's tracers hold their strips.
+    fn trace_strips(
+        &self,
+        grid: &Grid,
+        options: &OutlineOptions,
+        s: &mut Planned,
+        mut batch: impl FnMut(&[Worker], bool) -> bool,
+    ) -> bool {
+        let s = &mut s.scratch;
         let w = grid.width();
-        // Every node is one output point (4- and 8-connectivity alike).
-        let (points, starts) = (&mut out.flat.points, &mut out.flat.ring_starts);
-        points.clear();
-        points.reserve_exact(total as usize);
-        starts.clear();
-        starts.push(0);
-        out.polygon_rings.clear();
-        out.polygon_starts.clear();
-        let mut merge = Merge::default();
-        // A batch of strips at a time, one per thread (each on a tracer of
-        // its own), then put in place in order. No more at a time than
-        // threads run them: each batch's tracers hold their strips.
         #[cfg(feature = "threads")]
         let pool = rayon::current_num_threads();
         #[cfg(not(feature = "threads"))]
@@ -223,9 +277,9 @@ impl Tracer {
             s.workers.push(Worker::default());
         }
         let mut y0 = 0;
-        for batch in s.ends.chunks(threads) {
-            let mut jobs = Vec::with_capacity(batch.len());
-            for (wk, &y1) in s.workers.iter_mut().zip(batch) {
+        for ends in s.ends.chunks(threads) {
+            let mut jobs = Vec::with_capacity(ends.len());
+            for (wk, &y1) in s.workers.iter_mut().zip(ends) {
                 jobs.push((wk, y0, y1));
                 y0 = y1;
             }
@@ -243,14 +297,43 @@ impl Tracer {
             } else {
                 jobs.into_iter().for_each(trace);
             }
-            for wk in &s.workers[..batch.len()] {
-                merge.append(out, &wk.out, wk.y0 as i32, threads > 1);
+            if !batch(&s.workers[..ends.len()], threads > 1) {
+                return false;
             }
         }
-        debug_assert_eq!(out.flat.points.len() as u64, total, "the count is exact");
-        self.strips = s;
         true
     }
+}
+
+/// A plan's strips: the scratch that holds them (taken out of the tracer),
+/// and the number of nodes in the grid.
+struct Planned {
+    scratch: Scratch,
+    total: u64,
+}
+
+/// Empties `out`'s rings and polygons, with room for `points` points.
+fn clear(out: &mut Outlines, points: usize) {
+    let (pts, starts) = (&mut out.flat.points, &mut out.flat.ring_starts);
+    pts.clear();
+    pts.reserve_exact(points);
+    starts.clear();
+    starts.push(0);
+    out.polygon_rings.clear();
+    out.polygon_starts.clear();
+}
+
+/// Parts put end to end (as they come, not moved), for tests.
+#[cfg(test)]
+pub(super) fn joined(parts: &[Outlines]) -> Outlines {
+    let mut out = Outlines::default();
+    clear(&mut out, 0);
+    let mut merge = Merge::default();
+    for p in parts {
+        out.source = p.source;
+        merge.append(&mut out, p, 0, false);
+    }
+    out
 }
 
 #[cfg(test)]
@@ -318,6 +401,50 @@ mod tests {
                 assert_eq!(t.outlines(grid, &opts), out, "{name} {conn:?}, reused");
             }
         }
+    }
+
+    #[test]
+    fn parts_are_strip_batches_and_stop_when_asked() {
+        // Bars of two rows with an empty row between: a cut every third row.
+        let grid = Grid::from_fn(50, 30, |x, y| y % 3 != 2 && x % 7 != 3).unwrap();
+        let opts = OutlineOptions::default();
+        let one = whole(&grid, &opts);
+        for threads in [1, 2] {
+            let mut t = Tracer::new().with_threads(threads);
+            // A cut after every 40 nodes or more: strips of a bar or two.
+            t.strip_sizes = Some((0, 40));
+            let mut parts = Vec::new();
+            assert!(t.outlines_in_parts(&grid, &opts, &mut |o| {
+                parts.push(o.clone());
+                true
+            }));
+            assert!(parts.len() > 3, "{threads} threads: {} parts", parts.len());
+            assert!(parts.iter().all(|p| p.source == one.source));
+            // Every part's points are in the grid's rows, in order.
+            let firsts: Vec<i32> = parts.iter().map(|p| p.points()[0].y).collect();
+            assert!(firsts.windows(2).all(|w| w[0] < w[1]), "{firsts:?}");
+            assert_eq!(joined(&parts), one, "{threads} threads");
+            // Taking the buffer leaves the next part whole.
+            let mut taken = Vec::new();
+            assert!(t.outlines_in_parts(&grid, &opts, &mut |o| {
+                taken.push(std::mem::take(o));
+                true
+            }));
+            assert_eq!(taken, parts, "{threads} threads, buffers taken");
+            let mut seen = 0;
+            assert!(!t.outlines_in_parts(&grid, &opts, &mut |_| {
+                seen += 1;
+                seen < 2
+            }));
+            assert_eq!(seen, 2, "{threads} threads: stopped at the second part");
+        }
+        // A grid without strips: one part, the whole.
+        let mut parts = Vec::new();
+        assert!(Tracer::new().outlines_in_parts(&grid, &opts, &mut |o| {
+            parts.push(o.clone());
+            true
+        }));
+        assert_eq!(parts, [one]);
     }
 
     #[test]
