@@ -2,6 +2,7 @@
 
 use super::{json_str, Coords, Document};
 use std::io::{self, Write};
+use tilepoly::Geometry;
 
 /// Writes `doc` as a GeoJSON FeatureCollection: one Feature per polygon (per
 /// ring in bridged mode, per piece in the piece modes), `Polygon` geometry with closed rings, exterior first,
@@ -12,27 +13,36 @@ use std::io::{self, Write};
 ///
 /// Whatever `out` returns.
 pub fn write_geojson(out: &mut impl Write, doc: &Document) -> io::Result<()> {
-    out.write_all(b"{\"type\":\"FeatureCollection\",\"features\":[")?;
-    let mut first = true;
-    let mode = doc.mode().name();
-    for map in &doc.maps {
-        let t = doc.transform_for(map);
-        let level = &map.name;
-        for (name, geometry) in &map.classes {
-            let c = Coords::new(t.with_unit_of(geometry.unit()));
-            for shape in geometry.shapes() {
-                start_feature(out, &mut first, name, mode, level)?;
-                for (j, ring) in shape.rings().enumerate() {
-                    if j > 0 {
-                        out.write_all(b",")?;
-                    }
-                    c.ring(out, ring, true)?;
-                }
-                out.write_all(b"]}}")?;
+    super::stream::write_whole(super::OutputFormat::GeoJson, out, doc)
+}
+
+/// The collection's head, up to its features.
+pub(super) fn head(out: &mut impl Write) -> io::Result<()> {
+    out.write_all(b"{\"type\":\"FeatureCollection\",\"features\":[")
+}
+
+/// A Feature per shape of `geometry`, of class `class` in mode `mode` and
+/// level `level` (`first`: none written before).
+pub(super) fn shapes(
+    out: &mut impl Write,
+    c: &Coords,
+    geometry: &Geometry,
+    first: &mut bool,
+    class: &str,
+    mode: &str,
+    level: &str,
+) -> io::Result<()> {
+    for shape in geometry.shapes() {
+        start_feature(out, first, class, mode, level)?;
+        for (j, ring) in shape.rings().enumerate() {
+            if j > 0 {
+                out.write_all(b",")?;
             }
+            c.ring(out, ring, true)?;
         }
+        out.write_all(b"]}}")?;
     }
-    out.write_all(b"\n]}\n")
+    Ok(())
 }
 
 /// Writes a Feature up to the start of its coordinates.

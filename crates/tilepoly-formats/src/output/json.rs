@@ -1,6 +1,6 @@
 //! tilepoly's JSON schema, version 2 (documented in the README).
 
-use super::{json_str, Coords, Document};
+use super::{json_str, Coords, Document, MapGeometry};
 use std::io::{self, Write};
 use tilepoly::{edge_cell, Connectivity, Geometry, Mode, Point};
 
@@ -17,15 +17,25 @@ pub const SCHEMA_VERSION: u32 = 2;
 ///
 /// Whatever `out` returns.
 pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
+    super::stream::write_whole(super::OutputFormat::Json, out, doc)
+}
+
+/// The document's head, up to its list of maps.
+pub(super) fn head(
+    out: &mut impl Write,
+    doc: &Document,
+    mode: Mode,
+    connectivity: Connectivity,
+) -> io::Result<()> {
     let t = &doc.transform;
-    let conn = match doc.connectivity() {
+    let conn = match connectivity {
         Connectivity::Four => 4,
         _ => 8,
     };
     writeln!(
         out,
         "{{\"format\":\"tilepoly\",\"version\":{SCHEMA_VERSION},\"mode\":\"{}\",\"connectivity\":{conn},",
-        doc.mode().name()
+        mode.name()
     )?;
     writeln!(
         out,
@@ -37,79 +47,95 @@ pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
         if t.y_up { "up" } else { "down" },
         if t.reverse { "solid-right" } else { "solid-left" },
     )?;
-    out.write_all(b"\"maps\":[")?;
-    for (m, map) in doc.maps.iter().enumerate() {
-        let t = doc.transform_for(map);
-        if m > 0 {
-            out.write_all(b",")?;
+    out.write_all(b"\"maps\":[")
+}
+
+/// Map `m`'s head (`map`), up to its list of classes.
+pub(super) fn map_head(out: &mut impl Write, m: usize, map: &MapGeometry) -> io::Result<()> {
+    if m > 0 {
+        out.write_all(b",")?;
+    }
+    out.write_all(b"\n{\"name\":")?;
+    json_str(out, &map.name)?;
+    write!(
+        out,
+        ",\"width\":{},\"height\":{},\"origin\":[{},{}],\"world\":[{},{}],\"tile_pixels\":",
+        map.width, map.height, map.origin.0, map.origin.1, map.world.0, map.world.1
+    )?;
+    match map.tile_pixels {
+        Some((w, h)) => write!(out, "[{w},{h}]")?,
+        None => out.write_all(b"null")?,
+    }
+    out.write_all(b",\"classes\":[")
+}
+
+/// Class `k`'s head (of its map), up to its list of shapes.
+pub(super) fn class_head(
+    out: &mut impl Write,
+    k: usize,
+    name: &str,
+    unit: u32,
+    mode: Mode,
+) -> io::Result<()> {
+    if k > 0 {
+        out.write_all(b",")?;
+    }
+    out.write_all(b"\n{\"class\":")?;
+    json_str(out, name)?;
+    // A class with tile shapes: points on the 2^-16 tile lattice (docs/shapes.md).
+    if unit > 1 {
+        write!(out, ",\"subtile\":{unit}")?;
+    }
+    out.write_all(match mode {
+        Mode::Outlines => b",\"polygons\":[",
+        Mode::Bridged => b",\"rings\":[",
+        _ => b",\"pieces\":[",
+    })
+}
+
+/// The shapes of `geometry`, after `before` shapes of its class.
+pub(super) fn shapes(
+    out: &mut impl Write,
+    c: &Coords,
+    geometry: &Geometry,
+    before: usize,
+    provenance: bool,
+) -> io::Result<()> {
+    let mode = geometry.mode();
+    let pieces = match geometry {
+        Geometry::Pieces(p) if provenance => Some(p),
+        _ => None,
+    };
+    for (i, shape) in geometry.shapes().enumerate() {
+        out.write_all(if before + i > 0 { b",\n" } else { b"\n" })?;
+        if mode != Mode::Outlines {
+            match pieces {
+                Some(p) => {
+                    out.write_all(b"{\"ring\":")?;
+                    c.ring(out, shape.outer(), false)?;
+                    piece_provenance(out, shape.outer(), p.polygon_of(i))?;
+                    out.write_all(b"}")?;
+                }
+                None => c.ring(out, shape.outer(), false)?,
+            }
+            continue;
         }
-        out.write_all(b"\n{\"name\":")?;
-        json_str(out, &map.name)?;
-        write!(
-            out,
-            ",\"width\":{},\"height\":{},\"origin\":[{},{}],\"world\":[{},{}],\"tile_pixels\":",
-            map.width, map.height, map.origin.0, map.origin.1, map.world.0, map.world.1
-        )?;
-        match map.tile_pixels {
-            Some((w, h)) => write!(out, "[{w},{h}]")?,
-            None => out.write_all(b"null")?,
-        }
-        out.write_all(b",\"classes\":[")?;
-        for (k, (name, geometry)) in map.classes.iter().enumerate() {
-            if k > 0 {
+        out.write_all(b"{\"outer\":")?;
+        c.ring(out, shape.outer(), false)?;
+        out.write_all(b",\"holes\":[")?;
+        for (j, hole) in shape.holes().enumerate() {
+            if j > 0 {
                 out.write_all(b",")?;
             }
-            out.write_all(b"\n{\"class\":")?;
-            json_str(out, name)?;
-            // A class with tile shapes: points on the 2^-16 tile lattice (docs/shapes.md).
-            let c = Coords::new(t.with_unit_of(geometry.unit()));
-            if geometry.unit() > 1 {
-                write!(out, ",\"subtile\":{}", geometry.unit())?;
-            }
-            let mode = geometry.mode();
-            out.write_all(match mode {
-                Mode::Outlines => b",\"polygons\":[",
-                Mode::Bridged => b",\"rings\":[",
-                _ => b",\"pieces\":[",
-            })?;
-            let pieces = match geometry {
-                Geometry::Pieces(p) if doc.provenance => Some(p),
-                _ => None,
-            };
-            for (i, shape) in geometry.shapes().enumerate() {
-                out.write_all(if i > 0 { b",\n" } else { b"\n" })?;
-                if mode != Mode::Outlines {
-                    match pieces {
-                        Some(p) => {
-                            out.write_all(b"{\"ring\":")?;
-                            c.ring(out, shape.outer(), false)?;
-                            piece_provenance(out, shape.outer(), p.polygon_of(i))?;
-                            out.write_all(b"}")?;
-                        }
-                        None => c.ring(out, shape.outer(), false)?,
-                    }
-                    continue;
-                }
-                out.write_all(b"{\"outer\":")?;
-                c.ring(out, shape.outer(), false)?;
-                out.write_all(b",\"holes\":[")?;
-                for (j, hole) in shape.holes().enumerate() {
-                    if j > 0 {
-                        out.write_all(b",")?;
-                    }
-                    c.ring(out, hole, false)?;
-                }
-                out.write_all(b"]")?;
-                if doc.provenance {
-                    polygon_provenance(out, &c, shape.rings())?;
-                }
-                out.write_all(b"}")?;
-            }
-            out.write_all(b"]}")?;
+            c.ring(out, hole, false)?;
         }
-        out.write_all(b"]}")?;
+        out.write_all(b"]")?;
+        if provenance {
+            polygon_provenance(out, c, shape.rings())?;
+        }
+        out.write_all(b"}")?;
     }
-    out.write_all(b"]}\n")
+    Ok(())
 }
 
 /// A polygon's provenance: `"cells"` (its area in cells), `"bbox"` (the

@@ -8,6 +8,7 @@
 mod geojson;
 mod json;
 mod live;
+mod stream;
 mod svg;
 #[cfg(feature = "tiled")]
 mod tiled;
@@ -15,6 +16,7 @@ mod tiled;
 pub use geojson::write_geojson;
 pub use json::{write_json, SCHEMA_VERSION};
 pub use live::write_changes;
+pub use stream::Stream;
 pub use svg::write_svg;
 #[cfg(feature = "tiled")]
 pub use tiled::{write_tiled, write_tiled_moved, Moved, TiledForm};
@@ -193,6 +195,14 @@ pub(crate) struct Coords {
     /// An integral transform as x' = ax·x + bx, y' = ay·y + by (it is affine).
     lin: Option<[i64; 4]>,
     buf: std::cell::Cell<Vec<u8>>,
+}
+
+impl std::fmt::Debug for Coords {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Coords")
+            .field("t", &self.t)
+            .finish_non_exhaustive()
+    }
 }
 
 /// Bytes gathered before a ring's text goes to the writer.

@@ -2,7 +2,7 @@
 
 use super::{xml_escape, Document, MapGeometry};
 use std::io::{self, Write};
-use tilepoly::{Mode, Point};
+use tilepoly::{Geometry, Mode, Point};
 
 /// Fill colours, one per class in order (cycled).
 const FILLS: [&str; 6] = [
@@ -23,15 +23,34 @@ const STROKES: [&str; 6] = [
 ///
 /// Whatever `out` returns.
 pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
+    super::stream::write_whole(super::OutputFormat::Svg, out, doc)
+}
+
+/// What the picture keeps from its head to its end: the tile size, the
+/// stroke unit, the class names met (their colours, in order), the current
+/// class's stroke colour, and a path's text gathered in blocks.
+#[derive(Debug, Default)]
+pub(super) struct Picture {
+    tw: f64,
+    th: f64,
+    unit: f64,
+    names: Vec<String>,
+    stroke: &'static str,
+    buf: Vec<u8>,
+}
+
+/// Map `m`'s top-left corner in picture units, for tile size `tw × th`.
+fn corner(m: &MapGeometry, tw: f64, th: f64) -> (f64, f64) {
+    (
+        (m.world.0 + m.origin.0 as f64) * tw,
+        (m.world.1 + m.origin.1 as f64) * th,
+    )
+}
+
+/// The `<svg>` element's head, sized to every map of `doc`.
+pub(super) fn head(out: &mut impl Write, doc: &Document) -> io::Result<Picture> {
     let t = &doc.transform;
     let (tw, th) = (t.tile_width, t.tile_height);
-    // Each map's top-left corner in picture units, and the picture's extent.
-    let corner = |m: &MapGeometry| {
-        (
-            (m.world.0 + m.origin.0 as f64) * tw,
-            (m.world.1 + m.origin.1 as f64) * th,
-        )
-    };
     let mut ext = (
         f64::INFINITY,
         f64::INFINITY,
@@ -39,7 +58,7 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
         f64::NEG_INFINITY,
     );
     for m in &doc.maps {
-        let (x, y) = corner(m);
+        let (x, y) = corner(m, tw, th);
         ext = (
             ext.0.min(x),
             ext.1.min(y),
@@ -69,80 +88,102 @@ pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
         (w + unit) * px,
         (h + unit) * px
     )?;
-    let mut names: Vec<&str> = Vec::new();
-    for m in &doc.maps {
-        let (ox, oy) = corner(m);
+    Ok(Picture {
+        tw,
+        th,
+        unit,
+        ..Picture::default()
+    })
+}
+
+impl Picture {
+    /// A map's frame.
+    pub(super) fn map_head(&mut self, out: &mut impl Write, m: &MapGeometry) -> io::Result<()> {
+        let (ox, oy) = corner(m, self.tw, self.th);
         writeln!(
             out,
             r##"<rect x="{ox}" y="{oy}" width="{}" height="{}" fill="#fbfbf8" stroke="#999" stroke-width="{}"/>"##,
-            m.width as f64 * tw,
-            m.height as f64 * th,
-            unit * 0.04
-        )?;
-        // Lattice points per tile: 1, or 2^16 for a class with tile shapes.
-        let xy = |p: Point, unit: u32| {
-            let s = 1.0 / unit as f64;
-            (p.x as f64 * (tw * s) + ox, p.y as f64 * (th * s) + oy)
-        };
-        // A ring's path text is gathered in `buf` and written in blocks.
-        let mut buf: Vec<u8> = Vec::new();
-        let mut path = |out: &mut dyn Write, ring: &[Point], unit: u32| -> io::Result<()> {
-            buf.clear();
-            for (i, &p) in ring.iter().enumerate() {
-                let (x, y) = xy(p, unit);
-                buf.push(if i == 0 { b'M' } else { b'L' });
-                number(&mut buf, x);
-                buf.push(b' ');
-                number(&mut buf, y);
-                if buf.len() >= 1 << 16 {
-                    out.write_all(&buf)?;
-                    buf.clear();
-                }
-            }
-            buf.push(b'Z');
-            out.write_all(&buf)
-        };
-        let stroke_w = unit * 0.06;
-        for (name, geometry) in &m.classes {
-            let k = names.iter().position(|n| n == name).unwrap_or_else(|| {
-                names.push(name);
-                names.len() - 1
-            });
-            let (fill, stroke) = (FILLS[k % FILLS.len()], STROKES[k % STROKES.len()]);
-            writeln!(
-                out,
-                r#"<g class="{}" fill="{fill}" stroke="{stroke}" stroke-width="{stroke_w}" stroke-linejoin="round">"#,
-                xml_escape(name)
-            )?;
-            // Outlines: holes open (even-odd); bridged: the channel-joined
-            // ring filled; pieces: alternating fills (the class colour, then
-            // lighter), so neighbouring pieces can be told apart.
-            let mode = geometry.mode();
-            for (i, shape) in geometry.shapes().enumerate() {
-                match mode {
-                    Mode::Outlines => out.write_all(br#"<path fill-rule="evenodd" d=""#)?,
-                    Mode::Bridged => out.write_all(br#"<path fill-rule="nonzero" d=""#)?,
-                    _ => write!(
-                        out,
-                        r#"<path fill-opacity="{}" d=""#,
-                        ["1", "0.6", "0.8"][i % 3]
-                    )?,
-                }
-                for ring in shape.rings() {
-                    path(out, ring, geometry.unit())?;
-                }
-                out.write_all(b"\"/>\n")?;
-            }
-            writeln!(out, r#"<g stroke="none" fill="{stroke}">"#)?;
-            let r = unit * 0.11;
-            for &p in geometry.points() {
-                let (x, y) = xy(p, geometry.unit());
-                writeln!(out, r#"<circle cx="{x}" cy="{y}" r="{r}"/>"#)?;
-            }
-            out.write_all(b"</g>\n</g>\n")?;
-        }
+            m.width as f64 * self.tw,
+            m.height as f64 * self.th,
+            self.unit * 0.04
+        )
     }
-    out.write_all(b"</svg>\n")
+
+    /// A class's group, in the colour of its name.
+    pub(super) fn class_head(&mut self, out: &mut impl Write, name: &str) -> io::Result<()> {
+        let k = self
+            .names
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or_else(|| {
+                self.names.push(name.to_string());
+                self.names.len() - 1
+            });
+        let (fill, stroke) = (FILLS[k % FILLS.len()], STROKES[k % STROKES.len()]);
+        self.stroke = stroke;
+        writeln!(
+            out,
+            r#"<g class="{}" fill="{fill}" stroke="{stroke}" stroke-width="{}" stroke-linejoin="round">"#,
+            xml_escape(name),
+            self.unit * 0.06
+        )
+    }
+
+    /// The shapes of `geometry` (after `before` shapes of its class in map
+    /// `m`), then a group marking its vertices.
+    pub(super) fn shapes(
+        &mut self,
+        out: &mut impl Write,
+        m: &MapGeometry,
+        geometry: &Geometry,
+        before: usize,
+    ) -> io::Result<()> {
+        let (ox, oy) = corner(m, self.tw, self.th);
+        // Lattice points per tile: 1, or 2^16 for a class with tile shapes.
+        let s = 1.0 / geometry.unit() as f64;
+        let (sx, sy) = (self.tw * s, self.th * s);
+        let xy = |p: Point| (p.x as f64 * sx + ox, p.y as f64 * sy + oy);
+        // Outlines: holes open (even-odd); bridged: the channel-joined
+        // ring filled; pieces: alternating fills (the class colour, then
+        // lighter), so neighbouring pieces can be told apart.
+        let mode = geometry.mode();
+        let buf = &mut self.buf;
+        for (i, shape) in geometry.shapes().enumerate() {
+            match mode {
+                Mode::Outlines => out.write_all(br#"<path fill-rule="evenodd" d=""#)?,
+                Mode::Bridged => out.write_all(br#"<path fill-rule="nonzero" d=""#)?,
+                _ => write!(
+                    out,
+                    r#"<path fill-opacity="{}" d=""#,
+                    ["1", "0.6", "0.8"][(before + i) % 3]
+                )?,
+            }
+            for ring in shape.rings() {
+                buf.clear();
+                for (j, &p) in ring.iter().enumerate() {
+                    let (x, y) = xy(p);
+                    buf.push(if j == 0 { b'M' } else { b'L' });
+                    number(buf, x);
+                    buf.push(b' ');
+                    number(buf, y);
+                    if buf.len() >= 1 << 16 {
+                        out.write_all(buf)?;
+                        buf.clear();
+                    }
+                }
+                buf.push(b'Z');
+                out.write_all(buf)?;
+            }
+            out.write_all(b"\"/>\n")?;
+        }
+        writeln!(out, r#"<g stroke="none" fill="{}">"#, self.stroke)?;
+        let r = self.unit * 0.11;
+        for &p in geometry.points() {
+            let (x, y) = xy(p);
+            writeln!(out, r#"<circle cx="{x}" cy="{y}" r="{r}"/>"#)?;
+        }
+        out.write_all(b"</g>\n")
+    }
 }
 
 /// Appends `v` as `{v}` would print it: integers (the common case, tile
