@@ -7,8 +7,8 @@ use std::fs;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use tilepoly::{BuildOptions, Tracer};
-use tilepoly_formats::output::{write_tiled_moved, Moved, TiledForm};
+use tilepoly::{BuildOptions, Mode, Tracer};
+use tilepoly_formats::output::{write_tiled_moved, Moved, Stream, TiledForm};
 use tilepoly_formats::{
     ClassSpec, Document, FsResources, InputFormat, Loaded, MapGeometry, OutputFormat, ReadError,
     ReadOptions, Transform,
@@ -73,26 +73,32 @@ pub fn run(args: &Args) -> Result<()> {
     } else {
         Vec::new()
     };
-    let traced = Instant::now();
-    let doc = build(args, &loaded, &progress);
-    let trace_time = traced.elapsed();
-    check_finite(&doc)?;
-    if matches!(out, Out::Tiled(_)) && doc.maps.len() != 1 {
-        bail!("{}: Tiled output holds one map", input.name);
-    }
-    let writing = Instant::now();
-    progress.stage("writing");
-    write(args, out, &original, &doc)?;
-    let write_time = writing.elapsed();
+    let places = places(args, &loaded);
+    check_finite(&places)?;
+    let (summary, times) = match out {
+        Out::Tiled(form) => {
+            if places.maps.len() != 1 {
+                bail!("{}: Tiled output holds one map", input.name);
+            }
+            let traced = Instant::now();
+            let doc = build(args, &loaded, places, &progress);
+            let trace = traced.elapsed();
+            let writing = Instant::now();
+            progress.stage("writing");
+            write_tiled(args, form, &original, &doc)?;
+            (Summary::of(&doc), (trace, writing.elapsed()))
+        }
+        Out::Plain(format) => stream(args, format, &loaded, &places, &progress)?,
+    };
     if args.stats {
         let times = Times {
             read: read_time,
             grids: grid_time,
-            trace: trace_time,
-            write: write_time,
+            trace: times.0,
+            write: times.1,
             all: started.elapsed(),
         };
-        print_stats(args, &input.name, &options, &doc, &times);
+        print_stats(args, &input.name, &options, &summary, &times);
     }
     Ok(())
 }
@@ -230,41 +236,20 @@ fn read_options(args: &Args) -> ReadOptions {
         .with_objects(args.objects.iter().cloned())
 }
 
-/// Every class of every map, built in the chosen mode, with the world transform.
-fn build(args: &Args, loaded: &Loaded, progress: &Progress) -> Document {
-    let options = BuildOptions::default()
+/// The build options the arguments ask for.
+fn build_options(args: &Args) -> BuildOptions {
+    BuildOptions::default()
         .with_mode(args.mode.mode())
         .with_connectivity(args.connectivity())
-        .with_max_vertices(args.max_vertices.unwrap_or(8));
-    let mut tracer = Tracer::new().with_threads(args.threads);
-    let total: usize = loaded.maps.iter().map(|m| m.classes.len()).sum();
-    let mut done = 0;
+        .with_max_vertices(args.max_vertices.unwrap_or(8))
+}
+
+/// Every map's place and size, without geometry, in the world transform.
+fn places(args: &Args, loaded: &Loaded) -> Document {
     let maps = loaded
         .maps
         .iter()
-        .map(|map| {
-            let classes = map
-                .classes
-                .iter()
-                .map(|class| {
-                    done += 1;
-                    progress.stage(format!(
-                        "{} {} ({done}/{total})",
-                        options.mode.name(),
-                        class.name
-                    ));
-                    let geometry = if class.has_shapes() {
-                        // The reader checked the size a shaped map may have.
-                        let shaped = class.to_shaped().expect("a shaped map of a readable size");
-                        tracer.build_shaped(&shaped, &options)
-                    } else {
-                        tracer.build(&class.grid, &options)
-                    };
-                    (class.name.clone(), geometry)
-                })
-                .collect();
-            MapGeometry::new(map, classes)
-        })
+        .map(|map| MapGeometry::new(map, Vec::new()))
         .collect();
     let mut doc = Document::of_maps(world_transform(args), maps);
     if args.place_levels {
@@ -274,6 +259,111 @@ fn build(args: &Args, loaded: &Loaded, progress: &Progress) -> Document {
         doc = doc.with_provenance();
     }
     doc
+}
+
+/// Each class of each map in turn (`(map, class)` indices, the class, and
+/// which of them all it is), the progress bar saying which.
+fn each_class<'a>(
+    loaded: &'a Loaded,
+    options: &BuildOptions,
+    progress: &'a Progress,
+) -> impl Iterator<Item = (usize, &'a tilepoly_formats::Class)> + 'a {
+    let total: usize = loaded.maps.iter().map(|m| m.classes.len()).sum();
+    let mode = options.mode.name();
+    loaded
+        .maps
+        .iter()
+        .enumerate()
+        .flat_map(|(m, map)| map.classes.iter().map(move |c| (m, c)))
+        .enumerate()
+        .map(move |(done, (m, class))| {
+            progress.stage(format!("{mode} {} ({}/{total})", class.name, done + 1));
+            (m, class)
+        })
+}
+
+/// A class's geometry built whole: a class with tile shapes.
+fn build_shaped(
+    tracer: &mut Tracer,
+    class: &tilepoly_formats::Class,
+    options: &BuildOptions,
+) -> tilepoly::Geometry {
+    // The reader checked the size a shaped map may have.
+    let shaped = class.to_shaped().expect("a shaped map of a readable size");
+    tracer.build_shaped(&shaped, options)
+}
+
+/// Every class of every map, built whole in the chosen mode, in `places`.
+fn build(args: &Args, loaded: &Loaded, mut places: Document, progress: &Progress) -> Document {
+    let options = build_options(args);
+    let mut tracer = Tracer::new().with_threads(args.threads);
+    for (m, class) in each_class(loaded, &options, progress) {
+        let geometry = if class.has_shapes() {
+            build_shaped(&mut tracer, class, &options)
+        } else {
+            tracer.build(&class.grid, &options)
+        };
+        places.maps[m].classes.push((class.name.clone(), geometry));
+    }
+    places
+}
+
+/// Builds every class and writes it as it comes, in parts where the tracer
+/// gives them ([`Tracer::build_in_parts`]): a large map's geometry is not
+/// held whole. Returns the counts and the times traced and written.
+fn stream(
+    args: &Args,
+    format: OutputFormat,
+    loaded: &Loaded,
+    places: &Document,
+    progress: &Progress,
+) -> Result<(Summary, (Duration, Duration))> {
+    let options = build_options(args);
+    let mut tracer = Tracer::new().with_threads(args.threads);
+    let mut summary = Summary::of(places);
+    // The head says what a document says without geometry, where there is none.
+    let none = loaded.maps.iter().all(|m| m.classes.is_empty());
+    let (mode, conn) = if none {
+        (Mode::Outlines, tilepoly::Connectivity::Four)
+    } else {
+        (options.mode, options.connectivity)
+    };
+    summary.mode = mode;
+    let started = Instant::now();
+    // Time in the tracer: each build, less the parts' writing inside it.
+    let mut traced = Duration::ZERO;
+    let write = |w: &mut dyn Write| -> io::Result<()> {
+        let mut s = Stream::new(format, w, places, mode, conn)?;
+        for (m, class) in each_class(loaded, &options, progress) {
+            let at = Instant::now();
+            let shaped = class
+                .has_shapes()
+                .then(|| build_shaped(&mut tracer, class, &options));
+            traced += at.elapsed();
+            s.class(m, &class.name, shaped.as_ref().map_or(1, |g| g.unit()))?;
+            let mut writing = Duration::ZERO;
+            let mut part = |g: &tilepoly::Geometry| {
+                summary.add(g);
+                let at = Instant::now();
+                let r = s.part(g);
+                writing += at.elapsed();
+                r
+            };
+            match &shaped {
+                Some(g) => part(g)?,
+                None => {
+                    let at = Instant::now();
+                    tracer.build_in_parts(&class.grid, &options, &mut part)?;
+                    traced += at.elapsed().saturating_sub(writing);
+                }
+            }
+        }
+        s.finish()?;
+        Ok(())
+    };
+    write_output(args, write)?;
+    let all = started.elapsed();
+    Ok((summary, (traced, all.saturating_sub(traced))))
 }
 
 /// `--tile-size`, `--origin`, `--y-up`, `--reverse` as a transform (without a map's extent).
@@ -337,8 +427,8 @@ pub(crate) fn check_corners(
     Ok(())
 }
 
-/// Writes the document to `-o` (atomically) or standard output.
-fn write(args: &Args, out: Out, original: &[u8], doc: &Document) -> Result<()> {
+/// Writes the Tiled map with the document's layers to `-o` (atomically) or standard output.
+fn write_tiled(args: &Args, form: TiledForm, original: &[u8], doc: &Document) -> Result<()> {
     // A written-back map in another folder keeps reaching its tilesets.
     let moved = match &args.output {
         Some(o) if o.as_os_str() != "-" && args.input.as_os_str() != "-" => {
@@ -346,13 +436,9 @@ fn write(args: &Args, out: Out, original: &[u8], doc: &Document) -> Result<()> {
         }
         _ => Moved::default(),
     };
-    let write = |mut w: &mut dyn Write| -> io::Result<()> {
-        match out {
-            Out::Tiled(form) => write_tiled_moved(&mut w, original, form, doc, &moved),
-            Out::Plain(f) => f.write(&mut w, doc),
-        }
-    };
-    write_output(args, write)
+    write_output(args, |mut w: &mut dyn Write| {
+        write_tiled_moved(&mut w, original, form, doc, &moved)
+    })
 }
 
 /// Runs `write` on `-o` (atomically: a temporary file renamed into place)
@@ -388,35 +474,62 @@ struct Times {
     all: Duration,
 }
 
-fn print_stats(args: &Args, name: &str, options: &ReadOptions, doc: &Document, t: &Times) {
+/// What `--stats` counts: the maps (how many, the largest size), the
+/// mode, and the shapes, holes and vertices of every class.
+struct Summary {
+    maps: usize,
+    size: (u32, u32),
+    mode: Mode,
+    counts: (usize, usize, usize),
+}
+
+impl Summary {
+    /// The maps of `doc` and the geometry it holds.
+    fn of(doc: &Document) -> Summary {
+        let mut s = Summary {
+            maps: doc.maps.len(),
+            size: doc
+                .maps
+                .iter()
+                .fold((0, 0), |a, m| (a.0.max(m.width), a.1.max(m.height))),
+            mode: doc.mode(),
+            counts: (0, 0, 0),
+        };
+        for (_, g) in doc.maps.iter().flat_map(|m| &m.classes) {
+            s.add(g);
+        }
+        s
+    }
+
+    fn add(&mut self, g: &tilepoly::Geometry) {
+        let c = g.counts();
+        self.counts = (
+            self.counts.0 + c.0,
+            self.counts.1 + c.1,
+            self.counts.2 + c.2,
+        );
+    }
+}
+
+fn print_stats(args: &Args, name: &str, options: &ReadOptions, s: &Summary, t: &Times) {
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
-    let stats = doc
-        .maps
-        .iter()
-        .flat_map(|m| &m.classes)
-        .map(|(_, g)| g.counts())
-        .fold((0, 0, 0), |s, c| (s.0 + c.0, s.1 + c.1, s.2 + c.2));
-    let (w, h) = doc
-        .maps
-        .iter()
-        .fold((0, 0), |a, m| (a.0.max(m.width), a.1.max(m.height)));
     let plural = |n: usize, one: &'static str, many: &'static str| if n == 1 { one } else { many };
-    let mode = doc.mode();
+    let mode = s.mode;
     eprintln!(
         "tilepoly: {}: {} map{} up to {} × {}, {} class{}, mode {}, connectivity {}: {} {}, {} holes, {} vertices; read {:.3} ms, grids {:.3} ms, traced {:.3} ms, written {:.3} ms, {:.3} ms in all",
         name,
-        doc.maps.len(),
-        plural(doc.maps.len(), "", "s"),
-        w,
-        h,
+        s.maps,
+        plural(s.maps, "", "s"),
+        s.size.0,
+        s.size.1,
         options.classes.len(),
         plural(options.classes.len(), "", "es"),
         mode.name(),
         args.connectivity,
-        stats.0,
+        s.counts.0,
         if mode.is_pieces() { "pieces" } else { "polygons" },
-        stats.1,
-        stats.2,
+        s.counts.1,
+        s.counts.2,
         ms(t.read),
         ms(t.grids),
         ms(t.trace),
@@ -478,6 +591,9 @@ pub(crate) fn write_atomically(
     let tmp = dir.join(temp_name(file_name, std::process::id()));
     let old_mode = fs::metadata(path).ok().map(|m| m.permissions());
     interrupt::arm(&tmp);
+    // The geometry is made as it is written: a panic on the way (a bug)
+    // unwinds through here, and the temporary file goes with it.
+    let guard = RemoveOnDrop(&tmp);
     let result = (|| -> io::Result<()> {
         let file = fs::OpenOptions::new()
             .write(true)
@@ -491,11 +607,23 @@ pub(crate) fn write_atomically(
         w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
         fs::rename(&tmp, path)
     })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+    if result.is_ok() {
+        // Renamed into place: nothing left to remove.
+        std::mem::forget(guard);
+    } else {
+        drop(guard);
     }
     interrupt::disarm();
     result.with_context(|| format!("{}: cannot write", path.display()))
+}
+
+/// Removes a temporary file when dropped (forget it to keep the file).
+struct RemoveOnDrop<'a>(&'a Path);
+
+impl Drop for RemoveOnDrop<'_> {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(self.0);
+    }
 }
 
 /// The temporary file for output `name` of process `pid`: short whatever

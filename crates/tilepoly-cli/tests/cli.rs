@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{run, scratch, stderr};
+use common::{path, run, scratch, stderr};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -431,4 +431,59 @@ fn threads_give_the_same_bytes() {
             );
         }
     }
+}
+
+#[test]
+fn a_large_map_in_strips_is_written_as_it_is_traced() {
+    // Squares on every other cell of every other row, 2048 × 2050: 4.2 M
+    // nodes with a cut between every two rows, so the tracer hands the
+    // writer its outlines in parts (strips); the output is still one
+    // document, every square in canonical order.
+    let (w, h) = (2048, 2050);
+    let mut text = Vec::with_capacity((w + 1) * h);
+    for y in 0..h {
+        for x in 0..w {
+            text.push(if x % 2 == 0 && y % 2 == 0 { b'#' } else { b'.' });
+        }
+        text.push(b'\n');
+    }
+    let dir = scratch();
+    let input = dir.join("squares.txt");
+    std::fs::write(&input, &text).unwrap();
+    let mut expected = format!(
+        "{{\"format\":\"tilepoly\",\"version\":2,\"mode\":\"outlines\",\"connectivity\":4,\n\
+         \"tile\":{{\"width\":1,\"height\":1}},\"offset\":[0,0],\"y_axis\":\"down\",\"orientation\":\"solid-left\",\n\
+         \"maps\":[\n{{\"name\":\"\",\"width\":{w},\"height\":{h},\"origin\":[0,0],\"world\":[0,0],\"tile_pixels\":null,\"classes\":[\n\
+         {{\"class\":\"solid\",\"polygons\":["
+    );
+    for y in (0..h).step_by(2) {
+        for x in (0..w).step_by(2) {
+            let sep = if (x, y) == (0, 0) { "\n" } else { ",\n" };
+            let (x1, y1) = (x + 1, y + 1);
+            expected.push_str(&format!(
+                "{sep}{{\"outer\":[[{x},{y}],[{x1},{y}],[{x1},{y1}],[{x},{y1}]],\"holes\":[]}}"
+            ));
+        }
+    }
+    expected.push_str("]}]}]}\n");
+    for threads in ["1", "2"] {
+        let out = dir.join(format!("squares-{threads}.json"));
+        let o = run(&[
+            path(&input),
+            "--threads",
+            threads,
+            "--stats",
+            "-o",
+            path(&out),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("1049600 polygons, 0 holes, 4198400 vertices"),
+            "{}",
+            stderr(&o)
+        );
+        let written = std::fs::read(&out).unwrap();
+        assert!(written == expected.as_bytes(), "{threads} threads");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }
