@@ -244,6 +244,25 @@ pub(crate) fn outlines<const FOUR: bool>(
     true
 }
 
+/// Lengthens `points` to `len` (with default points). A large fresh
+/// output's memory is new to the process (glibc maps every block over 32 MB
+/// afresh) and touched for the first time here, at about 0.7 ms a MB on the
+/// project's machines: so large ones are filled on every thread (4096²
+/// noise, 100 MB: 47–62 → 28–35 ms; alternating, rotated, the whole
+/// 2-thread trace 348 → 333 and 331 → 325 ms). Smaller ones measured no
+/// faster that way (caves, 24 MB: 63 → 66 and 72 → 76 ms), likely memory
+/// the allocator had already.
+fn grow(points: &mut Vec<Point>, len: usize) {
+    let more = len - points.len();
+    #[cfg(feature = "threads")]
+    if more >= 1 << 22 {
+        use rayon::prelude::*;
+        points.par_extend(rayon::iter::repeat_n(Point::default(), more));
+        return;
+    }
+    points.resize(points.len() + more, Point::default());
+}
+
 /// `all` cut into consecutive slices of these lengths (the last one takes
 /// the rest).
 fn split_by<'a, T>(all: &'a mut [T], lens: &[usize]) -> Vec<&'a mut [T]> {
@@ -463,7 +482,7 @@ fn merge(
     // is not cleared first: every point is written.
     let points = &mut out.flat.points;
     if points.len() < at {
-        points.resize(at, Point::default());
+        grow(points, at);
     }
     points.truncate(at);
     let mut jobs = Vec::with_capacity(runs.len());
@@ -545,6 +564,28 @@ mod tests {
                 "windows, {conn:?}, bridged"
             );
         }
+    }
+
+    #[test]
+    fn a_large_output_is_the_same_in_bands() {
+        // 4096 × 2048 noise: 6.3 M points, so the bands' output is grown
+        // on every thread (`grow`); fresh and reused outputs.
+        let mut rng = 0x2545_F491_4F6C_DD1Du64;
+        let grid = Grid::from_fn(4096, 2048, |_, _| {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            rng & 1 == 1
+        })
+        .unwrap();
+        let opts = OutlineOptions::default();
+        let one = Tracer::new().outlines(&grid, &opts);
+        assert!(one.num_vertices() >= 1 << 22, "{}", one.num_vertices());
+        let mut two = banded(2);
+        assert_eq!(two.outlines(&grid, &opts), one);
+        let mut kept = crate::Outlines::default();
+        two.outlines_into(&grid, &opts, &mut kept);
+        assert_eq!(kept, one);
     }
 
     #[test]
