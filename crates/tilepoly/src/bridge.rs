@@ -288,6 +288,9 @@ fn arms(pts: &[Point], start: u32, end: u32, j: u32) -> ((i64, i64), (i64, i64))
     (sub(pts[next as usize], at), sub(pts[prev as usize], at))
 }
 
+/// Holes whose channels are found a step at a time over all of them (`bridge`).
+const BATCH: usize = 32;
+
 /// Bridges the swept nodes of `tracer` (from `grid`) into `out`.
 pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, o: &Outlines, out: &mut Bridged) {
     let (trace, rings, slots, s) = tracer.parts();
@@ -297,75 +300,95 @@ pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, o: &Outlines, out: &mut B
     let nr = starts.len() - 1;
     let ring_of = |j: u32| ring_of(starts, j);
 
-    // 1. One channel per hole.
+    // 1. One channel per hole, a batch of holes at a time, each step over
+    // the whole batch before the next: the loads of one step (a hole's
+    // first point, the node at its channel's end, where that node's point
+    // went: each a cache miss on a large map, about one per hole per step)
+    // do not wait for one another, and their misses overlap.
     s.attach.clear();
-    for &r in &rings.holes {
-        let r = r as usize;
-        let (start, end) = (starts[r], starts[r + 1]);
+    for batch in rings.holes.chunks(BATCH) {
         // h is the hole's smallest vertex, with the hole's cell below right.
-        let h = pts[start as usize];
-        let (q, first, second) = match code(grid, h.x as i64, h.y as i64) {
-            // Three solid cells: both stacks above h are solid at their foot.
-            0b0111 => (
-                start,
-                Climb::left(grid, h, true),
-                Some(Climb::right(grid, h)),
-            ),
-            c => {
-                // A pinch (solid above right and below left): start from the
-                // right end of the hole's top edge, its last vertex, instead.
-                debug_assert_eq!(c, 0b0110);
-                let qp = pts[end as usize - 1];
-                match code(grid, qp.x as i64, qp.y as i64) {
-                    0b1011 => (
-                        end - 1,
-                        Climb::left(grid, qp, false),
-                        Some(Climb::right(grid, qp)),
-                    ),
-                    c => {
-                        debug_assert_eq!(c, 0b1001);
-                        (end - 1, Climb::left(grid, qp, false), None)
+        let mut ends = [(0u32, 0u32, Point::default()); BATCH];
+        for (e, &r) in ends.iter_mut().zip(batch) {
+            let (start, end) = (starts[r as usize], starts[r as usize + 1]);
+            *e = (start, end, pts[start as usize]);
+        }
+        // The climbs: each channel's q (an index in the buffer) and v.
+        let mut qv = [(0u32, Point::default(), Point::default()); BATCH];
+        for (c, &(start, end, h)) in qv.iter_mut().zip(&ends[..batch.len()]) {
+            let (q, first, second) = match code(grid, h.x as i64, h.y as i64) {
+                // Three solid cells: both stacks above h are solid at their foot.
+                0b0111 => (
+                    start,
+                    Climb::left(grid, h, true),
+                    Some(Climb::right(grid, h)),
+                ),
+                c => {
+                    // A pinch (solid above right and below left): start from the
+                    // right end of the hole's top edge, its last vertex, instead.
+                    debug_assert_eq!(c, 0b0110);
+                    let qp = pts[end as usize - 1];
+                    match code(grid, qp.x as i64, qp.y as i64) {
+                        0b1011 => (
+                            end - 1,
+                            Climb::left(grid, qp, false),
+                            Some(Climb::right(grid, qp)),
+                        ),
+                        c => {
+                            debug_assert_eq!(c, 0b1001);
+                            (end - 1, Climb::left(grid, qp, false), None)
+                        }
                     }
                 }
-            }
-        };
-        let v = climb(grid, first, second);
-        let qp = pts[q as usize];
-        let d = sub(qp, v);
-        // The node at v, and where its point went.
-        let row =
-            trace.row_start[v.y as usize] as usize..trace.row_start[v.y as usize + 1] as usize;
-        let first = find_x(&trace.pos, row, v.x);
-        debug_assert_eq!(trace.pos[first], v, "the target is a vertex");
-
-        let code_v = code(grid, v.x as i64, v.y as i64);
-        let best = if code_v != 0b0110 && code_v != 0b1001 {
-            // One node, whose wedge holds every direction into the solid.
-            Some((slot(first), out_arm(code_v)))
-        } else {
-            // A pinch: of its two nodes whose wedge holds d, the one whose
-            // outgoing edge comes last before d counterclockwise.
-            let mut best: Option<(u32, (i64, i64))> = None;
-            for n in [first, first + 1] {
-                let j = slot(n);
-                let rn = ring_of(j) as usize;
-                let (out_d, back) = arms(pts, starts[rn], starts[rn + 1], j);
-                if in_wedge(out_d, back, d)
-                    && best.is_none_or(|(_, bo)| ccw_cmp(d, bo, out_d) == Ordering::Less)
-                {
-                    best = Some((j, out_d));
+            };
+            let v = climb(grid, first, second);
+            *c = (q, pts[q as usize], v);
+        }
+        // The node at each v (the first of two at a pinch).
+        let mut nodes = [0usize; BATCH];
+        for (n, &(_, _, v)) in nodes.iter_mut().zip(&qv[..batch.len()]) {
+            let row =
+                trace.row_start[v.y as usize] as usize..trace.row_start[v.y as usize + 1] as usize;
+            *n = find_x(&trace.pos, row, v.x);
+            debug_assert_eq!(trace.pos[*n], v, "the target is a vertex");
+        }
+        // Where that node's point went.
+        let mut slots_at = [0u32; BATCH];
+        for (j, &n) in slots_at.iter_mut().zip(&nodes[..batch.len()]) {
+            *j = slot(n);
+        }
+        for (k, &r) in batch.iter().enumerate() {
+            let ((q, qp, v), first) = (qv[k], nodes[k]);
+            let d = sub(qp, v);
+            let code_v = code(grid, v.x as i64, v.y as i64);
+            let best = if code_v != 0b0110 && code_v != 0b1001 {
+                // One node, whose wedge holds every direction into the solid.
+                Some((slots_at[k], out_arm(code_v)))
+            } else {
+                // A pinch: of its two nodes whose wedge holds d, the one whose
+                // outgoing edge comes last before d counterclockwise.
+                let mut best: Option<(u32, (i64, i64))> = None;
+                for n in [first, first + 1] {
+                    let j = if n == first { slots_at[k] } else { slot(n) };
+                    let rn = ring_of(j) as usize;
+                    let (out_d, back) = arms(pts, starts[rn], starts[rn + 1], j);
+                    if in_wedge(out_d, back, d)
+                        && best.is_none_or(|(_, bo)| ccw_cmp(d, bo, out_d) == Ordering::Less)
+                    {
+                        best = Some((j, out_d));
+                    }
                 }
-            }
-            best
-        };
-        let (at, out) = best.expect("the channel leaves v into the solid");
-        s.attach.push(Attach {
-            at,
-            hole: r as u32,
-            q,
-            dir: d,
-            out,
-        });
+                best
+            };
+            let (at, out) = best.expect("the channel leaves v into the solid");
+            s.attach.push(Attach {
+                at,
+                hole: r,
+                q,
+                dir: d,
+                out,
+            });
+        }
     }
 
     // 2. Order the channels by vertex, and at a vertex clockwise from its
