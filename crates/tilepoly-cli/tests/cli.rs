@@ -485,5 +485,4 @@ fn a_large_map_in_strips_is_written_as_it_is_traced() {
         let written = std::fs::read(&out).unwrap();
         assert!(written == expected.as_bytes(), "{threads} threads");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }

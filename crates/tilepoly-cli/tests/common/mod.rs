@@ -12,7 +12,30 @@ pub fn maps(rel: &str) -> PathBuf {
         .join(rel)
 }
 
-pub fn scratch() -> PathBuf {
+/// A fresh directory for one test's files, removed with everything in it
+/// when dropped (a failed test too), so test runs leave nothing behind.
+pub struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+pub fn scratch() -> Scratch {
     static N: AtomicUsize = AtomicUsize::new(0);
     let dir = std::env::temp_dir().join(format!(
         "tilepoly-maps-{}-{}",
@@ -21,12 +44,12 @@ pub fn scratch() -> PathBuf {
     ));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    dir
+    Scratch(dir)
 }
 
 /// A fresh directory holding rs-tiled's base64 map and its external
 /// tileset (so a map written beside it resolves the tileset too); the map's path.
-pub fn map_with_external_tileset() -> (PathBuf, PathBuf) {
+pub fn map_with_external_tileset() -> (Scratch, PathBuf) {
     let dir = scratch();
     for f in ["tiled_base64_external.tmx", "tilesheet.tsx"] {
         std::fs::copy(maps(&format!("rs-tiled/assets/{f}")), dir.join(f)).unwrap();
