@@ -614,8 +614,12 @@ pub struct LiveMap {
     // Whole polygons.
     slots: Vec<Option<Live>>,
     free: Vec<u32>,
-    /// First vertex (y, x) → slot: the canonical order.
-    order: BTreeMap<(i32, i32), u32>,
+    /// First vertex (y, x) → slot (a polygon's first vertex is its own).
+    order: FastMap<(i32, i32), u32>,
+    /// The slots in canonical order (by first vertex), sorted when first
+    /// asked for after a change: an update's inserts and removals then
+    /// cost a hash lookup each, not a walk down a tree.
+    sorted: std::sync::OnceLock<Vec<u32>>,
     /// Id → slot.
     by_id: FastMap<PolygonId, u32>,
     /// Per bucket of `BUCKET²` cells (row-major), the slots of the polygons
@@ -671,7 +675,8 @@ impl LiveMap {
             overflow: false,
             slots: Vec::new(),
             free: Vec::new(),
-            order: BTreeMap::new(),
+            order: FastMap::default(),
+            sorted: std::sync::OnceLock::new(),
             by_id: FastMap::default(),
             chunks: Vec::new(),
             arena: Vec::new(),
@@ -863,11 +868,21 @@ impl LiveMap {
     /// [`crate::outlines`] lists them) as of the last update; none with
     /// chunked colliders.
     pub fn polygons(&self) -> impl Iterator<Item = (PolygonId, PolygonRef<'_>)> + '_ {
-        self.order.values().map(move |&s| {
+        self.canonical().iter().map(move |&s| {
             let live = self.slots[s as usize]
                 .as_ref()
                 .expect("ordered slots are live");
             (live.id, live.view())
+        })
+    }
+
+    /// The live polygons' slots in canonical order.
+    fn canonical(&self) -> &[u32] {
+        self.sorted.get_or_init(|| {
+            let mut by_first: Vec<((i32, i32), u32)> =
+                self.order.iter().map(|(&k, &s)| (k, s)).collect();
+            by_first.sort_unstable();
+            by_first.into_iter().map(|(_, s)| s).collect()
         })
     }
 
@@ -967,8 +982,11 @@ impl LiveMap {
         let buckets = self.buckets.capacity() * size_of::<Vec<u32>>()
             + self.buckets.iter().map(|b| b.capacity() * 4).sum::<usize>()
             + self.wide.capacity() * 4;
-        // BTreeMap and HashMap entries with their keys, values and overhead.
-        let maps = self.order.len() * 32 + self.by_id.capacity() * 24 + self.pending.len() * 32;
+        // Hash map entries with their keys, values and overhead, and the sorted slots.
+        let maps = self.order.capacity() * 16
+            + self.sorted.get().map_or(0, Vec::capacity) * 4
+            + self.by_id.capacity() * 24
+            + self.pending.len() * 32;
         let mut output =
             self.slots.capacity() * size_of::<Option<Live>>() + self.free.capacity() * 4;
         for live in self.slots.iter().flatten() {
@@ -1063,6 +1081,7 @@ impl LiveMap {
             }
         }
         self.order.insert(live.first(), slot);
+        self.sorted.take();
         self.by_id.insert(id, slot);
         self.slots[slot as usize] = Some(live);
         id
@@ -1104,6 +1123,7 @@ impl LiveMap {
             }
         }
         self.order.remove(&live.first());
+        self.sorted.take();
         self.by_id.remove(&live.id);
         self.free.push(slot);
         live.id
@@ -1455,7 +1475,12 @@ impl LiveMap {
         // polygons share one): walk them side by side.
         let mut gone: Vec<u32> = Vec::new();
         let mut fresh: Vec<usize> = Vec::new();
-        let mut old = self.order.iter().map(|(&k, &s)| (k, s)).peekable();
+        let ordered: Vec<((i32, i32), u32)> = self
+            .canonical()
+            .iter()
+            .map(|&s| (self.slots[s as usize].as_ref().expect("live").first(), s))
+            .collect();
+        let mut old = ordered.into_iter().peekable();
         for (i, p) in traced.polygons().enumerate() {
             let first = p.outer()[0].yx();
             while let Some(&(k, s)) = old.peek() {
