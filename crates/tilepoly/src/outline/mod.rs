@@ -248,7 +248,6 @@ impl Tracer {
 
     /// As [`bridged`], writing into `out` (its buffers are reused).
     pub fn bridged_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Bridged) {
-        let t0 = std::time::Instant::now();
         let mut o = std::mem::take(&mut self.bridge.outlines);
         // The outlines, walked in windows where that pays (as
         // `outlines_into` on one thread); the bridge stage reads the nodes
@@ -257,11 +256,7 @@ impl Tracer {
             self.sweep(grid, options);
             self.walk(options, &mut o);
         }
-        let t1 = t0.elapsed();
         crate::bridge::bridge(grid, self, &o, out);
-        if std::env::var_os("STAGES").is_some() {
-            eprintln!("outlines {t1:?} bridge {:?}", t0.elapsed() - t1);
-        }
         self.bridge.outlines = o;
         out.source = Source::of(grid, options.connectivity);
     }
