@@ -261,8 +261,8 @@ fn places(args: &Args, loaded: &Loaded) -> Document {
     doc
 }
 
-/// Each class of each map in turn (`(map, class)` indices, the class, and
-/// which of them all it is), the progress bar saying which.
+/// Each class of each map in turn, with its map's index; the progress bar
+/// says which class of how many.
 fn each_class<'a>(
     loaded: &'a Loaded,
     options: &BuildOptions,

@@ -11,7 +11,8 @@ use tilepoly::Geometry;
 ///
 /// # Errors
 ///
-/// Whatever `out` returns.
+/// Whatever `out` returns; `InvalidInput` where a class's geometry is of
+/// another mode than the first class's (a document's classes share one).
 pub fn write_geojson(out: &mut impl Write, doc: &Document) -> io::Result<()> {
     super::stream::write_whole(super::OutputFormat::GeoJson, out, doc)
 }

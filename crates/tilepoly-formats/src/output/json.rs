@@ -15,7 +15,8 @@ pub const SCHEMA_VERSION: u32 = 2;
 ///
 /// # Errors
 ///
-/// Whatever `out` returns.
+/// Whatever `out` returns; `InvalidInput` where a class's geometry is of
+/// another mode than the first class's (a document's classes share one).
 pub fn write_json(out: &mut impl Write, doc: &Document) -> io::Result<()> {
     super::stream::write_whole(super::OutputFormat::Json, out, doc)
 }

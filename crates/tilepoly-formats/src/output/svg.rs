@@ -21,7 +21,8 @@ const STROKES: [&str; 6] = [
 ///
 /// # Errors
 ///
-/// Whatever `out` returns.
+/// Whatever `out` returns; `InvalidInput` where a class's geometry is of
+/// another mode than the first class's (a document's classes share one).
 pub fn write_svg(out: &mut impl Write, doc: &Document) -> io::Result<()> {
     super::stream::write_whole(super::OutputFormat::Svg, out, doc)
 }
