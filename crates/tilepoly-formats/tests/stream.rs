@@ -143,5 +143,11 @@ fn maps_without_classes_are_written_and_misuse_is_an_error() {
             String::from_utf8(written).unwrap(),
             "{format:?}"
         );
+        // A whole document whose classes differ in mode: refused.
+        let mut mixed = doc.clone();
+        mixed.maps[0].classes.push(("a".into(), g.clone()));
+        mixed.maps[0].classes.push(("b".into(), bridged));
+        let e = format.write(&mut Vec::new(), &mixed).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput, "{format:?}");
     }
 }
