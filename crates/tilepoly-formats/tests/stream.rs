@@ -77,14 +77,7 @@ fn a_large_map_streams_in_parts_as_the_whole_document_writes() {
 fn every_mode_and_format_streams_as_the_whole_document_writes() {
     let map = input::read_text(b"##.#\n#..#\n####\n", &ReadOptions::default()).unwrap();
     let grid = &map.classes[0].grid;
-    for mode in [
-        Mode::Outlines,
-        Mode::Bridged,
-        Mode::Triangles,
-        Mode::Convex,
-        Mode::Rects,
-        Mode::Slabs,
-    ] {
+    for mode in Mode::ALL {
         for format in [OutputFormat::Json, OutputFormat::GeoJson, OutputFormat::Svg] {
             for doc in [
                 Document::new(&map, map.transform(), Vec::new()),

@@ -280,6 +280,20 @@ impl Tracer {
     }
 }
 
+/// A `w × h` grid of cells solid with p = 1/2, from xorshift64 seeded
+/// with `seed` (for tests at sizes testkit's maps do not come in).
+#[cfg(test)]
+pub(crate) fn noise(w: u32, h: u32, seed: u64) -> Grid {
+    let mut rng = seed;
+    Grid::from_fn(w, h, |_, _| {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        rng & 1 == 1
+    })
+    .unwrap()
+}
+
 /// Where each node's point went in the outlines of the tracer's last walk.
 pub(crate) struct Slots<'a> {
     next: &'a [u32],

@@ -570,14 +570,7 @@ mod tests {
     fn a_large_output_is_the_same_in_bands() {
         // 4096 × 2048 noise: 6.3 M points, so the bands' output is grown
         // on every thread (`grow`); fresh and reused outputs.
-        let mut rng = 0x2545_F491_4F6C_DD1Du64;
-        let grid = Grid::from_fn(4096, 2048, |_, _| {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            rng & 1 == 1
-        })
-        .unwrap();
+        let grid = super::super::noise(4096, 2048, 0x2545_F491_4F6C_DD1D);
         let opts = OutlineOptions::default();
         let one = Tracer::new().outlines(&grid, &opts);
         assert!(one.num_vertices() >= 1 << 22, "{}", one.num_vertices());

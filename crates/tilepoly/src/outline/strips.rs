@@ -364,14 +364,7 @@ mod tests {
             }
         })
         .unwrap();
-        let mut rng = 0x9E37_79B9_7F4A_7C15u64;
-        let noise = Grid::from_fn(2048, 2048, |_, _| {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            rng & 1 == 1
-        })
-        .unwrap();
+        let noise = super::super::noise(2048, 2048, 0x9E37_79B9_7F4A_7C15);
         for conn in [Connectivity::Four, Connectivity::Eight] {
             let opts = OutlineOptions::default().with_connectivity(conn);
             for (name, grid) in [
