@@ -126,6 +126,7 @@ fn maps_without_classes_are_written_and_misuse_is_an_error() {
         assert!(s.part(&bridged).is_err(), "another mode");
         assert!(s.class(0, "solid", 1).is_err(), "a map before");
         assert!(s.class(3, "solid", 1).is_err(), "no such map");
+        assert!(s.class(1, "solid", 3).is_err(), "no such lattice");
         let streamed = s.finish().unwrap();
         let mut whole = doc.clone();
         whole.maps[1].classes.push(("solid".into(), g.clone()));

@@ -866,7 +866,9 @@ impl LiveMap {
 
     /// The live polygons in canonical order (by first vertex, as a fresh
     /// [`crate::outlines`] lists them) as of the last update; none with
-    /// chunked colliders.
+    /// chunked colliders. The first call after an update that changed
+    /// polygons sorts them (n log n; later calls reuse that order): an
+    /// engine applying [`Changes`] needs no call at all.
     pub fn polygons(&self) -> impl Iterator<Item = (PolygonId, PolygonRef<'_>)> + '_ {
         self.canonical().iter().map(move |&s| {
             let live = self.slots[s as usize]

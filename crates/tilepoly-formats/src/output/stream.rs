@@ -128,10 +128,13 @@ impl<W: Write> Stream<W> {
     /// # Errors
     ///
     /// Whatever `out` returns; `InvalidInput` for a map before the one
-    /// being written or past the last.
+    /// being written or past the last, or a `unit` that is not a power of two.
     pub fn class(&mut self, map: usize, name: &str, unit: u32) -> io::Result<()> {
         if map >= self.doc.maps.len() || self.map.is_some_and(|m| map < m) {
             return Err(invalid("a class of a map out of order or out of range"));
+        }
+        if !unit.is_power_of_two() {
+            return Err(invalid("a lattice unit that is not a power of two"));
         }
         self.end_class()?;
         while self.map != Some(map) {
