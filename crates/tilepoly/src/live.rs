@@ -555,7 +555,8 @@ struct Group {
 struct Live {
     id: PolygonId,
     flat: FlatRings,
-    /// `0..number of rings`, for [`PolygonRef`].
+    /// `0..number of rings`, for [`PolygonRef`]; empty for one ring (most
+    /// polygons: no allocation).
     rings: Vec<u32>,
     /// Cells it spans: x0, y0, x1, y1 (ends exclusive).
     bbox: [u32; 4],
@@ -563,7 +564,12 @@ struct Live {
 
 impl Live {
     fn view(&self) -> PolygonRef<'_> {
-        PolygonRef::new(&self.flat, &self.rings)
+        let rings: &[u32] = if self.rings.is_empty() {
+            &[0]
+        } else {
+            &self.rings
+        };
+        PolygonRef::new(&self.flat, rings)
     }
 
     fn first(&self) -> (i32, i32) {
@@ -1064,7 +1070,11 @@ impl LiveMap {
         self.next_id += 1;
         let live = Live {
             id,
-            rings: (0..flat.len() as u32).collect(),
+            rings: if flat.len() > 1 {
+                (0..flat.len() as u32).collect()
+            } else {
+                Vec::new()
+            },
             flat,
             bbox: [x0 as u32, y0 as u32, x1 as u32, y1 as u32],
         };
