@@ -260,7 +260,7 @@ fn grow(points: &mut Vec<Point>, len: usize) {
         points.par_extend(rayon::iter::repeat_n(Point::default(), more));
         return;
     }
-    points.resize(points.len() + more, Point::default());
+    points.resize(len, Point::default());
 }
 
 /// `all` cut into consecutive slices of these lengths (the last one takes
