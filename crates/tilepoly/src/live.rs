@@ -1487,11 +1487,9 @@ impl LiveMap {
         // polygons share one): walk them side by side.
         let mut gone: Vec<u32> = Vec::new();
         let mut fresh: Vec<usize> = Vec::new();
-        let ordered: Vec<((i32, i32), u32)> = self
-            .canonical()
-            .iter()
-            .map(|&s| (self.slots[s as usize].as_ref().expect("live").first(), s))
-            .collect();
+        let mut ordered: Vec<((i32, i32), u32)> =
+            self.order.iter().map(|(&k, &s)| (k, s)).collect();
+        ordered.sort_unstable();
         let mut old = ordered.into_iter().peekable();
         for (i, p) in traced.polygons().enumerate() {
             let first = p.outer()[0].yx();
