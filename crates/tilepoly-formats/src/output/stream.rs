@@ -16,7 +16,9 @@ use tilepoly::{Connectivity, Geometry, Mode};
 /// and classes in output order; [`Stream::finish`] ends the document. The
 /// bytes are those the whole-document writer gives for the same classes,
 /// whatever the parts, except in SVG, which marks each part's vertices
-/// after that part's shapes (one part per class: the same bytes).
+/// after that part's shapes, and for pieces with provenance, whose
+/// `"polygon"` is an index in the piece's own part (one part per class:
+/// the same bytes).
 ///
 /// # Examples
 ///
