@@ -97,7 +97,7 @@ impl Tuning {
         wide: WIDE,
     };
     /// Every group spliced, every polygon listed wide.
-    #[cfg(feature = "internals")]
+    #[cfg(any(test, feature = "internals"))]
     pub(crate) const EVERY_PATH: Tuning = Tuning {
         splice_min_area: 0,
         splice_share: 0,
@@ -1227,20 +1227,51 @@ impl LiveMap {
             }
             touches.push(t);
         }
-        let groups = self.groups(&cells, &touches);
         // A group whose window is much larger than its edits is re-made
-        // around its edits only (`splice`).
-        let local: Vec<Option<Windows>> = groups
-            .iter()
-            .map(|g| {
-                let area = cells_in(g.window);
-                if area < self.tuning.splice_min_area {
-                    return None;
+        // around its edits only (`splice`). Its windows (merged boxes) reach
+        // further than a cell from its edits: a window, or the ring of cells
+        // around it, that holds another group's edited cell puts the two
+        // groups in one (the splice takes every cell in its windows as its
+        // own edits' result, and the old rings outside them as unchanged).
+        let mut joins: Vec<(usize, usize)> = Vec::new();
+        let (groups, local) = loop {
+            let groups = self.groups(&cells, &touches, &joins);
+            let local: Vec<Option<Windows>> = groups
+                .iter()
+                .map(|g| {
+                    let area = cells_in(g.window);
+                    if area < self.tuning.splice_min_area {
+                        return None;
+                    }
+                    let windows = Windows::around(g.cells.iter().map(|&(y, x)| (x, y)));
+                    (windows.area() * self.tuning.splice_share <= area).then_some(windows)
+                })
+                .collect();
+            let before = joins.len();
+            for (g, windows) in groups.iter().zip(&local) {
+                let Some(windows) = windows else { continue };
+                let own = g.cells.first().expect("a group has a cell");
+                let own = cells
+                    .binary_search(own)
+                    .expect("a group's cells are edited");
+                for r in &windows.rects {
+                    let [x0, y0, x1, y1] = r.map(|v| v.max(0) as u32);
+                    let (x0, y0) = (x0.saturating_sub(1), y0.saturating_sub(1));
+                    let from = cells.partition_point(|&(y, _)| y < y0);
+                    for (i, &(y, x)) in cells.iter().enumerate().skip(from) {
+                        if y > y1 {
+                            break;
+                        }
+                        if x0 <= x && x <= x1 && !g.cells.contains(&(y, x)) {
+                            joins.push((own, i));
+                        }
+                    }
                 }
-                let windows = Windows::around(g.cells.iter().map(|&(y, x)| (x, y)));
-                (windows.area() * self.tuning.splice_share <= area).then_some(windows)
-            })
-            .collect();
+            }
+            if joins.len() == before {
+                break (groups, local);
+            }
+        };
         let covered: u64 = groups
             .iter()
             .zip(&local)
@@ -1375,10 +1406,20 @@ impl LiveMap {
     }
 
     /// Groups edited cells whose new polygons may meet: cells touching the
-    /// same polygon, and cells whose windows (their own cell and the
-    /// bounding boxes of what they touch, grown by a cell) overlap. A new
-    /// polygon never reaches past its group's window.
-    fn groups(&self, cells: &[(u32, u32)], touches: &[Vec<u32>]) -> Vec<Group> {
+    /// same polygon, and cells a cell apart (diagonals included). A new
+    /// polygon is made of its group's edited cells and the cells of the
+    /// polygons they touch (any other polygon next to it would be touched,
+    /// and another group's edited cell next to it would be in the group), so
+    /// it never reaches past its group's window: the box of those cells.
+    /// Windows of different groups may overlap; each group keeps only the
+    /// polygons that are its own (`update_polygons`, by their first cells).
+    /// `joins`: pairs of cells put in one group besides.
+    fn groups(
+        &self,
+        cells: &[(u32, u32)],
+        touches: &[Vec<u32>],
+        joins: &[(usize, usize)],
+    ) -> Vec<Group> {
         use crate::splice::{find, union};
         let n = cells.len();
         let mut parent: Vec<usize> = (0..n).collect();
@@ -1394,73 +1435,53 @@ impl LiveMap {
                 union(&mut parent, w[0].1, w[1].1);
             }
         }
-        // Then windows that overlap, until none do.
-        loop {
-            let mut rects: Vec<Option<[u32; 4]>> = vec![None; n];
-            for i in 0..n {
-                let r = find(&mut parent, i);
-                let (y, x) = cells[i];
-                let mut b = [x, y, x + 1, y + 1];
-                for &s in &touches[i] {
-                    let bb = self.slots[s as usize].as_ref().expect("live").bbox;
-                    b = [
-                        b[0].min(bb[0]),
-                        b[1].min(bb[1]),
-                        b[2].max(bb[2]),
-                        b[3].max(bb[3]),
-                    ];
-                }
-                let e = rects[r].get_or_insert(b);
-                *e = [
-                    e[0].min(b[0]),
-                    e[1].min(b[1]),
-                    e[2].max(b[2]),
-                    e[3].max(b[3]),
-                ];
+        for &(a, b) in joins {
+            union(&mut parent, a, b);
+        }
+        // Cells a cell apart, from `cells` sorted by (y, x): the next cell in
+        // the row, and the three below.
+        for (i, &(y, x)) in cells.iter().enumerate() {
+            if cells.get(i + 1) == Some(&(y, x + 1)) {
+                union(&mut parent, i, i + 1);
             }
-            let roots: Vec<usize> = (0..n).filter(|&i| rects[i].is_some()).collect();
-            // Windows grown by a cell that meet a window are merged: found
-            // through buckets (one window meets none).
-            let mut merged = false;
-            if roots.len() > 1 {
-                let grown: Vec<[i32; 4]> = roots
-                    .iter()
-                    .map(|&r| {
-                        let b = rects[r].expect("a root's window");
-                        [
-                            b[0] as i32 - 1,
-                            b[1] as i32 - 1,
-                            b[2] as i32 + 1,
-                            b[3] as i32 + 1,
-                        ]
-                    })
-                    .collect();
-                let index = Windows::index(grown, 64);
-                index.pairs(|i, j| {
-                    // Window i grown by a cell against window j.
-                    let (g, o) = (index.rects[i], rects[roots[j]].expect("a root's window"));
-                    let o = o.map(|v| v as i32);
-                    let meet = g[0] < o[2] && o[0] < g[2] && g[1] < o[3] && o[1] < g[3];
-                    if meet && union(&mut parent, roots[i], roots[j]) {
-                        merged = true;
-                    }
-                });
-            }
-            if !merged {
-                let mut groups: BTreeMap<usize, Group> = BTreeMap::new();
-                for i in 0..n {
-                    let r = find(&mut parent, i);
-                    let g = groups.entry(r).or_insert_with(|| Group {
-                        window: rects[r].expect("a root's window"),
-                        touched: BTreeSet::new(),
-                        cells: BTreeSet::new(),
-                    });
-                    g.cells.insert(cells[i]);
-                    g.touched.extend(touches[i].iter().copied());
+            let from = cells.partition_point(|&c| c < (y + 1, x.saturating_sub(1)));
+            for (j, &(cy, cx)) in cells.iter().enumerate().skip(from) {
+                if cy != y + 1 || cx > x + 1 {
+                    break;
                 }
-                return groups.into_values().collect();
+                union(&mut parent, i, j);
             }
         }
+        let mut groups: BTreeMap<usize, Group> = BTreeMap::new();
+        for i in 0..n {
+            let r = find(&mut parent, i);
+            let (y, x) = cells[i];
+            let mut b = [x, y, x + 1, y + 1];
+            for &s in &touches[i] {
+                let bb = self.slots[s as usize].as_ref().expect("live").bbox;
+                b = [
+                    b[0].min(bb[0]),
+                    b[1].min(bb[1]),
+                    b[2].max(bb[2]),
+                    b[3].max(bb[3]),
+                ];
+            }
+            let g = groups.entry(r).or_insert_with(|| Group {
+                window: b,
+                touched: BTreeSet::new(),
+                cells: BTreeSet::new(),
+            });
+            let e = &mut g.window;
+            *e = [
+                e[0].min(b[0]),
+                e[1].min(b[1]),
+                e[2].max(b[2]),
+                e[3].max(b[3]),
+            ];
+            g.cells.insert(cells[i]);
+            g.touched.extend(touches[i].iter().copied());
+        }
+        groups.into_values().collect()
     }
 
     // --- chunks ---------------------------------------------------------
@@ -1784,6 +1805,92 @@ mod tests {
             assert_eq!(changes.removed.len(), 2);
             assert_eq!(now(&live), fresh(live.grid(), c));
             assert_eq!(live.polygon_at(10, 10).unwrap(), inner[1]);
+        }
+    }
+
+    /// The groups an update of `live`'s pending edits would make: their cells.
+    fn groups_of(live: &LiveMap) -> Vec<Vec<(u32, u32)>> {
+        let mut cells: Vec<(u32, u32)> = live.pending.keys().copied().collect();
+        cells.sort_unstable();
+        let touches: Vec<Vec<u32>> = cells
+            .iter()
+            .map(|&(y, x)| {
+                let mut t: Vec<u32> = [(0i64, 0i64), (-1, 0), (1, 0), (0, -1), (0, 1)]
+                    .iter()
+                    .map(|&(dx, dy)| (x as i64 + dx, y as i64 + dy))
+                    .filter(|&(nx, ny)| live.old_get(nx, ny))
+                    .map(|(nx, ny)| live.old_slot(nx as u32, ny as u32))
+                    .collect();
+                t.dedup();
+                t
+            })
+            .collect();
+        let groups = live.groups(&cells, &touches, &[]);
+        groups
+            .into_iter()
+            .map(|g| g.cells.into_iter().collect())
+            .collect()
+    }
+
+    #[test]
+    fn edits_apart_are_grouped_apart_inside_a_large_polygons_box() {
+        // A frame spanning the map; inside it two blocks far apart. Edits
+        // beside each block (and one beside the frame) touch different
+        // polygons and lie apart: three groups, though the frame's box holds
+        // them all; two edits a cell apart diagonally are one group.
+        let grid = Grid::from_fn(64, 64, |x, y| {
+            x == 0
+                || y == 0
+                || x == 63
+                || y == 63
+                || (10..13).contains(&x) && (10..13).contains(&y)
+                || (40..43).contains(&x) && (40..43).contains(&y)
+        })
+        .unwrap();
+        let mut live = LiveMap::new(grid, &LiveOptions::default());
+        live.set(13, 11, true).unwrap();
+        live.set(43, 41, true).unwrap();
+        live.set(1, 30, true).unwrap();
+        live.set(30, 20, true).unwrap(); // lone, but kept for the grouping
+        live.set(31, 21, true).unwrap();
+        let groups = groups_of(&live);
+        assert_eq!(
+            groups,
+            vec![
+                vec![(11, 13)],
+                vec![(20, 30), (21, 31)],
+                vec![(30, 1)],
+                vec![(41, 43)],
+            ]
+        );
+        live.update();
+        assert_eq!(now(&live), fresh(live.grid(), Connectivity::Four));
+    }
+
+    #[test]
+    fn a_spliced_groups_windows_take_in_the_edits_they_reach() {
+        // Found by the property test (`tests/live.rs`): with every group
+        // spliced, the windows of one group (the cells around its three
+        // edits, merged into their box) reach a cell edited by another group
+        // (0, 5); the two are made one group, or the block at (1, 5) comes
+        // out twice.
+        let rows = [
+            "........", "........", "........", "........", "........", ".#......", "........",
+            "........", ".#..#...", "..#..#..", "...##...", "........", "........", "........",
+            "........", "........", ".#......", "........",
+        ];
+        let grid = Grid::from_fn(8, rows.len() as u32, |x, y| {
+            rows[y as usize].as_bytes()[x as usize] == b'#'
+        })
+        .unwrap();
+        for c in [Connectivity::Four, Connectivity::Eight] {
+            let opts = LiveOptions::default().with_connectivity(c);
+            let mut live = LiveMap::tuned(grid.clone(), &opts, Tuning::EVERY_PATH);
+            live.set(0, 5, true).unwrap();
+            live.fill(Rect::new(3, 6, 1, 2), true).unwrap();
+            live.set(1, 8, false).unwrap();
+            live.update();
+            assert_eq!(now(&live), fresh(live.grid(), c), "{c:?}");
         }
     }
 
