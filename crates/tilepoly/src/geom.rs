@@ -223,6 +223,17 @@ impl FlatRings {
         }
     }
 
+    /// An empty buffer with room for `points` points in `rings` rings (one
+    /// allocation each, for a live map's polygons).
+    pub(crate) fn with_capacity(points: usize, rings: usize) -> FlatRings {
+        let mut ring_starts = Vec::with_capacity(rings + 1);
+        ring_starts.push(0);
+        FlatRings {
+            points: Vec::with_capacity(points),
+            ring_starts,
+        }
+    }
+
     /// Appends a ring.
     pub(crate) fn push_ring(&mut self, ring: impl IntoIterator<Item = Point>) {
         self.points.extend(ring);

@@ -718,7 +718,8 @@ impl LiveMap {
             let opts = live.outline_options();
             let traced = live.tracer.outlines(&live.grid, &opts);
             for p in traced.polygons() {
-                let mut flat = FlatRings::empty();
+                let points = p.rings().map(<[Point]>::len).sum();
+                let mut flat = FlatRings::with_capacity(points, p.rings().len());
                 for ring in p.rings() {
                     flat.push_ring(ring.iter().copied());
                 }
@@ -1110,7 +1111,8 @@ impl LiveMap {
 
     /// Adds an owned polygon (in map coordinates).
     fn insert_owned(&mut self, polygon: &Polygon) -> PolygonId {
-        let mut flat = FlatRings::empty();
+        let points = polygon.outer.len() + polygon.holes.iter().map(Vec::len).sum::<usize>();
+        let mut flat = FlatRings::with_capacity(points, 1 + polygon.holes.len());
         for ring in std::iter::once(&polygon.outer).chain(&polygon.holes) {
             flat.push_ring(ring.iter().copied());
         }
