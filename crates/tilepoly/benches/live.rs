@@ -158,6 +158,29 @@ fn bench(c: &mut Criterion) {
                 // What one batch re-emits, outside the timing.
                 {
                     let mut probe = LiveMap::new(grid.clone(), &opts);
+                    // The other floor: the batch's 1,000 `set()` calls as
+                    // timed below (with the undo list), without the update;
+                    // the smallest of 21, each undone after.
+                    let mut undo = Vec::with_capacity(1000);
+                    let edits = (0..21)
+                        .map(|_| {
+                            let mut r = Rng::new(12);
+                            undo.clear();
+                            let t = Instant::now();
+                            for _ in 0..1000 {
+                                let (x, y) = (r.below(size), r.below(size));
+                                undo.push((x, y, probe.grid().get(x, y)));
+                                probe.set(x, y, r.chance(0.5)).unwrap();
+                            }
+                            let d = t.elapsed();
+                            for &(x, y, was) in undo.iter().rev() {
+                                probe.set(x, y, was).unwrap();
+                            }
+                            assert!(!probe.has_pending(), "undone");
+                            d
+                        })
+                        .min()
+                        .unwrap_or_default();
                     let mut r = Rng::new(12);
                     for _ in 0..1000 {
                         let (x, y) = (r.below(size), r.below(size));
@@ -185,13 +208,14 @@ fn bench(c: &mut Criterion) {
                         .min()
                         .unwrap_or_default();
                     report.push(format!(
-                        "batch {k}/{name}/{size}: one batch re-emits {} polygons ({} vertices of {} in the map), {} chunks ({} chain points); building those changes alone takes {:.1} µs",
+                        "batch {k}/{name}/{size}: one batch re-emits {} polygons ({} vertices of {} in the map), {} chunks ({} chain points); building those changes alone takes {:.1} µs, its 1,000 set() calls {:.1} µs",
                         c.added.len(),
                         vertices,
                         probe.polygons().map(|(_, p)| p.rings().map(<[_]>::len).sum::<usize>()).sum::<usize>(),
                         c.chunks().len(),
                         chunk_points,
-                        copy.as_secs_f64() * 1e6
+                        copy.as_secs_f64() * 1e6,
+                        edits.as_secs_f64() * 1e6
                     ));
                 }
                 // Each timed batch starts from the map itself: its edits are
