@@ -236,51 +236,6 @@ fn pinch(grid: &Grid, p: Point) -> bool {
     a == d && b == c && a != b
 }
 
-/// Whether vertex `b` of an old ring (reached from `a`, going on to `c`) is a
-/// pinch of `grid`, as [`pinch`] says, reading one cell: `old_pieces` asks
-/// only at points none of whose four cells was edited (a point of an edited
-/// cell lies inside its window, where the ring's edges are left out), so the
-/// ring's corner there is the grid's. At a corner, the cell between the two
-/// edges (toward `a` and `c` from `b`) is solid if the ring turns left,
-/// toward its solid, and the two cells across the edges are the other way; a
-/// pinch is a corner whose fourth cell, diagonally opposite, is as the cell
-/// between the edges is (a left turn round a solid cell at 4-connectivity,
-/// a right turn round an empty one at 8). A straight pass is no pinch.
-/// `pinch` read four cells in two rows: on a long ring, about two cache
-/// misses a vertex, most of a splice's time on the 4096² platformer.
-fn old_pinch(grid: &Grid, a: Point, b: Point, c: Point) -> bool {
-    let (din, dout) = (
-        ((b.x - a.x).signum(), (b.y - a.y).signum()),
-        ((c.x - b.x).signum(), (c.y - b.y).signum()),
-    );
-    let turn = din.0 * dout.1 - din.1 * dout.0;
-    let pinch_here = turn != 0 && {
-        // The cell between the edges lies toward a and c from b; the
-        // diagonally opposite one, the other way.
-        let (sx, sy) = (
-            (a.x - b.x).signum() + (c.x - b.x).signum(),
-            (a.y - b.y).signum() + (c.y - b.y).signum(),
-        );
-        let (d, q) = (
-            (b.x as i64 - (sx > 0) as i64, b.y as i64 - (sy > 0) as i64),
-            (b.x as i64 - (sx < 0) as i64, b.y as i64 - (sy < 0) as i64),
-        );
-        // Where the corner is the grid's (not where another group's edit,
-        // outside this splice's windows, changed a polygon that only a
-        // bounding box brought in: any answer there links its one pass, or
-        // its old pair, as it was), the answer is `pinch`'s.
-        debug_assert!(
-            grid.get_i(q.0, q.1) != (turn > 0)
-                || grid.get_i(q.0, d.1) != (turn < 0)
-                || grid.get_i(d.0, q.1) != (turn < 0)
-                || (grid.get_i(d.0, d.1) == (turn > 0)) == pinch(grid, b),
-            "{a:?} {b:?} {c:?}"
-        );
-        grid.get_i(d.0, d.1) == (turn > 0)
-    };
-    pinch_here
-}
-
 /// Scratch buffers, kept by the live map between updates.
 #[derive(Default, Debug)]
 pub(crate) struct Scratch {
@@ -359,8 +314,7 @@ fn old_pieces(ring: &[Point], windows: &Windows, grid: &Grid, s: &mut Scratch) -
             cut = true;
         }
         if from != b {
-            let c = ring[(i + 2) % n];
-            let kind = if old_pinch(grid, a, b, c) {
+            let kind = if pinch(grid, b) {
                 cut = true;
                 Piece::Break
             } else {
