@@ -40,6 +40,24 @@ fn cells(live: &LiveMap) -> ((u32, u32), (u32, u32)) {
     )
 }
 
+/// A batch: 1,000 random cells of a `size²` map set at random, each cell's
+/// value before kept in `undo` (cleared first).
+fn random_edits(live: &mut LiveMap, rng: &mut Rng, size: u32, undo: &mut Vec<(u32, u32, bool)>) {
+    undo.clear();
+    for _ in 0..1000 {
+        let (x, y) = (rng.below(size), rng.below(size));
+        undo.push((x, y, live.grid().get(x, y)));
+        live.set(x, y, rng.chance(0.5)).unwrap();
+    }
+}
+
+/// Sets back the cells `undo` kept, last first.
+fn undo_edits(live: &mut LiveMap, undo: &[(u32, u32, bool)]) {
+    for &(x, y, was) in undo.iter().rev() {
+        live.set(x, y, was).unwrap();
+    }
+}
+
 /// Times toggling `cell` and updating: each iteration flips it once.
 fn toggle(
     c: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
@@ -164,28 +182,16 @@ fn bench(c: &mut Criterion) {
                     let mut undo = Vec::with_capacity(1000);
                     let edits = (0..21)
                         .map(|_| {
-                            let mut r = Rng::new(12);
-                            undo.clear();
                             let t = Instant::now();
-                            for _ in 0..1000 {
-                                let (x, y) = (r.below(size), r.below(size));
-                                undo.push((x, y, probe.grid().get(x, y)));
-                                probe.set(x, y, r.chance(0.5)).unwrap();
-                            }
+                            random_edits(&mut probe, &mut Rng::new(12), size, &mut undo);
                             let d = t.elapsed();
-                            for &(x, y, was) in undo.iter().rev() {
-                                probe.set(x, y, was).unwrap();
-                            }
+                            undo_edits(&mut probe, &undo);
                             assert!(!probe.has_pending(), "undone");
                             d
                         })
                         .min()
                         .unwrap_or_default();
-                    let mut r = Rng::new(12);
-                    for _ in 0..1000 {
-                        let (x, y) = (r.below(size), r.below(size));
-                        probe.set(x, y, r.chance(0.5)).unwrap();
-                    }
+                    random_edits(&mut probe, &mut Rng::new(12), size, &mut undo);
                     let c = probe.update();
                     let vertices: usize = c
                         .added
@@ -226,18 +232,11 @@ fn bench(c: &mut Criterion) {
                     b.iter_custom(|iters| {
                         let mut total = Duration::ZERO;
                         for _ in 0..iters {
-                            undo.clear();
                             let t = Instant::now();
-                            for _ in 0..1000 {
-                                let (x, y) = (rng.below(size), rng.below(size));
-                                undo.push((x, y, live.grid().get(x, y)));
-                                live.set(x, y, rng.chance(0.5)).unwrap();
-                            }
+                            random_edits(&mut live, &mut rng, size, &mut undo);
                             black_box(live.update());
                             total += t.elapsed();
-                            for &(x, y, was) in undo.iter().rev() {
-                                live.set(x, y, was).unwrap();
-                            }
+                            undo_edits(&mut live, &undo);
                             black_box(live.update());
                         }
                         total

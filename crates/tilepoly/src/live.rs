@@ -1837,9 +1837,10 @@ mod tests {
     #[test]
     fn edits_apart_are_grouped_apart_inside_a_large_polygons_box() {
         // A frame spanning the map; inside it two blocks far apart. Edits
-        // beside each block (and one beside the frame) touch different
-        // polygons and lie apart: three groups, though the frame's box holds
-        // them all; two edits a cell apart diagonally are one group.
+        // beside each block and one beside the frame touch different
+        // polygons and lie apart: a group each, though the frame's box holds
+        // them all; two edits a cell apart diagonally, in the open, are one
+        // group.
         let grid = Grid::from_fn(64, 64, |x, y| {
             x == 0
                 || y == 0
