@@ -50,6 +50,9 @@ pub(crate) struct Windows {
     /// Bucket `b`'s windows: `lists[starts[b]..starts[b + 1]]` (row-major).
     starts: Vec<u32>,
     lists: Vec<u32>,
+    /// The rects' bounding box (empty when there are none): most edges of a
+    /// long ring lie outside it, and are told so without a division.
+    bbox: [i32; 4],
 }
 
 fn overlap(a: &[i32; 4], b: &[i32; 4]) -> bool {
@@ -160,8 +163,19 @@ impl Windows {
                 *f += 1;
             }
         }
+        let bbox = rects
+            .iter()
+            .fold([i32::MAX, i32::MAX, i32::MIN, i32::MIN], |b, r| {
+                [
+                    b[0].min(r[0]),
+                    b[1].min(r[1]),
+                    b[2].max(r[2]),
+                    b[3].max(r[3]),
+                ]
+            });
         Windows {
             rects,
+            bbox,
             side,
             bx0: lo.0,
             by0: lo.1,
@@ -183,6 +197,10 @@ impl Windows {
     /// The windows with a cell in `[x0, x1) × [y0, y1)`, ascending, each once.
     fn near(&self, x0: i32, y0: i32, x1: i32, y1: i32, out: &mut Vec<u32>) {
         out.clear();
+        let b = self.bbox;
+        if x1 <= b[0] || b[2] <= x0 || y1 <= b[1] || b[3] <= y0 {
+            return;
+        }
         let side = self.side;
         let bx0 = (x0.div_euclid(side) - self.bx0).max(0);
         let bx1 = ((x1 - 1).div_euclid(side) - self.bx0).min(self.nbx - 1);
