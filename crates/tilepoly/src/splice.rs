@@ -128,21 +128,27 @@ impl Windows {
     /// `rects` (any, overlapping or not) in buckets of `side` cells over
     /// their bounding box, counted then filled.
     pub(crate) fn index(rects: Vec<[i32; 4]>, side: i32) -> Windows {
-        let (mut lo, mut hi) = ((i32::MAX, i32::MAX), (i32::MIN, i32::MIN));
-        for r in &rects {
-            lo = (
-                lo.0.min(r[0].div_euclid(side)),
-                lo.1.min(r[1].div_euclid(side)),
-            );
-            hi = (
-                hi.0.max((r[2] - 1).div_euclid(side)),
-                hi.1.max((r[3] - 1).div_euclid(side)),
-            );
-        }
-        let (nbx, nby) = if rects.is_empty() {
-            (0, 0)
+        let bbox = rects
+            .iter()
+            .fold([i32::MAX, i32::MAX, i32::MIN, i32::MIN], |b, r| {
+                [
+                    b[0].min(r[0]),
+                    b[1].min(r[1]),
+                    b[2].max(r[2]),
+                    b[3].max(r[3]),
+                ]
+            });
+        // The buckets over the box (flooring is monotone: the buckets of the
+        // box's corners are the extreme buckets of the rects'); none without rects.
+        let (lo, nbx, nby) = if rects.is_empty() {
+            ((0, 0), 0, 0)
         } else {
-            (hi.0 - lo.0 + 1, hi.1 - lo.1 + 1)
+            let lo = (bbox[0].div_euclid(side), bbox[1].div_euclid(side));
+            let hi = (
+                (bbox[2] - 1).div_euclid(side),
+                (bbox[3] - 1).div_euclid(side),
+            );
+            (lo, hi.0 - lo.0 + 1, hi.1 - lo.1 + 1)
         };
         let at = |(bx, by): (i32, i32)| ((by - lo.1) * nbx + (bx - lo.0)) as usize;
         let mut starts = vec![0u32; (nbx * nby) as usize + 1];
@@ -163,16 +169,6 @@ impl Windows {
                 *f += 1;
             }
         }
-        let bbox = rects
-            .iter()
-            .fold([i32::MAX, i32::MAX, i32::MIN, i32::MIN], |b, r| {
-                [
-                    b[0].min(r[0]),
-                    b[1].min(r[1]),
-                    b[2].max(r[2]),
-                    b[3].max(r[3]),
-                ]
-            });
         Windows {
             rects,
             bbox,
