@@ -1051,59 +1051,58 @@ impl<'a> Sweep<'a> {
     }
 
     /// A lattice point of no shaped cell, from the four cells' bits (`code`:
-    /// a = 1, b = 2, c = 4, d = 8), as the tracer's sweep makes it.
+    /// a = 1, b = 2, c = 4, d = 8), as the tracer's sweep makes it: a jump
+    /// per code to its corner's links, as `outline/scan.rs` does.
+    #[inline(always)]
     fn plain(&mut self, x: u32, code: u64) {
-        let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
-        let ray = Ray {
-            cx: x as i64 - 1,
-            from: None,
-            h: 0,
-        };
-        if code == 0b1001 || code == 0b0110 {
-            // A pinch, paired around the solid cells: (up, left) and
-            // (down, right) for a-d; (up, right) and (down, left) for b-c.
-            let ad = code == 0b1001;
-            let n1 = self.node(p, true);
-            let n2 = self.node(p, true);
-            let (left, right) = if ad { (n1, n2) } else { (n2, n1) };
-            if !ad {
-                // The hole below and right leaves downward (by n2's way
-                // out, which the walk gives n1 if it splits a ring here).
-                let w = self.witness(ray, p);
-                if w == NONE {
-                    self.ok = false;
-                }
-                self.mcand.push((n1, 0, 1, w));
-            }
-            let m = self.open[x as usize];
-            if ad {
-                self.set_next(m, n1);
-            } else {
-                self.set_next(n1, m);
-            }
-            let q = self.pending;
-            if ad {
-                self.set_next(left, q);
-            } else {
-                self.set_next(q, left);
-            }
-            self.open[x as usize] = n2;
-            self.pending = right;
-            return;
+        //                                UP     UP_OUT LEFT   LEFT_IN CAND
+        match code {
+            0b0001 => self.corner::<true, false, true, false, false>(x),
+            0b0010 => self.corner::<true, true, false, false, false>(x),
+            0b0100 => self.corner::<false, false, true, true, false>(x),
+            0b1000 => self.corner::<false, false, false, false, false>(x),
+            0b0111 => self.corner::<false, false, false, false, true>(x),
+            0b1011 => self.corner::<false, false, true, false, false>(x),
+            0b1101 => self.corner::<true, false, false, false, false>(x),
+            0b1110 => self.corner::<true, true, true, true, false>(x),
+            0b1001 | 0b0110 => self.pinch(x, code),
+            // Not a vertex: never asked for.
+            _ => self.ok = false,
         }
+    }
+
+    /// A corner of one or three solid cells: its edge up (running up if
+    /// `UP_OUT`) or down, and its edge on the left (running right if
+    /// `LEFT_IN`) or on the right; `CAND`: three solid cells, where a hole
+    /// may start.
+    #[inline(always)]
+    fn corner<
+        const UP: bool,
+        const UP_OUT: bool,
+        const LEFT: bool,
+        const LEFT_IN: bool,
+        const CAND: bool,
+    >(
+        &mut self,
+        x: u32,
+    ) {
+        let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
         let n = self.node(p, false);
-        if code == 0b0111 {
+        if CAND {
+            let ray = Ray {
+                cx: x as i64 - 1,
+                from: None,
+                h: 0,
+            };
             let w = self.witness(ray, p);
             if w == NONE {
                 self.ok = false;
             }
             self.cand.push((n, w));
         }
-        let (a, b, c) = (code & 1, code >> 1 & 1, code >> 2 & 1);
-        let (up, up_out, left, left_in) = (a != b, b == 1, a != c, c == 1);
-        if up {
+        if UP {
             let m = self.open[x as usize];
-            if up_out {
+            if UP_OUT {
                 self.set_next(n, m);
             } else {
                 self.set_next(m, n);
@@ -1111,9 +1110,9 @@ impl<'a> Sweep<'a> {
         } else {
             self.open[x as usize] = n;
         }
-        if left {
+        if LEFT {
             let q = self.pending;
-            if left_in {
+            if LEFT_IN {
                 self.set_next(q, n);
             } else {
                 self.set_next(n, q);
@@ -1121,6 +1120,45 @@ impl<'a> Sweep<'a> {
         } else {
             self.pending = n;
         }
+    }
+
+    /// Two diagonal solid cells (`code` 0b1001 or 0b0110): two nodes.
+    fn pinch(&mut self, x: u32, code: u64) {
+        let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
+        let ray = Ray {
+            cx: x as i64 - 1,
+            from: None,
+            h: 0,
+        };
+        // A pinch, paired around the solid cells: (up, left) and
+        // (down, right) for a-d; (up, right) and (down, left) for b-c.
+        let ad = code == 0b1001;
+        let n1 = self.node(p, true);
+        let n2 = self.node(p, true);
+        let (left, right) = if ad { (n1, n2) } else { (n2, n1) };
+        if !ad {
+            // The hole below and right leaves downward (by n2's way
+            // out, which the walk gives n1 if it splits a ring here).
+            let w = self.witness(ray, p);
+            if w == NONE {
+                self.ok = false;
+            }
+            self.mcand.push((n1, 0, 1, w));
+        }
+        let m = self.open[x as usize];
+        if ad {
+            self.set_next(m, n1);
+        } else {
+            self.set_next(n1, m);
+        }
+        let q = self.pending;
+        if ad {
+            self.set_next(left, q);
+        } else {
+            self.set_next(q, left);
+        }
+        self.open[x as usize] = n2;
+        self.pending = right;
     }
 
     /// Lattice row `self.y`.
