@@ -70,6 +70,11 @@ struct Kit {
     /// or [`FULL_LIKE`] (no edge of its own there, and neither or both of
     /// the sides covered next to the corner), else [`SPECIAL`].
     class: [u8; 4],
+    /// What a lattice row's sweep marks for the shape as the cell above
+    /// it (0) and below it (1), a bit per slot of [`ROLE_SLOTS`]: its two
+    /// corners on the row like a full cell's, its own there, and points on
+    /// its side along the row.
+    roles: [u8; 2],
     /// Per side, its vertices strictly between its ends, by position, with their arms.
     side: [Vec<(i32, Vec<Arm>)>; 4],
     /// Vertices strictly inside the cell, by (y, x), with their arms.
@@ -189,9 +194,24 @@ impl Kit {
                 _ => SPECIAL,
             };
         }
+        for (r, (corners, side)) in [([3, 2], 3), ([1, 0], 2)].into_iter().enumerate() {
+            let mut m = 0u8;
+            for (j, c) in corners.into_iter().enumerate() {
+                m |= ((kit.class[c] == FULL_LIKE) as u8) << j;
+                m |= ((kit.class[c] == SPECIAL) as u8) << (2 + j);
+            }
+            m |= (!kit.side[side].is_empty() as u8) << 4;
+            kit.roles[r] = m;
+        }
         kit
     }
 }
+
+/// The slots of a word of [`Words`] a shape marks as the cell above a
+/// lattice row (its bottom-right and bottom-left corners like a full
+/// cell's: a, b; its own: a, b; points on its bottom side) and below it
+/// (top-right, top-left: c, d; the same; its top side).
+const ROLE_SLOTS: [[usize; 5]; 2] = [[0, 1, 4, 5, 8], [2, 3, 6, 7, 8]];
 
 /// A shape's corner that is, to the boundary, an empty cell's.
 const EMPTY_LIKE: u8 = 0;
@@ -200,12 +220,37 @@ const FULL_LIKE: u8 = 1;
 /// A shape's corner with an edge of its own, or one side covered.
 const SPECIAL: u8 = 2;
 
-/// A node of the sweep.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Node {
-    p: Point,
-    next: u32,
-    flags: u8,
+/// The sweep's nodes, a field to an array: the walk follows `next`, and
+/// an array of successors alone stays in cache where one of whole nodes
+/// did not (as `outline/scan.rs` keeps them).
+#[derive(Default, Debug)]
+pub(crate) struct Nodes {
+    p: Vec<Point>,
+    next: Vec<u32>,
+    /// [`MULTI`] and [`STRAIGHT`].
+    flags: Vec<u8>,
+}
+
+impl Nodes {
+    fn len(&self) -> usize {
+        self.next.len()
+    }
+
+    fn clear(&mut self) {
+        self.p.clear();
+        self.next.clear();
+        self.flags.clear();
+    }
+
+    /// A new node at `p`, without a successor yet.
+    #[inline(always)]
+    fn push(&mut self, p: Point, flags: u8) -> u32 {
+        let n = self.next.len() as u32;
+        self.p.push(p);
+        self.next.push(NONE);
+        self.flags.push(flags);
+        n
+    }
 }
 
 /// A shape's point between two lattice rows: on a column (`tag` NONE,
@@ -238,9 +283,18 @@ impl Words {
         self.touched.clear();
     }
 
-    fn set(&mut self, slot: usize, x: u32) {
+    /// Marks column x in the slots `ROLE_SLOTS[role]` that `bits` names.
+    #[inline(always)]
+    fn mark(&mut self, role: usize, bits: u8, x: u32) {
+        if bits == 0 {
+            return;
+        }
         let wd = x as usize / 64;
-        self.w[wd][slot] |= 1 << (x % 64);
+        let b = 1u64 << (x % 64);
+        let w = &mut self.w[wd];
+        for (j, &slot) in ROLE_SLOTS[role].iter().enumerate() {
+            w[slot] |= 0u64.wrapping_sub((bits >> j & 1) as u64) & b;
+        }
         self.touched.push(wd);
     }
 }
@@ -249,8 +303,7 @@ impl Words {
 #[derive(Debug)]
 pub(crate) struct Scratch {
     shaped: Grid,
-    /// The nodes: point, successor, [`MULTI`] and [`STRAIGHT`].
-    nodes: Vec<Node>,
+    nodes: Nodes,
     /// (node, witness) of the holes' possible first nodes of one way out, by node.
     cand: Vec<(u32, u32)>,
     mcand: Vec<(u32, i64, i64, u32)>,
@@ -278,7 +331,7 @@ impl Default for Scratch {
     fn default() -> Scratch {
         Scratch {
             shaped: Grid::new(0, 0).expect("an empty grid"),
-            nodes: Vec::new(),
+            nodes: Nodes::default(),
             cand: Vec::new(),
             mcand: Vec::new(),
             open: Vec::new(),
@@ -597,7 +650,7 @@ struct Sweep<'a> {
     y: u32,
     pending: u32,
     ok: bool,
-    nodes: &'a mut Vec<Node>,
+    nodes: &'a mut Nodes,
     cand: &'a mut Vec<(u32, u32)>,
     /// At points of several nodes, where the walk may swap their ways out
     /// to split a ring: (the point's first node, a way out, the witness of
@@ -686,13 +739,7 @@ impl<'a> Sweep<'a> {
 
     fn node(&mut self, p: Point, multi: bool) -> u32 {
         let flags = if multi { MULTI } else { 0 };
-        let n = self.nodes.len() as u32;
-        self.nodes.push(Node {
-            p,
-            next: NONE,
-            flags,
-        });
-        n
+        self.nodes.push(p, flags)
     }
 
     fn set_next(&mut self, src: u32, dst: u32) {
@@ -700,7 +747,7 @@ impl<'a> Sweep<'a> {
             self.ok = false;
             return;
         }
-        self.nodes[src as usize].next = dst;
+        self.nodes.next[src as usize] = dst;
     }
 
     /// The arm along a side of the point where exactly one of its two cells
@@ -840,11 +887,7 @@ impl<'a> Sweep<'a> {
         }
         let base = self.nodes.len() as u32;
         for _ in 0..pl.nodes {
-            self.nodes.push(Node {
-                p,
-                next: NONE,
-                flags: pl.flags,
-            });
+            self.nodes.push(p, pl.flags);
         }
         for &(j, via, out) in &pl.links[..pl.nlinks as usize] {
             self.link_arm(base + j as u32, via, out, col);
@@ -1197,21 +1240,9 @@ impl<'a> Sweep<'a> {
         let busy = up.0 != up.1 || down.0 != down.1;
         words.clear(nwords);
         if busy {
-            for (cells, corners, side) in [(up, [3, 2], 3), (down, [1, 0], 2)] {
-                for i in cells.0..cells.1 {
-                    let (cx, _, sh) = self.cells[i];
-                    let kit = &self.kits[sh as usize];
-                    let q = if side == 3 { 0 } else { 2 };
-                    for (j, &c) in corners.iter().enumerate() {
-                        match kit.class[c] {
-                            FULL_LIKE => words.set(q + j, cx),
-                            SPECIAL => words.set(4 + q + j, cx),
-                            _ => {}
-                        }
-                    }
-                    if !kit.side[side].is_empty() {
-                        words.set(8, cx);
-                    }
+            for (role, cells) in [up, down].into_iter().enumerate() {
+                for &(cx, _, sh) in &self.cells[cells.0..cells.1] {
+                    words.mark(role, self.kits[sh as usize].roles[role], cx);
                 }
             }
         }
@@ -1220,8 +1251,14 @@ impl<'a> Sweep<'a> {
         let (mut carry_a, mut carry_c) = (0u64, 0u64);
         let (mut carry_ao, mut carry_co) = (0u64, 0u64);
         let (mut carry_sa, mut carry_sc) = (0u64, 0u64);
+        let (mut carry_ra, mut carry_rc) = (0u64, 0u64);
         for kw in 0..nwords {
             let (ra, rc) = (at(above, kw), at(below, kw));
+            // The cells as they are, left of each point (for `raw`).
+            let (ra_l, rc_l) = (ra << 1 | carry_ra, rc << 1 | carry_rc);
+            carry_ra = ra >> 63;
+            carry_rc = rc >> 63;
+            let raw = |i: u32| bit(ra_l, i) | bit(ra, i) << 1 | bit(rc_l, i) << 2 | bit(rc, i) << 3;
             let [xa, xb, xc, xd, oa, ob, oc, od, sub] = if busy { words.w[kw] } else { [0; 9] };
             // Effective cells: whole cells and the shapes' corners like them.
             let (left_a, left_c) = (ra | xa, rc | xc);
@@ -1255,15 +1292,15 @@ impl<'a> Sweep<'a> {
                 }
                 if own >> i & 1 == 1 {
                     // The cells as they are (whole, shaped or empty).
-                    let code = self.raw_code(above, below, kw, i);
-                    let shp = self.raw_code(sa, sb, kw, i);
+                    let code = raw(i);
+                    let shp = bit(s_a, i) | bit(sbw, i) << 1 | bit(s_c, i) << 2 | bit(sdw, i) << 3;
                     self.special(x, code, shp);
                 } else if verts >> i & 1 == 1 {
                     let code = bit(a, i) | bit(b, i) << 1 | bit(c, i) << 2 | bit(d, i) << 3;
                     self.plain(x, code);
                 }
                 if sub >> i & 1 == 1 {
-                    let code = self.raw_code(above, below, kw, i);
+                    let code = raw(i);
                     let shp = bit(s_a, i) | bit(sbw, i) << 1 | bit(s_c, i) << 2 | bit(sdw, i) << 3;
                     let kb = self.kind_at(0, x as i64, code & 2, shp & 2);
                     let kd = self.kind_at(1, x as i64, code & 8, shp & 8);
@@ -1271,16 +1308,6 @@ impl<'a> Sweep<'a> {
                 }
             }
         }
-    }
-
-    /// The four cells' bits around lattice point `64 kw + i` of this row,
-    /// from the rows above and below (a = 1, b = 2, c = 4, d = 8).
-    #[inline(always)]
-    fn raw_code(&self, above: &[u64], below: &[u64], kw: usize, i: u32) -> u64 {
-        let x = kw * 64 + i as usize;
-        let get = |v: &[u64], x: usize| v.get(x / 64).map_or(0, |w| w >> (x % 64) & 1);
-        let left = |v: &[u64]| if x == 0 { 0 } else { get(v, x - 1) };
-        left(above) | get(above, x) << 1 | left(below) << 2 | get(below, x) << 3
     }
 
     /// The points of the shapes of cell row `self.y` between its lattice
@@ -1519,7 +1546,7 @@ pub(crate) fn trace(
 fn assemble(
     grid: &Grid,
     k: u32,
-    nodes: &mut [Node],
+    nodes: &mut Nodes,
     cand: &[(u32, u32)],
     mcand: &[(u32, i64, i64, u32)],
     seen: &mut Vec<u32>,
@@ -1528,6 +1555,7 @@ fn assemble(
     first: &mut Vec<u32>,
 ) -> Option<Outlines> {
     let len = nodes.len();
+    let (pos, next, flags) = (&nodes.p[..], &mut nodes.next[..], &nodes.flags[..]);
     // The walk: every ring from its smallest node, split where it passes a
     // point twice (the stretch since the first pass handed back, met again
     // at its own smallest node), its straight nodes left out (a node of a
@@ -1536,8 +1564,9 @@ fn assemble(
     // if n is left out), or NONE.
     seen.clear();
     seen.resize(len, NONE);
+    // At most a point a node: written by index, cut to length after.
     points.clear();
-    points.reserve(len);
+    points.resize(len, Point::default());
     starts.clear();
     starts.push(0);
     first.clear();
@@ -1547,6 +1576,8 @@ fn assemble(
     let mut mwritten: Vec<(u32, u32)> = Vec::new();
     let mut kk = 0usize;
     let mut steps = 0usize;
+    // Slices, so the walk keeps their pointers in registers.
+    let (seen, pts) = (&mut seen[..], &mut points[..]);
     for f in 0..len {
         if seen[f] != NONE {
             continue;
@@ -1555,18 +1586,19 @@ fn assemble(
         mwritten.clear();
         let mut i = f;
         loop {
-            if nodes[i].next == NONE {
+            let ni = next[i];
+            if ni == NONE {
                 return None;
             }
-            let fl = nodes[i].flags;
+            let fl = flags[i];
             if fl & MULTI != 0 {
-                let p = nodes[i].p;
+                let p = pos[i];
                 let mut g = i;
-                while g > 0 && nodes[g - 1].p == p {
+                while g > 0 && pos[g - 1] == p {
                     g -= 1;
                 }
                 let mut split = None;
-                while g < len && nodes[g].p == p {
+                while g < len && pos[g] == p {
                     if g != i && seen[g] != NONE && seen[g] as usize >= ring_start {
                         split = Some(g);
                     }
@@ -1578,21 +1610,20 @@ fn assemble(
                     // own, handed back unvisited; the ring goes on from j
                     // by i's way out.
                     let at = seen[j] as usize;
-                    let (ni, nj) = (nodes[i].next, nodes[j].next);
-                    nodes[i].next = nj;
-                    nodes[j].next = ni;
-                    let rest = nodes[j].next;
-                    let mut q = nodes[i].next as usize;
+                    let nj = next[j];
+                    next[i] = nj;
+                    next[j] = ni;
+                    let rest = next[j];
+                    let mut q = next[i] as usize;
                     while q != i {
                         seen[q] = NONE;
-                        q = nodes[q].next as usize;
+                        q = next[q] as usize;
                         steps += 1;
                         if steps > 4 * len + 4 {
                             return None;
                         }
                     }
                     kk = at + 1;
-                    points.truncate(kk);
                     while mwritten.last().is_some_and(|m| m.0 as usize >= kk) {
                         mwritten.pop();
                     }
@@ -1603,26 +1634,26 @@ fn assemble(
                     continue;
                 }
             }
-            let n = nodes[i].next as usize;
+            let n = ni as usize;
             if fl == STRAIGHT && i != f {
                 // Straight on: not a vertex (a ring's first node, its
                 // smallest, never is).
                 seen[i] = (kk - 1) as u32;
             } else {
-                points.push(nodes[i].p);
+                pts[kk] = pos[i];
                 if fl & MULTI != 0 {
                     mwritten.push((kk as u32, i as u32));
                 }
                 seen[i] = kk as u32;
                 kk += 1;
             }
-            if n != f && seen[n] != NONE {
+            if n == f {
+                break;
+            }
+            if seen[n] != NONE {
                 return None;
             }
             i = n;
-            if i == f {
-                break;
-            }
         }
         if kk - ring_start < 3 {
             return None;
@@ -1632,13 +1663,14 @@ fn assemble(
             let j = j as usize;
             let a = if j == ring_start { kk - 1 } else { j - 1 };
             let c = if j + 1 == kk { ring_start } else { j + 1 };
-            if straight(points[a], points[j], points[c]) {
+            if straight(pts[a], pts[j], pts[c]) {
                 mstraight.push((j as u32, n, r));
             }
         }
         starts.push(kk as u32);
         first.push(f as u32);
     }
+    points.truncate(kk);
     let nr = first.len();
     let ring_of = |slot: u32| (starts.partition_point(|&s| s <= slot) - 1) as u32;
     // Outer rings turn one way at their first vertex, holes the other; a
@@ -1671,10 +1703,10 @@ fn assemble(
             continue;
         }
         let f = first[r] as usize;
-        let w = if nodes[f].flags & MULTI != 0 {
+        let w = if flags[f] & MULTI != 0 {
             // The point's first node, and the way out the ring leaves by.
             let mut g = f;
-            while g > 0 && nodes[g - 1].p == nodes[f].p {
+            while g > 0 && pos[g - 1] == pos[f] {
                 g -= 1;
             }
             let from = mcand.partition_point(|e| (e.0 as usize) < g);
@@ -1722,11 +1754,11 @@ fn assemble(
     for &(j, n, r) in &mstraight {
         let n = n as usize;
         let mut g = n;
-        while g > 0 && nodes[g - 1].p == nodes[n].p {
+        while g > 0 && pos[g - 1] == pos[n] {
             g -= 1;
         }
         let mut touched = false;
-        while g < len && nodes[g].p == nodes[n].p {
+        while g < len && pos[g] == pos[n] {
             if g != n {
                 let rg = ring_of(seen[g]);
                 touched |= poly[rg as usize] == poly[r as usize];
