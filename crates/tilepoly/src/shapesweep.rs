@@ -1687,19 +1687,23 @@ fn assemble(
             nv,
         )
     };
-    let mut parent: Vec<u32> = (0..nr as u32).collect();
-    fn find(parent: &mut [u32], mut r: u32) -> u32 {
-        while parent[r as usize] != r {
-            parent[r as usize] = parent[parent[r as usize] as usize];
-            r = parent[r as usize];
-        }
-        r
-    }
+    // Each ring's polygon: an outer ring's own, numbered in ring order; a
+    // hole's that of its witness's ring, known already where that ring
+    // came first, else once the witnesses are followed to a ring whose
+    // polygon is known (below).
     let mut outer = vec![false; nr];
+    let mut poly = vec![NONE; nr];
+    let mut npoly = 0u32;
+    // Where a hole's witness's ring came later: each hole's witness ring
+    // from the first such hole on.
+    let mut wit: Vec<u32> = Vec::new();
+    let mut later: Vec<u32> = Vec::new();
     for r in 0..nr {
         let (c, nv) = turn(r);
         if c < 0 {
             outer[r] = true;
+            poly[r] = npoly;
+            npoly += 1;
             continue;
         }
         let f = first[r] as usize;
@@ -1726,27 +1730,34 @@ fn assemble(
             return None;
         }
         let wr = ring_of(seen[w as usize]);
-        let (a, b) = (find(&mut parent, r as u32), find(&mut parent, wr));
-        parent[a as usize] = b;
-    }
-    // Polygons in the order of their outer rings; each ring's polygon.
-    let mut poly_of_root = vec![NONE; nr];
-    let mut npoly = 0u32;
-    for (r, _) in outer.iter().enumerate().filter(|t| *t.1) {
-        let root = find(&mut parent, r as u32) as usize;
-        if poly_of_root[root] != NONE {
-            return None;
+        poly[r] = poly[wr as usize];
+        if poly[r] == NONE {
+            if wit.is_empty() {
+                wit.resize(nr, NONE);
+            }
+            later.push(r as u32);
         }
-        poly_of_root[root] = npoly;
-        npoly += 1;
-    }
-    let mut poly = vec![0u32; nr];
-    for r in 0..nr {
-        let p = poly_of_root[find(&mut parent, r as u32) as usize];
-        if p == NONE {
-            return None;
+        if !wit.is_empty() {
+            wit[r] = wr;
         }
-        poly[r] = p;
+    }
+    for &r in &later {
+        // Followed to a ring whose polygon is known (an outer ring, or a
+        // hole that has one); a cycle of holes is not a map's.
+        let (mut x, mut steps) = (r, 0);
+        while poly[x as usize] == NONE {
+            x = wit[x as usize];
+            steps += 1;
+            if x == NONE || steps > nr {
+                return None;
+            }
+        }
+        let p = poly[x as usize];
+        let mut y = r;
+        while poly[y as usize] == NONE {
+            poly[y as usize] = p;
+            y = wit[y as usize];
+        }
     }
     // A straight point of several nodes stays where another ring of its
     // polygon passes it too (rings touching there), else it goes.
@@ -1793,12 +1804,14 @@ fn assemble(
     let mut i = 0;
     let mut tmp: Vec<Point> = Vec::new();
     let mut order: Vec<u32> = Vec::new();
+    let mut reordered = false;
     while i < nr {
         let mut j = i + 1;
         while j < nr && points[starts[j] as usize] == points[starts[i] as usize] {
             j += 1;
         }
         if j - i > 1 {
+            reordered = true;
             let ring =
                 |r: u32| &points[starts[r as usize] as usize..starts[r as usize + 1] as usize];
             order.clear();
@@ -1831,20 +1844,25 @@ fn assemble(
     }
     // Polygons numbered by their outer rings' places; rings grouped by
     // polygon, outer ring first, holes in order (a stable counting sort).
-    let mut renum = vec![NONE; npoly as usize];
-    let mut n = 0u32;
-    for r in 0..nr {
-        if outer[r] {
-            renum[poly[r] as usize] = n;
-            n += 1;
+    // (Polygons are numbered so already unless rings were reordered.)
+    let mut renum = Vec::new();
+    if reordered {
+        renum = vec![NONE; npoly as usize];
+        let mut n = 0u32;
+        for r in 0..nr {
+            if outer[r] {
+                renum[poly[r] as usize] = n;
+                n += 1;
+            }
         }
     }
+    let renum = |p: u32| if reordered { renum[p as usize] } else { p };
     let holes = nr != npoly as usize;
     let (mut polygon_starts, mut polygon_rings) = (Vec::new(), Vec::new());
     if holes {
         polygon_starts = vec![0u32; npoly as usize + 1];
         for r in 0..nr {
-            polygon_starts[renum[poly[r] as usize] as usize + 1] += 1;
+            polygon_starts[renum(poly[r]) as usize + 1] += 1;
         }
         for p in 0..npoly as usize {
             polygon_starts[p + 1] += polygon_starts[p];
@@ -1855,14 +1873,14 @@ fn assemble(
         polygon_rings = vec![0u32; nr];
         for r in 0..nr {
             if outer[r] {
-                let p = renum[poly[r] as usize] as usize;
+                let p = renum(poly[r]) as usize;
                 polygon_rings[fill[p] as usize] = r as u32;
                 fill[p] += 1;
             }
         }
         for r in 0..nr {
             if !outer[r] {
-                let p = renum[poly[r] as usize] as usize;
+                let p = renum(poly[r]) as usize;
                 polygon_rings[fill[p] as usize] = r as u32;
                 fill[p] += 1;
             }
