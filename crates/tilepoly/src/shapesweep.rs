@@ -709,6 +709,39 @@ impl<'a> Sweep<'a> {
         Kind::Shape(c as u32)
     }
 
+    /// The cells at columns x - 1 and x of the cell row above (`which` 0)
+    /// or below (1) this lattice row, from their bits (bit 0 the cell at
+    /// x - 1, bit 1 the one at x); the shaped ones found by one walk of the
+    /// row's cursor.
+    #[inline(always)]
+    fn pair_at(&mut self, which: usize, x: i64, full: u64, shaped: u64) -> [Kind; 2] {
+        let mut out = [Kind::Empty; 2];
+        if shaped != 0 {
+            let from = if shaped & 1 != 0 { x - 1 } else { x };
+            let mut c = self.cur[which];
+            while (self.cells[c].0 as i64) < from {
+                c += 1;
+            }
+            self.cur[which] = c;
+            if shaped & 1 != 0 {
+                debug_assert_eq!(self.cells[c].0 as i64, x - 1);
+                out[0] = Kind::Shape(c as u32);
+                c += 1;
+            }
+            if shaped & 2 != 0 {
+                debug_assert_eq!(self.cells[c].0 as i64, x);
+                out[1] = Kind::Shape(c as u32);
+            }
+        }
+        if full & 1 != 0 {
+            out[0] = Kind::Full;
+        }
+        if full & 2 != 0 {
+            out[1] = Kind::Full;
+        }
+        out
+    }
+
     fn kit(&self, i: u32) -> &Kit {
         &self.kits[self.cells[i as usize].2 as usize]
     }
@@ -1003,12 +1036,8 @@ impl<'a> Sweep<'a> {
     /// their shaped bits.
     fn special(&mut self, x: u32, code: u64, shp: u64) {
         let xi = x as i64;
-        let (ka, kb, kc, kd) = (
-            self.kind_at(0, xi - 1, code & 1, shp & 1),
-            self.kind_at(0, xi, code & 2, shp & 2),
-            self.kind_at(1, xi - 1, code & 4, shp & 4),
-            self.kind_at(1, xi, code & 8, shp & 8),
-        );
+        let [ka, kb] = self.pair_at(0, xi, code & 3, shp & 3);
+        let [kc, kd] = self.pair_at(1, xi, code >> 2 & 3, shp >> 2 & 3);
         self.quad = [ka, kb, kc, kd].map(cell_of);
         let key = self.key(0, [ka, kb, kc, kd].map(|k| self.id(k)));
         let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
