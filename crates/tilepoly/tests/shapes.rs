@@ -161,6 +161,39 @@ fn a_slope_inside_a_hole_is_an_island_and_a_slope_on_its_rim_changes_the_hole() 
 }
 
 #[test]
+fn two_holes_from_one_point_where_the_first_one_is_witnessed_by_the_second() {
+    // Both holes start at (2, 1); the ray to the left from the first one's
+    // first vertex meets the second hole first, a ring met after it: the
+    // sweep finds its polygon by following the witnesses after the rings.
+    let m = map(
+        "
+        .###
+        #lr#
+        .###",
+        &[('l', B::Slope22Low(TopLeft)), ('r', B::Slope45(BottomLeft))],
+    );
+    let out = shaped_outlines(&m, &four());
+    let general = tilepoly::internals::shaped_outlines_general(&m, &four());
+    assert_eq!(out, general);
+    assert_eq!(same_three_ways(&m, Connectivity::Four, &general), Ok(()));
+    assert_eq!(out.num_polygons(), 1);
+    let halves = |r: &[Point]| -> Vec<(i64, i64)> {
+        r.iter()
+            .map(|p| (p.x as i64 * 2 / U, p.y as i64 * 2 / U))
+            .collect()
+    };
+    let frame = out.polygon(0).unwrap();
+    let holes: Vec<Vec<(i64, i64)>> = frame.holes().map(halves).collect();
+    assert_eq!(
+        holes,
+        [
+            vec![(4, 2), (2, 3), (2, 4), (4, 4)],
+            vec![(4, 2), (6, 4), (6, 2)],
+        ]
+    );
+}
+
+#[test]
 fn shapes_touching_at_a_point_are_separate_polygons_in_either_connectivity() {
     let m = map(
         "
