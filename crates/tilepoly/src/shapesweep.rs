@@ -220,9 +220,9 @@ const FULL_LIKE: u8 = 1;
 /// A shape's corner with an edge of its own, or one side covered.
 const SPECIAL: u8 = 2;
 
-/// The sweep's nodes, a field to an array: the walk follows `next`, and
-/// an array of successors alone stays in cache where one of whole nodes
-/// did not (as `outline/scan.rs` keeps them).
+/// The sweep's nodes, a field to an array, as `outline/scan.rs` keeps
+/// them: the walk follows `next` alone. (Measured only together with two
+/// other changes: 1–6 % faster; `docs/shapes.md`.)
 #[derive(Default, Debug)]
 pub(crate) struct Nodes {
     p: Vec<Point>,
@@ -638,6 +638,18 @@ struct Ray {
     h: i32,
 }
 
+impl Ray {
+    /// From lattice point `x` of the lattice row, into cell x - 1 by its
+    /// right side.
+    fn left_of(x: i64) -> Ray {
+        Ray {
+            cx: x - 1,
+            from: None,
+            h: 0,
+        }
+    }
+}
+
 struct Sweep<'a> {
     grid: &'a Grid,
     shaped: &'a Grid,
@@ -687,26 +699,6 @@ impl<'a> Sweep<'a> {
         let i = row.partition_point(|c| (c.0 as i64) < x);
         debug_assert_eq!(row[i].0 as i64, x);
         Kind::Shape((a + i) as u32)
-    }
-
-    /// The cell at column `x` of the cell row above (`which` 0) or below
-    /// (1) this lattice row, from its bits; the shaped cell found by the
-    /// row's cursor (points come in x order).
-    #[inline(always)]
-    fn kind_at(&mut self, which: usize, x: i64, full: u64, shaped: u64) -> Kind {
-        if full != 0 {
-            return Kind::Full;
-        }
-        if shaped == 0 {
-            return Kind::Empty;
-        }
-        let mut c = self.cur[which];
-        while (self.cells[c].0 as i64) < x {
-            c += 1;
-        }
-        self.cur[which] = c;
-        debug_assert_eq!(self.cells[c].0 as i64, x);
-        Kind::Shape(c as u32)
     }
 
     /// The cells at columns x - 1 and x of the cell row above (`which` 0)
@@ -926,11 +918,7 @@ impl<'a> Sweep<'a> {
             self.link_arm(base + j as u32, via, out, col);
         }
         if pl.cand {
-            let w = self.witness(ray, p);
-            if w == NONE {
-                self.ok = false;
-            }
-            self.cand.push((base, w));
+            self.candidate(base, ray, p);
         }
         for &(dx, dy, w) in &pl.mc[..pl.nmc as usize] {
             let w = match w {
@@ -938,11 +926,23 @@ impl<'a> Sweep<'a> {
                 Wit::Fail => NONE,
                 Wit::Ray => self.witness(ray, p),
             };
-            if w == NONE {
-                self.ok = false;
-            }
-            self.mcand.push((base, dx as i64, dy as i64, w));
+            self.multi_candidate(base, dx as i64, dy as i64, w);
         }
+    }
+
+    /// Node `n` at `p` may be a hole's first vertex: with the witness the
+    /// ray finds (none makes the trace give up).
+    fn candidate(&mut self, n: u32, ray: Ray, p: Point) {
+        let w = self.witness(ray, p);
+        self.ok &= w != NONE;
+        self.cand.push((n, w));
+    }
+
+    /// The point whose first node is `n` may close a hole by its way out
+    /// (dx, dy), whose witness is `w` (none makes the trace give up).
+    fn multi_candidate(&mut self, n: u32, dx: i64, dy: i64, w: u32) {
+        self.ok &= w != NONE;
+        self.mcand.push((n, dx, dy, w));
     }
 
     /// The node of the first boundary a ray to the left meets, at height
@@ -1041,11 +1041,7 @@ impl<'a> Sweep<'a> {
         self.quad = [ka, kb, kc, kd].map(cell_of);
         let key = self.key(0, [ka, kb, kc, kd].map(|k| self.id(k)));
         let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
-        let ray = Ray {
-            cx: xi - 1,
-            from: None,
-            h: 0,
-        };
+        let ray = Ray::left_of(xi);
         self.resolve(key, p, x, ray, |sw| {
             let (ea, eb, ec, ed) = (sw.ends(ka), sw.ends(kb), sw.ends(kc), sw.ends(kd));
             let bit = |e: u8, s: u32, hi: u32| e >> (2 * s + hi) & 1 == 1;
@@ -1161,16 +1157,7 @@ impl<'a> Sweep<'a> {
         let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
         let n = self.node(p, false);
         if CAND {
-            let ray = Ray {
-                cx: x as i64 - 1,
-                from: None,
-                h: 0,
-            };
-            let w = self.witness(ray, p);
-            if w == NONE {
-                self.ok = false;
-            }
-            self.cand.push((n, w));
+            self.candidate(n, Ray::left_of(x as i64), p);
         }
         if UP {
             let m = self.open[x as usize];
@@ -1197,11 +1184,6 @@ impl<'a> Sweep<'a> {
     /// Two diagonal solid cells (`code` 0b1001 or 0b0110): two nodes.
     fn pinch(&mut self, x: u32, code: u64) {
         let p = Point::new((x as i32) << self.k, (self.y as i32) << self.k);
-        let ray = Ray {
-            cx: x as i64 - 1,
-            from: None,
-            h: 0,
-        };
         // A pinch, paired around the solid cells: (up, left) and
         // (down, right) for a-d; (up, right) and (down, left) for b-c.
         let ad = code == 0b1001;
@@ -1211,11 +1193,8 @@ impl<'a> Sweep<'a> {
         if !ad {
             // The hole below and right leaves downward (by n2's way
             // out, which the walk gives n1 if it splits a ring here).
-            let w = self.witness(ray, p);
-            if w == NONE {
-                self.ok = false;
-            }
-            self.mcand.push((n1, 0, 1, w));
+            let w = self.witness(Ray::left_of(x as i64), p);
+            self.multi_candidate(n1, 0, 1, w);
         }
         let m = self.open[x as usize];
         if ad {
@@ -1331,8 +1310,8 @@ impl<'a> Sweep<'a> {
                 if sub >> i & 1 == 1 {
                     let code = raw(i);
                     let shp = bit(s_a, i) | bit(sbw, i) << 1 | bit(s_c, i) << 2 | bit(sdw, i) << 3;
-                    let kb = self.kind_at(0, x as i64, code & 2, shp & 2);
-                    let kd = self.kind_at(1, x as i64, code & 8, shp & 8);
+                    let kb = self.pair_at(0, x as i64, code & 2, shp & 2)[1];
+                    let kd = self.pair_at(1, x as i64, code >> 2 & 2, shp >> 2 & 2)[1];
                     self.row_points(x, kb, kd, shp);
                 }
             }
