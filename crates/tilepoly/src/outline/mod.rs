@@ -116,8 +116,9 @@ impl Tracer {
     /// 256 bands). Default: 1 (a library does not start threads unless asked). Grids under 2^18 cells are always traced on one
     /// thread, and without the `threads` feature (default on) the bands run
     /// one after the other. A large grid cut into strips at rows no polygon
-    /// crosses (a checkerboard's) is traced a strip per thread. Bridged
-    /// output is traced on one thread.
+    /// crosses (a checkerboard's) is traced a strip per thread, outlines
+    /// and bridged rings alike; bridged output of other grids is traced on
+    /// one thread.
     ///
     /// # Examples
     ///
@@ -248,6 +249,21 @@ impl Tracer {
 
     /// As [`bridged`], writing into `out` (its buffers are reused).
     pub fn bridged_into(&mut self, grid: &Grid, options: &OutlineOptions, out: &mut Bridged) {
+        // Large grids with rows no polygon crosses: strip by strip, as
+        // outlines are (`strips.rs`).
+        if !self.bridged_strips(grid, options, out) {
+            self.bridged_whole(grid, options, out);
+        }
+        out.source = Source::of(grid, options.connectivity);
+    }
+
+    /// [`Tracer::bridged_into`] without strips (its `out.source` unset).
+    pub(crate) fn bridged_whole(
+        &mut self,
+        grid: &Grid,
+        options: &OutlineOptions,
+        out: &mut Bridged,
+    ) {
         let mut o = std::mem::take(&mut self.bridge.outlines);
         // The outlines, walked in windows where that pays (as
         // `outlines_into` on one thread); the bridge stage reads the nodes
@@ -258,7 +274,6 @@ impl Tracer {
         }
         crate::bridge::bridge(grid, self, &o, out);
         self.bridge.outlines = o;
-        out.source = Source::of(grid, options.connectivity);
     }
 
     fn sweep(&mut self, grid: &Grid, options: &OutlineOptions) {

@@ -13,7 +13,7 @@
 //! end to end are the map's in canonical order, byte for byte.
 
 use super::Tracer;
-use crate::{Connectivity, Grid, OutlineOptions, Outlines, Point};
+use crate::{Bridged, Connectivity, Grid, OutlineOptions, Outlines, Point};
 
 /// Grids with fewer nodes than this (or cells) are traced whole.
 pub(super) const MIN_NODES: u64 = 1 << 22;
@@ -32,13 +32,27 @@ pub(crate) struct Scratch {
     workers: Vec<Worker>,
 }
 
-/// A thread's tracer, its strip (from cell row `y0`) and its output.
+/// A thread's tracer, its strip (from cell row `y0`) and its output
+/// (outlines, or bridged rings).
 #[derive(Debug, Default)]
 struct Worker {
     tracer: Tracer,
     strip: Option<Grid>,
     out: Outlines,
+    bridged: Bridged,
     y0: u32,
+}
+
+/// Appends bridged strip output `o`, moved down `dy` rows.
+fn append_bridged(out: &mut Bridged, o: &Bridged, dy: i32) {
+    let base = out.flat.points.len() as u32;
+    out.flat
+        .points
+        .extend(o.flat.points.iter().map(|p| Point::new(p.x, p.y + dy)));
+    out.flat
+        .ring_starts
+        .extend(o.flat.ring_starts[1..].iter().map(|&e| base + e));
+    out.holes += o.holes;
 }
 
 /// The strips' outputs put end to end.
@@ -193,13 +207,43 @@ impl Tracer {
         // Every node is one output point (4- and 8-connectivity alike).
         clear(out, total as usize);
         let mut merge = Merge::default();
-        self.trace_strips(grid, options, &mut s, |workers, par| {
+        self.trace_strips(grid, options, &mut s, false, |workers, par| {
             for wk in workers {
                 merge.append(out, &wk.out, wk.y0 as i32, par);
             }
             true
         });
         debug_assert_eq!(out.flat.points.len() as u64, total, "the count is exact");
+        self.strips = s.scratch;
+        true
+    }
+
+    /// [`Tracer::bridged_into`] strip by strip where `grid` has strips
+    /// that pay: each strip's polygons are the map's, so are its holes'
+    /// channels (a hole's channel runs up to a ring of its own polygon),
+    /// and the strips' bridged rings put end to end are the map's, in
+    /// order. Returns whether it did (`out.source` unset).
+    pub(crate) fn bridged_strips(
+        &mut self,
+        grid: &Grid,
+        options: &OutlineOptions,
+        out: &mut Bridged,
+    ) -> bool {
+        let Some(mut s) = self.plan_strips(grid, options) else {
+            return false;
+        };
+        out.flat.points.clear();
+        // The outlines' count; each channel adds two more.
+        out.flat.points.reserve(s.total as usize);
+        out.flat.ring_starts.clear();
+        out.flat.ring_starts.push(0);
+        out.holes = 0;
+        self.trace_strips(grid, options, &mut s, true, |workers, _| {
+            for wk in workers {
+                append_bridged(out, &wk.bridged, wk.y0 as i32);
+            }
+            true
+        });
         self.strips = s.scratch;
         true
     }
@@ -219,7 +263,7 @@ impl Tracer {
     ) -> Option<bool> {
         let mut s = self.plan_strips(grid, options)?;
         let source = crate::geom::Source::of(grid, options.connectivity);
-        let taken = self.trace_strips(grid, options, &mut s, |workers, par| {
+        let taken = self.trace_strips(grid, options, &mut s, false, |workers, par| {
             let size = workers.iter().map(|wk| wk.out.flat.points.len()).sum();
             clear(buf, size);
             buf.source = source;
@@ -255,15 +299,17 @@ impl Tracer {
     }
 
     /// Traces the planned strips a batch at a time, one per thread (each
-    /// on a tracer of its own), handing each batch's workers in order to
-    /// `batch` (with whether to copy on every thread); stops where it
-    /// returns false, and returns whether it never did. No more at a time
-    /// than threads run them: each batch's tracers hold their strips.
+    /// on a tracer of its own; their bridged rings too if `bridged`),
+    /// handing each batch's workers in order to `batch` (with whether to
+    /// copy on every thread); stops where it returns false, and returns
+    /// whether it never did. No more at a time than threads run them: each
+    /// batch's tracers hold their strips.
     fn trace_strips(
         &self,
         grid: &Grid,
         options: &OutlineOptions,
         s: &mut Planned,
+        bridged: bool,
         mut batch: impl FnMut(&[Worker], bool) -> bool,
     ) -> bool {
         let s = &mut s.scratch;
@@ -289,7 +335,11 @@ impl Tracer {
                     slot => slot.insert(Grid::new(w, y1 - y0).expect("a strip of a grid")),
                 };
                 grid.crop_into(0, y0, strip);
-                wk.tracer.outlines_whole(strip, options, &mut wk.out);
+                if bridged {
+                    wk.tracer.bridged_whole(strip, options, &mut wk.bridged);
+                } else {
+                    wk.tracer.outlines_whole(strip, options, &mut wk.out);
+                }
                 wk.y0 = y0;
             };
             if threads > 1 {
@@ -392,6 +442,53 @@ mod tests {
                     assert_eq!(total, out.num_vertices() as u64, "{name} {conn:?}");
                 }
                 assert_eq!(t.outlines(grid, &opts), out, "{name} {conn:?}, reused");
+                // Bridged rings strip by strip: the whole grid's, on one
+                // thread or two, the holed blocks' channels within their
+                // strips.
+                let mut b = Tracer::new();
+                b.strip_sizes = Some((u64::MAX, 0));
+                let one = b.bridged(grid, &opts);
+                assert_eq!(t.bridged(grid, &opts), one, "{name} {conn:?}, bridged");
+                let mut two = Tracer::new().with_threads(2);
+                assert_eq!(
+                    two.bridged(grid, &opts),
+                    one,
+                    "{name} {conn:?}, bridged, 2 threads"
+                );
+                if name == "platforms" {
+                    assert!(one.num_holes() > 0, "{name}: holes joined");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn small_strips_bridge_as_the_whole_grid() {
+        // Holed blocks of 3×3 in bars of rows, with a cut between bars:
+        // strips of a bar or two, each with holes to join.
+        let grid = Grid::from_fn(60, 40, |x, y| {
+            let (bx, by) = (x % 4, y % 5);
+            by < 3 && bx < 3 && !(bx == 1 && by == 1) || by == 3 && x % 9 == 0
+        })
+        .unwrap();
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            let opts = OutlineOptions::default().with_connectivity(conn);
+            let mut whole = Tracer::new();
+            whole.strip_sizes = Some((u64::MAX, 0));
+            let one = whole.bridged(&grid, &opts);
+            assert!(one.num_holes() > 20, "{conn:?}: {} holes", one.num_holes());
+            for threads in [1, 2, 3] {
+                let mut t = Tracer::new().with_threads(threads);
+                t.strip_sizes = Some((0, 40));
+                let mut s = Vec::new();
+                assert!(plan(&grid, conn == Connectivity::Four, (0, 40), &mut s) > 0);
+                assert!(s.len() > 3, "{conn:?}: {} strips", s.len());
+                let mut out = Bridged::default();
+                t.bridged_into(&grid, &opts, &mut out);
+                assert_eq!(out, one, "{conn:?}, {threads} threads");
+                // Reused, the output buffer holds only the new trace.
+                t.bridged_into(&grid, &opts, &mut out);
+                assert_eq!(out, one, "{conn:?}, {threads} threads, reused");
             }
         }
     }
