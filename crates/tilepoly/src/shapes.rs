@@ -522,7 +522,7 @@ impl Tracer {
         if shaped.num_shaped() == 0 {
             return self.outlines(&shaped.grid, options);
         }
-        let contained = in_cells(shaped);
+        let contained = in_cells(shaped, &mut self.palette);
         if let (Some((palette, placed)), Connectivity::Four) = (&contained, options.connectivity) {
             // One sweep over cells and shapes (`shapesweep.rs`).
             let swept = crate::shapesweep::trace(
@@ -545,7 +545,7 @@ impl Tracer {
     /// all in their cells, or an inconsistency); always 4-connected.
     #[cfg(feature = "internals")]
     pub(crate) fn shaped_swept(&mut self, shaped: &ShapedGrid, remember: bool) -> Option<Outlines> {
-        let (palette, placed) = in_cells(shaped)?;
+        let (palette, placed) = in_cells(shaped, &mut self.palette)?;
         let scratch = &mut self.sweep;
         crate::shapesweep::trace(&shaped.grid, &placed, &palette, SUBTILE, scratch, remember)
     }
@@ -561,7 +561,7 @@ impl Tracer {
         if shaped.num_shaped() == 0 {
             return self.outlines(&shaped.grid, options);
         }
-        let contained = in_cells(shaped);
+        let contained = in_cells(shaped, &mut self.palette);
         self.spliced(shaped, options, contained)
     }
 
@@ -766,14 +766,46 @@ pub(crate) fn union_by(
     }
 }
 
+/// The cleaned palette of the last shaped map a [`Tracer`] traced, kept
+/// while the shapes stay the same (an engine re-tracing a level after
+/// edits keeps its tileset): cleaning runs i_overlay once per shape, about
+/// 2 µs each.
+#[derive(Debug, Default)]
+pub(crate) struct PaletteCache {
+    shapes: Vec<TileShape>,
+    /// The shapes' cleaned rings, `None` if one is not within its cell.
+    palette: Option<Vec<Poly>>,
+    filled: bool,
+}
+
 /// When every partial shape lies in its own cell: the cleaned palette
 /// ([`cell_contained`]) and the partial cells ([`partial_cells`]).
-fn in_cells(shaped: &ShapedGrid) -> Option<(Vec<Poly>, Vec<crate::cellunion::Cell>)> {
-    let mut cells = shaped.cells.clone();
-    cells.sort_unstable();
-    cells.dedup();
-    let palette = cell_contained(shaped, &cells)?;
-    Some((palette, partial_cells(&shaped.grid, &cells)))
+fn in_cells(
+    shaped: &ShapedGrid,
+    cache: &mut PaletteCache,
+) -> Option<(Vec<Poly>, Vec<crate::cellunion::Cell>)> {
+    // Cells added in (y, x) order (as a reader adds them), one shape
+    // each, are taken as they are; else sorted.
+    let sorted;
+    let cells = if shaped.cells.windows(2).all(|w| w[0] < w[1]) {
+        &shaped.cells[..]
+    } else {
+        let mut c = shaped.cells.clone();
+        c.sort_unstable();
+        c.dedup();
+        sorted = c;
+        &sorted[..]
+    };
+    if !one_shape_a_cell(shaped, cells) {
+        return None;
+    }
+    if !cache.filled || cache.shapes != shaped.shapes {
+        cache.palette = clean_palette(&shaped.shapes);
+        cache.shapes.clone_from(&shaped.shapes);
+        cache.filled = true;
+    }
+    let palette = cache.palette.clone()?;
+    Some((palette, partial_cells(&shaped.grid, cells)))
 }
 
 /// The shaped cells that are not full, as (x, y, shape) in (y, x) order
@@ -954,21 +986,31 @@ fn assemble_flat(full: &Outlines, cu: &crate::cellunion::CellUnion) -> Outlines 
     out
 }
 
-/// When every partial shape lies in its own cell's closed square and no cell
-/// holds two different ones: each palette shape's rings, cleaned (unioned
-/// by i_overlay once per shape), for the cell-by-cell union of
-/// [`crate::cellunion`]; else `None` (the general union).
-fn cell_contained(shaped: &ShapedGrid, cells: &[(u32, u32, u32)]) -> Option<Vec<Poly>> {
-    if !shaped.free.is_empty()
-        || cells
+/// Whether no shape is placed on the map itself and no cell of `cells`
+/// ((y, x, shape), sorted) holds two different ones.
+fn one_shape_a_cell(shaped: &ShapedGrid, cells: &[(u32, u32, u32)]) -> bool {
+    shaped.free.is_empty()
+        && !cells
             .windows(2)
             .any(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1))
-    {
-        return None;
-    }
+}
+
+/// When every partial shape lies in its own cell's closed square and no cell
+/// holds two different ones: the cleaned palette ([`clean_palette`]).
+fn cell_contained(shaped: &ShapedGrid, cells: &[(u32, u32, u32)]) -> Option<Vec<Poly>> {
+    one_shape_a_cell(shaped, cells)
+        .then(|| clean_palette(&shaped.shapes))
+        .flatten()
+}
+
+/// When every shape lies in its cell's closed square: each one's rings,
+/// cleaned (unioned by i_overlay once per shape), for the cell-by-cell
+/// union of [`crate::cellunion`] and the sweep; else `None` (the general
+/// union). [`in_cells`] checks that no cell holds two different ones.
+fn clean_palette(shapes: &[TileShape]) -> Option<Vec<Poly>> {
     let inside = |p: &Point| (0..=SUBTILE).contains(&p.x) && (0..=SUBTILE).contains(&p.y);
-    let mut out = Vec::with_capacity(shaped.shapes.len());
-    for shape in &shaped.shapes {
+    let mut out = Vec::with_capacity(shapes.len());
+    for shape in shapes {
         if !shape.rings().iter().flatten().all(inside) {
             return None;
         }

@@ -85,6 +85,8 @@ pub struct Tracer {
     pub(crate) shapes: crate::cellunion::Scratch,
     /// The one-sweep trace of shaped maps (`shaped_outlines`, 4-connectivity).
     pub(crate) sweep: crate::shapesweep::Scratch,
+    /// The last shaped map's cleaned palette (`shaped_outlines`).
+    pub(crate) palette: crate::shapes::PaletteCache,
     /// Threads for [`Tracer::outlines`]; 0 and 1 are one.
     threads: usize,
     par: par::Scratch,
