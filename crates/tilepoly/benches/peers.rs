@@ -16,6 +16,9 @@
 //!   first time (on the project's machines that costs about 0.6 ms per MB: half
 //!   the checkerboard's time when it is traced alone; mostly less in this
 //!   process, for a reason not found: see the README, "Speed");
+//!   Beside them, bridged rings (`bridged_into`, one thread, into a `Bridged`
+//!   kept from the rep before), and their time over the reused outlines'
+//!   (the goal: 1.3× at most on every map);
 //! - imageproc 0.27 `find_contours` (Suzuki–Abe, every boundary pixel) on a copy of the
 //!   grid framed by one empty pixel, so that borders touching the map's edge are found;
 //! - x_overlay 0.1: union (`OverlayRule::Subject`, non-zero) of one rectangle per row
@@ -25,7 +28,7 @@
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use tilepoly::{Grid, OutlineOptions, Outlines, Tracer};
+use tilepoly::{Bridged, Grid, OutlineOptions, Outlines, Tracer};
 
 const MAPS: [&str; 5] = ["caves", "platformer", "noise", "checker", "solid"];
 
@@ -60,6 +63,12 @@ fn tilepoly_outlines(w: u32, h: u32, bytes: &[u8], tracer: &mut Tracer) -> usize
 fn tilepoly_into(w: u32, h: u32, bytes: &[u8], tracer: &mut Tracer, out: &mut Outlines) -> usize {
     let grid = Grid::from_bytes(w, h, bytes).unwrap();
     tracer.outlines_into(&grid, &OutlineOptions::default(), out);
+    out.num_vertices()
+}
+
+fn tilepoly_bridged(w: u32, h: u32, bytes: &[u8], tracer: &mut Tracer, out: &mut Bridged) -> usize {
+    let grid = Grid::from_bytes(w, h, bytes).unwrap();
+    tracer.bridged_into(&grid, &OutlineOptions::default(), out);
     out.num_vertices()
 }
 
@@ -146,9 +155,9 @@ fn main() {
         "peers: medians of {reps} interleaved reps, ms; vertices = exact outline vertices (4-connectivity)"
     );
     println!(
-        "| 4096² map (vertices) | fastest peer ÷ tilepoly | tilepoly bytes→outlines | tilepoly, {threads} threads | tilepoly, output reused (ratio) | imageproc find_contours | x_overlay (runs) | floor |"
+        "| 4096² map (vertices) | fastest peer ÷ tilepoly | tilepoly bytes→outlines | tilepoly, {threads} threads | tilepoly, output reused (ratio) | bridged, output reused (÷ outlines reused) | imageproc find_contours | x_overlay (runs) | floor |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for name in MAPS {
         if !wanted.is_empty() && !wanted.iter().any(|w| name.contains(w.as_str())) {
             continue;
@@ -164,13 +173,15 @@ fn main() {
         let mut kept = Outlines::default();
         let mut reuse = Tracer::new();
         assert_eq!(tilepoly_into(w, h, &bytes, &mut reuse, &mut kept), vertices);
-        let mut times = vec![Vec::new(); 6];
-        // Each rep runs the six in a rotated order: what ran just before a
+        let (mut bridger, mut joined) = (Tracer::new(), Bridged::default());
+        let bridged = tilepoly_bridged(w, h, &bytes, &mut bridger, &mut joined);
+        let mut times = vec![Vec::new(); 7];
+        // Each rep runs the seven in a rotated order: what ran just before a
         // contender (a large allocation freed, 268 MB written) changes its
         // time by up to 40 % on the checkerboard, so no one keeps a slot.
         for rep in 0..reps {
-            for k in 0..6 {
-                let c = (k + rep) % 6;
+            for k in 0..7 {
+                let c = (k + rep) % 7;
                 let t = Instant::now();
                 match c {
                     0 => assert_eq!(
@@ -190,9 +201,13 @@ fn main() {
                         black_box(tilepoly_outlines(w, h, &bytes, &mut all)),
                         vertices
                     ),
-                    _ => assert_eq!(
+                    5 => assert_eq!(
                         black_box(tilepoly_into(w, h, &bytes, &mut reuse, &mut kept)),
                         vertices
+                    ),
+                    _ => assert_eq!(
+                        black_box(tilepoly_bridged(w, h, &bytes, &mut bridger, &mut joined)),
+                        bridged
                     ),
                 }
                 times[c].push(t.elapsed());
@@ -201,12 +216,14 @@ fn main() {
         let m: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
         let fastest = m[1].min(m[2]);
         println!(
-            "| {name} ({vertices}) | {:.1}× | {:.1} | {:.1} | {:.1} ({:.1}×) | {:.0} | {:.0} | {:.1} |",
+            "| {name} ({vertices}) | {:.1}× | {:.1} | {:.1} | {:.1} ({:.1}×) | {:.1} ({:.2}×) | {:.0} | {:.0} | {:.1} |",
             fastest / m[0],
             m[0],
             m[4],
             m[5],
             fastest / m[5],
+            m[6],
+            m[6] / m[5],
             m[1],
             m[2],
             m[3]
