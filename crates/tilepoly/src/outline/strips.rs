@@ -537,6 +537,38 @@ mod tests {
         assert_eq!(parts, [one]);
     }
 
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+        /// Random grids with empty rows here and there (cuts), cut into
+        /// strips of a few nodes: outlines and bridged rings as the whole
+        /// grid's, on one thread or two.
+        #[test]
+        fn random_grids_in_small_strips_trace_and_bridge_as_whole_ones(
+            (w, h, cells) in (1u32..30, 1u32..30).prop_flat_map(|(w, h)| {
+                (Just(w), Just(h), proptest::collection::vec(0u8..8, (w * h) as usize))
+            }),
+            gaps in proptest::collection::vec(any::<bool>(), 30),
+            strip in 0u64..80,
+            eight in any::<bool>(),
+            threads in 1usize..3,
+        ) {
+            // Solid about 5 in 8 of the cells, rows of gaps left empty.
+            let grid = Grid::from_fn(w, h, |x, y| {
+                !gaps[y as usize] && cells[(y * w + x) as usize] < 5
+            }).unwrap();
+            let conn = if eight { Connectivity::Eight } else { Connectivity::Four };
+            let opts = OutlineOptions::default().with_connectivity(conn);
+            let mut plain = Tracer::new();
+            plain.strip_sizes = Some((u64::MAX, 0));
+            let mut t = Tracer::new().with_threads(threads);
+            t.strip_sizes = Some((0, strip));
+            prop_assert_eq!(t.outlines(&grid, &opts), plain.outlines(&grid, &opts));
+            prop_assert_eq!(t.bridged(&grid, &opts), plain.bridged(&grid, &opts));
+        }
+    }
+
     #[test]
     fn cuts_are_rows_no_solid_cell_joins_across() {
         // Rows: a cell, a cell below-right of it, then one under that.
