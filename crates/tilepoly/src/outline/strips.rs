@@ -233,8 +233,10 @@ impl Tracer {
             return false;
         };
         out.flat.points.clear();
-        // The outlines' count; each channel adds two more.
-        out.flat.points.reserve(s.total as usize);
+        // The outlines' count, and room for a channel (two more points) per
+        // 16 of them: past that, the buffer doubles once.
+        let total = s.total as usize;
+        out.flat.points.reserve(total + total / 8);
         out.flat.ring_starts.clear();
         out.flat.ring_starts.push(0);
         out.holes = 0;
