@@ -13,6 +13,7 @@
 //! end to end are the map's in canonical order, byte for byte.
 
 use super::Tracer;
+use crate::geom::FlatRings;
 use crate::{Bridged, Connectivity, Grid, OutlineOptions, Outlines, Point};
 
 /// Grids with fewer nodes than this (or cells) are traced whole.
@@ -43,15 +44,32 @@ struct Worker {
     y0: u32,
 }
 
-/// Appends bridged strip output `o`, moved down `dy` rows.
-fn append_bridged(out: &mut Bridged, o: &Bridged, dy: i32) {
-    let base = out.flat.points.len() as u32;
-    out.flat
-        .points
-        .extend(o.flat.points.iter().map(|p| Point::new(p.x, p.y + dy)));
-    out.flat
-        .ring_starts
-        .extend(o.flat.ring_starts[1..].iter().map(|&e| base + e));
+/// Appends strip rings `o` to `out`, moved down `dy` rows (copying the
+/// points on rayon's threads if `par`).
+fn append_rings(out: &mut FlatRings, o: &FlatRings, dy: i32, par: bool) {
+    let base = out.points.len() as u32;
+    let moved = |p: &Point| Point::new(p.x, p.y + dy);
+    #[cfg(feature = "threads")]
+    if par {
+        // Their memory is touched for the first time here: on every thread.
+        use rayon::prelude::*;
+        out.points.par_extend(o.points.par_iter().map(moved));
+    } else {
+        out.points.extend(o.points.iter().map(moved));
+    }
+    #[cfg(not(feature = "threads"))]
+    {
+        let _ = par;
+        out.points.extend(o.points.iter().map(moved));
+    }
+    out.ring_starts
+        .extend(o.ring_starts[1..].iter().map(|&e| base + e));
+}
+
+/// Appends bridged strip output `o`, moved down `dy` rows (as
+/// [`append_rings`]).
+fn append_bridged(out: &mut Bridged, o: &Bridged, dy: i32, par: bool) {
+    append_rings(&mut out.flat, &o.flat, dy, par);
     out.holes += o.holes;
 }
 
@@ -67,29 +85,8 @@ impl Merge {
     /// Appends strip output `o`, moved down `dy` rows (copying the points
     /// on rayon's threads if `par`).
     fn append(&mut self, out: &mut Outlines, o: &Outlines, dy: i32, par: bool) {
-        let (base, ring_base) = (
-            out.flat.points.len() as u32,
-            out.flat.ring_starts.len() as u32 - 1,
-        );
-        let moved = |p: &Point| Point::new(p.x, p.y + dy);
-        #[cfg(feature = "threads")]
-        if par {
-            // Their memory is touched for the first time here: on every thread.
-            use rayon::prelude::*;
-            out.flat
-                .points
-                .par_extend(o.flat.points.par_iter().map(moved));
-        } else {
-            out.flat.points.extend(o.flat.points.iter().map(moved));
-        }
-        #[cfg(not(feature = "threads"))]
-        {
-            let _ = par;
-            out.flat.points.extend(o.flat.points.iter().map(moved));
-        }
-        out.flat
-            .ring_starts
-            .extend(o.flat.ring_starts[1..].iter().map(|&e| base + e));
+        let ring_base = out.flat.ring_starts.len() as u32 - 1;
+        append_rings(&mut out.flat, &o.flat, dy, par);
         let strip_lists = !o.polygon_starts.is_empty();
         if strip_lists && !self.lists {
             // The polygons so far: one ring each.
@@ -240,9 +237,9 @@ impl Tracer {
         out.flat.ring_starts.clear();
         out.flat.ring_starts.push(0);
         out.holes = 0;
-        self.trace_strips(grid, options, &mut s, true, |workers, _| {
+        self.trace_strips(grid, options, &mut s, true, |workers, par| {
             for wk in workers {
-                append_bridged(out, &wk.bridged, wk.y0 as i32);
+                append_bridged(out, &wk.bridged, wk.y0 as i32, par);
             }
             true
         });
