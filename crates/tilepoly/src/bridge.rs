@@ -21,8 +21,10 @@
 //! index of `q`); where `v` occurs twice (a pinch), the occurrence whose
 //! angular sector holds the channel is taken. Attachments at one vertex are
 //! ordered clockwise from its incoming edge, so the joined ring never crosses
-//! itself. The ring of a polygon is then written by a depth-first walk over
-//! the attachment tree that copies runs of the outline buffer.
+//! itself. The ring of a polygon is what a depth-first walk over the
+//! attachment tree would copy from the outline buffer; it is written ring by
+//! ring in the buffer's order instead, each at the place the walk would
+//! reach it (from the sizes of the holes' subtrees, bottom-up).
 
 use crate::outline::assemble::ring_of;
 use crate::{Bridged, Grid, Outlines, Point, Tracer};
@@ -33,26 +35,57 @@ use std::cmp::Ordering;
 pub(crate) struct Scratch {
     pub(crate) outlines: Outlines,
     attach: Vec<Attach>,
-    /// Where each polygon with holes starts in `polygon_rings`.
-    expand: Vec<u32>,
     items: Vec<Item>,
+    /// Per ring, the points of its block: its own (a hole's first twice)
+    /// and those of the holes joined to it, with their channels.
+    size: Vec<u32>,
+    /// Per ring, where its block goes in the output.
+    place: Vec<u32>,
+    /// Per hole, where it is entered and from where: its channel's `q`
+    /// and `dir`.
+    entry: Vec<(u32, (i32, i32))>,
 
-    /// Attachments of ring r: `attach[ring_attach[r]..ring_attach[r + 1]]`.
-    ring_attach: Vec<u32>,
-    stack: Vec<(u32, u32)>,
+    /// The channels' other buffer while they are sorted.
+    sorted: Vec<Attach>,
+    /// The holes and the rings channels leave from, in order.
+    parts: Vec<Part>,
 }
 
 /// A channel: from point `at` (an index into the outline buffer) of the ring
 /// that receives it to the `q` of ring `hole`, in direction `dir` (q − v).
-/// `out` is the direction of the edge leaving `at`.
+/// `out` is the direction of the edge leaving `at`. (Directions in 32
+/// bits, as points are: 32 bytes a channel, sorted and read in steps 2 and
+/// 3, against 48 with 64-bit ones.)
 #[derive(Clone, Copy, Debug)]
 struct Attach {
     at: u32,
     hole: u32,
     /// The index of the hole's `q`.
     q: u32,
-    dir: (i64, i64),
-    out: (i64, i64),
+    dir: (i32, i32),
+    out: (i32, i32),
+    /// The size of the hole's block in the joined ring (step 3).
+    size: u32,
+}
+
+impl Attach {
+    fn dir(&self) -> (i64, i64) {
+        (self.dir.0 as i64, self.dir.1 as i64)
+    }
+
+    fn out(&self) -> (i64, i64) {
+        (self.out.0 as i64, self.out.1 as i64)
+    }
+}
+
+/// A ring that takes part in a joined ring: a hole, or a ring channels
+/// leave from (`attach[lo..hi]`, empty for a hole that none leaves).
+#[derive(Clone, Copy, Debug)]
+struct Part {
+    ring: u32,
+    lo: u32,
+    hi: u32,
+    hole: bool,
 }
 
 /// One step of writing a joined ring.
@@ -291,9 +324,16 @@ fn arms(pts: &[Point], start: u32, end: u32, j: u32) -> ((i64, i64), (i64, i64))
 /// Holes whose channels are found a step at a time over all of them (`bridge`).
 const BATCH: usize = 32;
 
-/// Bridges the swept nodes of `tracer` (from `grid`) into `out`.
-pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, o: &Outlines, out: &mut Bridged) {
+/// Bridges the swept nodes of `tracer` (from `grid`) into `out`; returns
+/// false (`out`'s rings untouched) where `o` has no holes: its rings are
+/// then the bridged ones.
+pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, o: &Outlines, out: &mut Bridged) -> bool {
     let (trace, rings, slots, s) = tracer.parts();
+    if rings.holes.is_empty() {
+        // No holes (a checkerboard's strips): the outlines as they are,
+        // which the caller takes (`Tracer::bridged_whole`).
+        return false;
+    }
     let slot = |n: usize| slots.point_of(o, n);
     let pts = &o.flat.points[..];
     let starts = &o.flat.ring_starts[..];
@@ -381,99 +421,265 @@ pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, o: &Outlines, out: &mut B
                 best
             };
             let (at, out) = best.expect("the channel leaves v into the solid");
+            // Differences of two points of the grid: within 32 bits.
             s.attach.push(Attach {
                 at,
                 hole: r,
                 q,
-                dir: d,
-                out,
+                dir: (d.0 as i32, d.1 as i32),
+                out: (out.0 as i32, out.1 as i32),
+                size: 0,
             });
         }
     }
 
     // 2. Order the channels by vertex, and at a vertex clockwise from its
     // incoming edge (by decreasing angle from its outgoing edge).
-    s.attach
-        .sort_unstable_by(|x, y| x.at.cmp(&y.at).then_with(|| ccw_cmp(x.out, y.dir, x.dir)));
-    s.ring_attach.clear();
-    let mut a = 0;
-    for &st in starts {
-        while a < s.attach.len() && s.attach[a].at < st {
+    sort_channels(&mut s.attach, &mut s.sorted);
+
+    // 3. Write. Each ring's block (its points, and for a ring of a polygon
+    // with holes the blocks of the holes joined to it, each where its
+    // channel leaves) has a size known bottom-up, a hole's ring coming after
+    // the ring its channel leaves from, and a place known top-down; then
+    // every ring is written at its place in the outline buffer's order. The
+    // reads run through the buffer once and the writes of different holes
+    // do not wait for one another: a walk down each polygon's join tree,
+    // reading every hole's points where it was reached, missed the cache at
+    // each hole (write 75-80 of a 155 ms bridge stage on 4096² noise). Only
+    // the rings that take part are visited one by one (the holes and the
+    // rings channels leave from, `Part`); the rings between them are copied
+    // a run at a time.
+    let holes = &rings.holes[..];
+    s.parts.clear();
+    let (na, mut a, mut h, mut r) = (s.attach.len(), 0, 0, 0);
+    loop {
+        // The next ring a channel leaves from (r on: channels in order).
+        if a < na {
+            while starts[r + 1] <= s.attach[a].at {
+                r += 1;
+            }
+        } else {
+            r = nr;
+        }
+        let e = r.min(holes.get(h).map_or(nr, |&x| x as usize));
+        if e == nr {
+            break;
+        }
+        let lo = a;
+        while a < na && s.attach[a].at < starts[e + 1] {
             a += 1;
         }
-        s.ring_attach.push(a as u32);
+        let hole = holes.get(h).is_some_and(|&x| x as usize == e);
+        h += hole as usize;
+        s.parts.push(Part {
+            ring: e as u32,
+            lo: lo as u32,
+            hi: a as u32,
+            hole,
+        });
+        r = e + 1;
     }
-
-    // 3. Write: the outline buffer with the holes taken out and each polygon
-    // that has holes written whole where its outer ring stands. Everything in
-    // between (outer rings of polygons without holes) is copied as one run.
-    out.flat.points.clear();
-    out.flat.points.reserve(pts.len() + 2 * s.attach.len());
-    out.flat.ring_starts.clear();
-    out.flat.ring_starts.push(0);
-    out.holes = s.attach.len();
-    s.expand.clear();
-    s.expand.extend(rings.holes.iter().map(|&h| {
-        let p = rings.polygon[h as usize] as usize;
-        o.polygon_starts[p]
-    }));
-    // Holes of different polygons interleave in ring order: sort by polygon.
-    s.expand.sort_unstable();
-    s.expand.dedup();
-    let copy = |out: &mut Bridged, a: usize, b: usize| {
-        let (from, to) = (starts[a], starts[b]);
-        let base = out.flat.points.len() as u32;
-        out.flat
-            .points
-            .extend_from_slice(&pts[from as usize..to as usize]);
-        out.flat
-            .ring_starts
-            .extend(starts[a + 1..=b].iter().map(|&e| base + e - from));
+    // Sizes, from the last ring back. Every entry of `size`, `place` and
+    // `entry` read below is written before: kept from the last call as
+    // they are, grown only.
+    grow(&mut s.size, nr, 0);
+    for pt in s.parts.iter().rev() {
+        let r = pt.ring as usize;
+        // A hole's block is its ring from its q round to q again.
+        let mut n = starts[r + 1] - starts[r] + pt.hole as u32;
+        for a in &mut s.attach[pt.lo as usize..pt.hi as usize] {
+            debug_assert!(a.hole as usize > r, "a hole comes after its channel's ring");
+            // The hole, and the vertex again after it (kept with the channel
+            // for the write, which reads the channels in order).
+            a.size = s.size[a.hole as usize];
+            n += a.size + 1;
+        }
+        s.size[r] = n;
+    }
+    grow(&mut s.place, nr, 0);
+    grow(&mut s.entry, nr, (0, (0, 0)));
+    out.holes = na;
+    // Two points more a channel: the hole's q and the channel's vertex, again.
+    let total = pts.len() + 2 * na;
+    // Every point and ring end is written below: the buffers of an earlier
+    // call are cut to length, not cleared and refilled.
+    grow(&mut out.flat.points, total, Point::default());
+    out.flat.points.truncate(total);
+    grow(&mut out.flat.ring_starts, nr - holes.len() + 1, 0);
+    out.flat.ring_starts.truncate(nr - holes.len() + 1);
+    out.flat.ring_starts[0] = 0;
+    let dst = &mut out.flat.points[..];
+    let ends = &mut out.flat.ring_starts[..];
+    // The next ring to write, the next ring end, and where the next ring
+    // not a hole goes.
+    let (mut r, mut k, mut cursor) = (0usize, 0usize, 0usize);
+    // Rings `r..e` of polygons without holes, at once.
+    let plain = |r: usize,
+                 e: usize,
+                 k: &mut usize,
+                 cursor: &mut usize,
+                 dst: &mut [Point],
+                 ends: &mut [u32]| {
+        let (from, to) = (starts[r] as usize, starts[e] as usize);
+        dst[*cursor..*cursor + to - from].copy_from_slice(&pts[from..to]);
+        // Moved by the holes taken out before and the channels put in.
+        let shift = (*cursor as u32).wrapping_sub(from as u32);
+        for (o, &st) in ends[*k + 1..*k + 1 + e - r]
+            .iter_mut()
+            .zip(&starts[r + 1..=e])
+        {
+            *o = st.wrapping_add(shift);
+        }
+        *k += e - r;
+        *cursor += to - from;
     };
-    let (mut done, mut next_hole) = (0usize, 0usize);
-    for e in 0..s.expand.len() {
-        let root = o.polygon_rings[s.expand[e] as usize] as usize;
-        // Rings before this polygon's outer ring: holes are skipped, the rest copied.
-        while done < root {
-            let stop = rings
-                .holes
-                .get(next_hole)
-                .map_or(root, |&h| (h as usize).min(root));
-            copy(out, done, stop);
-            done = stop;
-            if done < root {
-                done += 1; // a hole, written with its polygon
-                next_hole += 1;
+    for i in 0..s.parts.len() {
+        let pt = s.parts[i];
+        let e = pt.ring as usize;
+        if r < e {
+            plain(r, e, &mut k, &mut cursor, dst, ends);
+        }
+        r = e + 1;
+        let (start, end) = (starts[e] as usize, starts[e + 1] as usize);
+        if pt.hole && pt.lo == pt.hi {
+            // A hole no channel leaves (most): from q round to q again.
+            let q = s.entry[e].0 as usize;
+            let at = s.place[e] as usize;
+            let n = end - q;
+            dst[at..at + n].copy_from_slice(&pts[q..end]);
+            dst[at + n..at + n + q - start].copy_from_slice(&pts[start..q]);
+            dst[at + end - start] = pts[q];
+            continue;
+        }
+        s.items.clear();
+        let (lo, hi) = (pt.lo as usize, pt.hi as usize);
+        let mut at = if pt.hole {
+            let (q, d) = s.entry[e];
+            ring_items(
+                s,
+                e,
+                lo..hi,
+                q,
+                Some((-d.0 as i64, -d.1 as i64)),
+                pts,
+                starts,
+            );
+            s.place[e] as usize
+        } else {
+            ring_items(s, e, lo..hi, starts[e], None, pts, starts);
+            let at = cursor;
+            cursor += s.size[e] as usize;
+            k += 1;
+            ends[k] = cursor as u32;
+            at
+        };
+        let first = at;
+        for j in 0..s.items.len() {
+            match s.items[j] {
+                Item::Run(a, b) if b == a + 1 => {
+                    dst[at] = pts[a as usize];
+                    at += 1;
+                }
+                Item::Run(a, b) => {
+                    let n = (b - a) as usize;
+                    dst[at..at + n].copy_from_slice(&pts[a as usize..b as usize]);
+                    at += n;
+                }
+                Item::Hole(c) => {
+                    let c = s.attach[c as usize];
+                    let joined = c.hole as usize;
+                    s.place[joined] = at as u32;
+                    s.entry[joined] = (c.q, c.dir);
+                    at += c.size as usize;
+                }
             }
         }
-        write_polygon(s, root, pts, starts, out);
-        done = root + 1;
+        debug_assert_eq!(at - first, s.size[e] as usize, "a ring fills its block");
     }
-    // The rest: skip the remaining holes, copy the others.
-    while done < nr {
-        let stop = rings.holes.get(next_hole).map_or(nr, |&h| h as usize);
-        copy(out, done, stop);
-        done = stop;
-        if done < nr {
-            done += 1;
-            next_hole += 1;
+    if r < nr {
+        plain(r, nr, &mut k, &mut cursor, dst, ends);
+    }
+    debug_assert_eq!(
+        (k, cursor),
+        (ends.len() - 1, total),
+        "every ring and point written"
+    );
+    true
+}
+
+/// Makes `v` at least `n` long, keeping what it holds.
+fn grow<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
+    if v.len() < n {
+        v.resize(n, fill);
+    }
+}
+
+/// Orders channels by their vertex `at`, and at one vertex clockwise from
+/// its incoming edge (by decreasing angle from its outgoing edge): by `at`
+/// a digit of 11 bits at a time (a stable counting sort per digit, as many
+/// as the largest `at` has), then each run at one vertex (a few channels)
+/// by angle. A comparison sort of all of them took 15-17 ms of a 4096²
+/// noise map's 155 ms bridge stage (292,680 channels).
+fn sort_channels(attach: &mut Vec<Attach>, other: &mut Vec<Attach>) {
+    const BITS: u32 = 11;
+    const MASK: u32 = (1 << BITS) - 1;
+    let max = attach.iter().map(|a| a.at).max().unwrap_or(0);
+    let passes = (32 - max.leading_zeros()).div_ceil(BITS) as usize;
+    // Every digit's counts in one read of the channels.
+    let mut counts = vec![[0u32; 1 << BITS]; passes];
+    for a in attach.iter() {
+        for (d, c) in counts.iter_mut().enumerate() {
+            c[(a.at >> (BITS * d as u32) & MASK) as usize] += 1;
         }
+    }
+    if passes > 0 {
+        // Every slot is written by each pass (kept as it is where long enough).
+        grow(other, attach.len(), attach[0]);
+        other.truncate(attach.len());
+    }
+    for (d, c) in counts.iter_mut().enumerate() {
+        let mut sum = 0;
+        for n in c.iter_mut() {
+            let k = *n;
+            *n = sum;
+            sum += k;
+        }
+        for a in attach.iter() {
+            let slot = &mut c[(a.at >> (BITS * d as u32) & MASK) as usize];
+            other[*slot as usize] = *a;
+            *slot += 1;
+        }
+        std::mem::swap(attach, other);
+    }
+    let mut i = 0;
+    while i < attach.len() {
+        let at = attach[i].at;
+        let mut j = i + 1;
+        while j < attach.len() && attach[j].at == at {
+            j += 1;
+        }
+        if j - i > 1 {
+            attach[i..j].sort_unstable_by(|x, y| ccw_cmp(x.out(), y.dir(), x.dir()));
+        }
+        i = j;
     }
 }
 
 /// Appends what to write for ring `r` to `s.items`: its points from its entry
 /// `q` round to `q` again (from its first vertex to its last for the outer
 /// ring, `pd` none), with each channel's hole written where it attaches.
+#[allow(clippy::too_many_arguments)]
 fn ring_items(
     s: &mut Scratch,
     r: usize,
+    channels: std::ops::Range<usize>,
     q: u32,
     pd: Option<(i64, i64)>,
     pts: &[Point],
     starts: &[u32],
 ) {
     let (start, end) = (starts[r], starts[r + 1]);
-    let (lo, hi) = (s.ring_attach[r] as usize, s.ring_attach[r + 1] as usize);
+    let (lo, hi) = (channels.start, channels.end);
     // At a vertex with channels: the vertex, then per channel the hole and
     // the vertex again.
     let visit = |items: &mut Vec<Item>, cursor: &mut u32, i: usize, at: u32| {
@@ -500,7 +706,7 @@ fn ring_items(
     let (out_d, _) = arms(pts, start, end, q);
     let split = lo + s.attach[lo..hi].partition_point(|c| c.at < q);
     let split_end = lo + s.attach[lo..hi].partition_point(|c| c.at <= q);
-    let before = |c: &Attach| ccw_cmp(out_d, c.dir, pd) == Ordering::Greater;
+    let before = |c: &Attach| ccw_cmp(out_d, c.dir(), pd) == Ordering::Greater;
     s.items.push(Item::Run(q, q + 1));
     for i in split..split_end {
         if !before(&s.attach[i]) {
@@ -532,47 +738,40 @@ fn ring_items(
     }
 }
 
-/// Writes the joined ring of the polygon whose outer ring is `root`: depth
-/// first over its channels, each hole's steps made when it is reached.
-fn write_polygon(s: &mut Scratch, root: usize, pts: &[Point], starts: &[u32], out: &mut Bridged) {
-    s.items.clear();
-    ring_items(s, root, starts[root], None, pts, starts);
-    s.stack.clear();
-    s.stack.push((0, s.items.len() as u32));
-    while let Some(top) = s.stack.last_mut() {
-        if top.0 == top.1 {
-            s.stack.pop();
-            continue;
-        }
-        let item = s.items[top.0 as usize];
-        top.0 += 1;
-        match item {
-            Item::Run(a, b) => out
-                .flat
-                .points
-                .extend_from_slice(&pts[a as usize..b as usize]),
-            Item::Hole(i) => {
-                let c = s.attach[i as usize];
-                let from = s.items.len() as u32;
-                ring_items(
-                    s,
-                    c.hole as usize,
-                    c.q,
-                    Some((-c.dir.0, -c.dir.1)),
-                    pts,
-                    starts,
-                );
-                s.stack.push((from, s.items.len() as u32));
-            }
-        }
-    }
-    out.flat.ring_starts.push(out.flat.points.len() as u32);
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{Connectivity, OutlineOptions};
     use proptest::prelude::*;
+
+    #[test]
+    fn a_tracer_and_output_reused_across_maps_give_each_map_its_own_rings() {
+        // Noise has holes joined to holes and to the outer ring, pinches
+        // and several channels at one vertex; then a smaller map (the
+        // buffers kept longer than needed), one without holes (the outlines
+        // taken as they are) and the first again.
+        let big = crate::outline::noise(120, 90, 7);
+        let small = crate::outline::noise(40, 30, 3);
+        let bars = Grid::from_fn(50, 20, |x, y| x % 3 != 0 && y % 4 != 0).unwrap();
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            let opts = OutlineOptions::default().with_connectivity(conn);
+            let mut t = Tracer::new();
+            let mut out = Bridged::default();
+            for (name, g) in [
+                ("big", &big),
+                ("small", &small),
+                ("bars", &bars),
+                ("big", &big),
+            ] {
+                t.bridged_into(g, &opts, &mut out);
+                let fresh = Tracer::new().bridged(g, &opts);
+                assert_eq!(out, fresh, "{name}, {conn:?}");
+                if name != "bars" {
+                    assert!(out.num_holes() > 10, "{name}: {} holes", out.num_holes());
+                }
+            }
+        }
+    }
 
     proptest! {
         /// The gallop finds what a bisection of the whole range finds, on

@@ -274,7 +274,13 @@ impl Tracer {
             self.sweep(grid, options);
             self.walk(options, &mut o);
         }
-        crate::bridge::bridge(grid, self, &o, out);
+        if !crate::bridge::bridge(grid, self, &o, out) {
+            // No holes: the outlines are the bridged rings, taken whole (the
+            // buffers swapped, not copied; the outlines are walked afresh
+            // into the other next time).
+            std::mem::swap(&mut o.flat, &mut out.flat);
+            out.holes = 0;
+        }
         self.bridge.outlines = o;
     }
 
