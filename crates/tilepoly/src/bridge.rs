@@ -296,6 +296,58 @@ fn find_x(pos: &[Point], range: std::ops::Range<usize>, x: i32) -> usize {
     }
 }
 
+/// Reads, a cache line at a time in order, the nodes of `trace` (their
+/// points and links) in each row where at least [`DENSE`] of `targets` lie
+/// and that is below `*done` (then raised to it). The batch's channel ends,
+/// found one by one after, then hit the cache: those reads, a few lines
+/// apart along rows of thousands of nodes, each missed it and waited
+/// (4096² noise: finding the nodes 23-25 ms and reading their links 19-21,
+/// against 14-16 and 3 after a read of the rows in order, which the
+/// hardware's prefetcher keeps ahead of). Rows with fewer (maps with few
+/// holes) are left: reading a row for one end costs more than its miss.
+/// Only a hint: what it reads is thrown away.
+fn touch(
+    trace: &crate::outline::scan::Trace,
+    targets: impl Iterator<Item = Point>,
+    done: &mut i64,
+) {
+    // Per row met (a batch's ends lie in a few rows): its count.
+    let mut rows = [(0i32, 0u32); BATCH];
+    let mut n = 0;
+    for v in targets {
+        match rows[..n].iter_mut().find(|r| r.0 == v.y) {
+            Some(r) => r.1 += 1,
+            None if n < BATCH => {
+                rows[n] = (v.y, 1);
+                n += 1;
+            }
+            None => {}
+        }
+    }
+    rows[..n].sort_unstable();
+    let mut acc = 0u32;
+    for &(y, count) in &rows[..n] {
+        if count < DENSE || y as i64 <= *done {
+            continue;
+        }
+        *done = y as i64;
+        let (a, b) = (
+            trace.row_start[y as usize] as usize,
+            trace.row_start[y as usize + 1] as usize,
+        );
+        for p in trace.pos[a..b].iter().step_by(8) {
+            acc ^= p.x as u32;
+        }
+        for &l in trace.next[a..b].iter().step_by(16) {
+            acc ^= l;
+        }
+    }
+    std::hint::black_box(acc);
+}
+
+/// Channel ends in one row of a batch from which [`touch`] reads the row.
+const DENSE: u32 = 4;
+
 /// The direction of the edge leaving a vertex of one node, from its cell code
 /// (bits a, b, c, d as in [`code`]): up if b is solid above, down if c is solid
 /// below, left if a is, right if d is, among the edges it has.
@@ -346,6 +398,7 @@ pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, o: &Outlines, out: &mut B
     // went: each a cache miss on a large map, about one per hole per step)
     // do not wait for one another, and their misses overlap.
     s.attach.clear();
+    let mut touched = -1;
     for batch in rings.holes.chunks(BATCH) {
         // h is the hole's smallest vertex, with the hole's cell below right.
         let mut ends = [(0u32, 0u32, Point::default()); BATCH];
@@ -385,6 +438,7 @@ pub(crate) fn bridge(grid: &Grid, tracer: &mut Tracer, o: &Outlines, out: &mut B
             *c = (q, pts[q as usize], v);
         }
         // The node at each v (the first of two at a pinch).
+        touch(trace, qv[..batch.len()].iter().map(|c| c.2), &mut touched);
         let mut nodes = [0usize; BATCH];
         for (n, &(_, _, v)) in nodes.iter_mut().zip(&qv[..batch.len()]) {
             let row =
