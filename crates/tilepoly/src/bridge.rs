@@ -298,7 +298,8 @@ fn find_x(pos: &[Point], range: std::ops::Range<usize>, x: i32) -> usize {
 
 /// Reads, a cache line at a time in order, the nodes of `trace` (their
 /// points and links) in each row where at least [`DENSE`] of `targets` lie
-/// and that is below `*done` (then raised to it). The batch's channel ends,
+/// and that comes after row `*done` (which then moves to it: a row is read
+/// once, the holes coming in row order). The batch's channel ends,
 /// found one by one after, then hit the cache: those reads, a few lines
 /// apart along rows of thousands of nodes, each missed it and waited
 /// (4096² noise: finding the nodes 23-25 ms and reading their links 19-21,
