@@ -302,10 +302,11 @@ fn find_x(pos: &[Point], range: std::ops::Range<usize>, x: i32) -> usize {
 /// once, the holes coming in row order). The batch's channel ends,
 /// found one by one after, then hit the cache: those reads, a few lines
 /// apart along rows of thousands of nodes, each missed it and waited
-/// (4096² noise: finding the nodes 23-25 ms and reading their links 19-21,
-/// against 14-16 and 3 after a read of the rows in order, which the
-/// hardware's prefetcher keeps ahead of). Rows with fewer (maps with few
-/// holes) are left: reading a row for one end costs more than its miss.
+/// (4096² noise, per-step timers: finding the nodes 23-25 ms and reading
+/// their links 19-21, against 16-21 and 3 after a read of the rows in
+/// order, which the hardware's prefetcher keeps ahead of). Rows with fewer
+/// are left, so that maps with few holes do not read whole rows for one
+/// end each (4096² caves, 6,167 holes: 0.2-0.4 ms more with the reads).
 /// Only a hint: what it reads is thrown away.
 fn touch(
     trace: &crate::outline::scan::Trace,
