@@ -18,7 +18,10 @@
 //!   process, for a reason not found: see the README, "Speed");
 //!   Beside them, bridged rings (`bridged_into`, one thread, into a `Bridged`
 //!   kept from the rep before), and their time over the reused outlines'
-//!   (the goal: 1.3× at most on every map);
+//!   (the goal: 1.3× at most on every map); and every core into an
+//!   `Outlines` kept from the rep before, with one thread's reused time over
+//!   it (the goal: 1.7× on two threads on caves, noise and the
+//!   checkerboard), which no first touch of fresh memory blurs;
 //! - imageproc 0.27 `find_contours` (Suzuki–Abe, every boundary pixel) on a copy of the
 //!   grid framed by one empty pixel, so that borders touching the map's edge are found;
 //! - x_overlay 0.1: union (`OverlayRule::Subject`, non-zero) of one rectangle per row
@@ -155,9 +158,9 @@ fn main() {
         "peers: medians of {reps} interleaved reps, ms; vertices = exact outline vertices (4-connectivity)"
     );
     println!(
-        "| 4096² map (vertices) | fastest peer ÷ tilepoly | tilepoly bytes→outlines | tilepoly, {threads} threads | tilepoly, output reused (ratio) | bridged, output reused (÷ outlines reused) | imageproc find_contours | x_overlay (runs) | floor |"
+        "| 4096² map (vertices) | fastest peer ÷ tilepoly | tilepoly bytes→outlines | tilepoly, {threads} threads | tilepoly, output reused (ratio) | {threads} threads, output reused (one thread's ÷ it) | bridged, output reused (÷ outlines reused) | imageproc find_contours | x_overlay (runs) | floor |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for name in MAPS {
         if !wanted.is_empty() && !wanted.iter().any(|w| name.contains(w.as_str())) {
             continue;
@@ -173,15 +176,20 @@ fn main() {
         let mut kept = Outlines::default();
         let mut reuse = Tracer::new();
         assert_eq!(tilepoly_into(w, h, &bytes, &mut reuse, &mut kept), vertices);
+        let (mut every, mut kept_every) = (Tracer::new().with_threads(0), Outlines::default());
+        assert_eq!(
+            tilepoly_into(w, h, &bytes, &mut every, &mut kept_every),
+            vertices
+        );
         let (mut bridger, mut joined) = (Tracer::new(), Bridged::default());
         let bridged = tilepoly_bridged(w, h, &bytes, &mut bridger, &mut joined);
-        let mut times = vec![Vec::new(); 7];
-        // Each rep runs the seven in a rotated order: what ran just before a
+        let mut times = vec![Vec::new(); 8];
+        // Each rep runs the eight in a rotated order: what ran just before a
         // contender (a large allocation freed, 268 MB written) changes its
         // time by up to 40 % on the checkerboard, so no one keeps a slot.
         for rep in 0..reps {
-            for k in 0..7 {
-                let c = (k + rep) % 7;
+            for k in 0..8 {
+                let c = (k + rep) % 8;
                 let t = Instant::now();
                 match c {
                     0 => assert_eq!(
@@ -205,9 +213,13 @@ fn main() {
                         black_box(tilepoly_into(w, h, &bytes, &mut reuse, &mut kept)),
                         vertices
                     ),
-                    _ => assert_eq!(
+                    6 => assert_eq!(
                         black_box(tilepoly_bridged(w, h, &bytes, &mut bridger, &mut joined)),
                         bridged
+                    ),
+                    _ => assert_eq!(
+                        black_box(tilepoly_into(w, h, &bytes, &mut every, &mut kept_every)),
+                        vertices
                     ),
                 }
                 times[c].push(t.elapsed());
@@ -216,12 +228,14 @@ fn main() {
         let m: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
         let fastest = m[1].min(m[2]);
         println!(
-            "| {name} ({vertices}) | {:.1}× | {:.1} | {:.1} | {:.1} ({:.1}×) | {:.1} ({:.2}×) | {:.0} | {:.0} | {:.1} |",
+            "| {name} ({vertices}) | {:.1}× | {:.1} | {:.1} | {:.1} ({:.1}×) | {:.1} ({:.2}×) | {:.1} ({:.2}×) | {:.0} | {:.0} | {:.1} |",
             fastest / m[0],
             m[0],
             m[4],
             m[5],
             fastest / m[5],
+            m[7],
+            m[5] / m[7],
             m[6],
             m[6] / m[5],
             m[1],
