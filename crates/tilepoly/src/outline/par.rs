@@ -28,7 +28,7 @@
 //!    into place.
 
 use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
-use super::scan::{count_row, sweep_row, table_pays, BandLinks, Ctx, NONE};
+use super::scan::{count_row, sample_nodes, sweep_row, table_pays, BandLinks, Ctx, NONE};
 use super::window::{join_walk, walk_top, Sink, View, Walked, Windows, JOINED};
 use crate::{Grid, Outlines, Point};
 
@@ -39,7 +39,8 @@ pub(crate) const MIN_CELLS: u64 = 1 << 18;
 /// The most bands a trace is cut into, whatever the number of threads.
 const MAX_BANDS: usize = 256;
 
-/// Nor with fewer nodes than this (a count pass tells).
+/// Nor with fewer nodes than this: as a look at a few rows guesses
+/// ([`sample_nodes`]), then as a count of every row tells.
 #[cfg(not(test))]
 const MIN_NODES: u64 = 1 << 18;
 #[cfg(test)]
@@ -106,8 +107,8 @@ pub(super) fn run_all<T: Send>(jobs: Vec<T>, f: impl Fn(T) + Sync + Send) {
 /// The outlines of `grid` in `threads` bands, into `out` (as
 /// `Tracer::outlines_into`); `pos`, `next` and `pinch` are the tracer's
 /// node arrays. Returns false (doing nothing) where one thread does better
-/// or must: fewer than [`MIN_NODES`] nodes, or more than the join's marks
-/// hold (2^30).
+/// or must: fewer than [`MIN_NODES`] nodes (guessed from a few rows, then
+/// counted), or more than the join's marks hold (2^30).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn outlines<const FOUR: bool>(
     grid: &Grid,
@@ -129,6 +130,13 @@ pub(crate) fn outlines<const FOUR: bool>(
         let below: &[u64] = if y < h { grid.row(y) } else { &zero };
         (above, below)
     };
+    // Most grids too small in nodes to band (a 4096² platformer's 160,568)
+    // are told so by a look at a few rows, before a count of every row
+    // that would be thrown away (about 0.7 ms there, an eighth of its trace).
+    let (guess, samples) = sample_nodes(grid);
+    if samples > 0 && guess * (h as u64 / samples as u64) < MIN_NODES {
+        return false;
+    }
     // 1. Nodes per lattice row (none between equal cell rows), and the bands.
     let counts = &mut scratch.counts;
     counts.clear();

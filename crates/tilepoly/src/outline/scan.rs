@@ -271,6 +271,29 @@ pub(crate) fn count_row(above: &[u64], below: &[u64], nwords: usize) -> u32 {
     n
 }
 
+/// Lattice rows counted by [`sample_nodes`].
+pub(crate) const SAMPLES: u32 = 32;
+
+/// The nodes of [`SAMPLES`] lattice rows spread evenly over `grid` (as many
+/// as it has, if fewer), and how many rows were counted: a cheap look at how
+/// busy a grid is, to choose a path before counting every row. Nodes
+/// crowded into rows between the samples go unseen.
+pub(crate) fn sample_nodes(grid: &Grid) -> (u64, u32) {
+    let (w, h) = (grid.width(), grid.height());
+    let nwords = w as usize / 64 + 1;
+    let samples = SAMPLES.min(h);
+    let n = (0..samples)
+        .map(|j| {
+            let y = 1 + (j as u64 * h as u64 / samples as u64) as u32;
+            if y >= h {
+                return 0;
+            }
+            count_row(grid.row(y - 1), grid.row(y), nwords) as u64
+        })
+        .sum();
+    (n, samples)
+}
+
 /// The sweep's state within one lattice row, borrowed from [`Trace`] or a band.
 pub(crate) struct Ctx<'a> {
     pub y: u32,
@@ -449,6 +472,33 @@ impl Ctx<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_sample_counts_rows_spread_over_the_grid() {
+        // Rows alike: every sampled row makes 2 nodes per solid run (its
+        // top and bottom rows 4 more, but y = 0 is never sampled and the
+        // last sampled row is inside), so the sample is exact per row.
+        let bars = Grid::from_fn(256, 512, |x, y| x % 8 < 3 && y > 0 && y < 511).unwrap();
+        // Rows 1 and 511 hold the bars' tops and bottoms; samples are
+        // rows 1 + 16j: row 1 is one of them (the bars' top corners), the
+        // others lie inside the bars, which make no node there.
+        let (n, samples) = sample_nodes(&bars);
+        assert_eq!(samples, SAMPLES);
+        assert_eq!(n, count_row(bars.row(0), bars.row(1), 256 / 64 + 1) as u64);
+        assert_eq!(n, 2 * 32, "the 32 bars' two top corners, in row 1 alone");
+        // A checkerboard: every lattice row inside makes 2 nodes a cell.
+        let checker = Grid::from_fn(128, 64, |x, y| (x + y) % 2 == 0).unwrap();
+        assert_eq!(sample_nodes(&checker), (32 * 2 * 128, 32));
+        // Fewer rows than samples: each lattice row inside once or more,
+        // never the last (y = height) nor the first.
+        let short = Grid::from_fn(64, 4, |x, y| (x + y) % 2 == 0).unwrap();
+        let (n, samples) = sample_nodes(&short);
+        assert_eq!(samples, 4);
+        assert_eq!(n, 3 * 2 * 64, "rows 1, 2 and 3, and y = 4 skipped");
+        // A solid grid: nothing inside it.
+        let solid = Grid::from_fn(300, 300, |_, _| true).unwrap();
+        assert_eq!(sample_nodes(&solid), (0, 32));
+    }
 
     #[test]
     fn a_large_sweep_grows_its_buffers_to_the_exact_count() {

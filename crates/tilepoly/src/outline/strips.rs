@@ -143,16 +143,7 @@ fn plan(grid: &Grid, four: bool, sizes: (u64, u64), ends: &mut Vec<u32>) -> u64 
     let nwords = w as usize / 64 + 1;
     // A first guess from a few rows spread over the grid, so that grids far
     // from the size (caves, a solid map) cost no count of every row.
-    let samples = 32.min(h);
-    let guess: u64 = (0..samples)
-        .map(|j| {
-            let y = 1 + (j as u64 * h as u64 / samples as u64) as u32;
-            if y >= h {
-                return 0;
-            }
-            super::scan::count_row(grid.row(y - 1), grid.row(y), nwords) as u64
-        })
-        .sum();
+    let (guess, samples) = super::scan::sample_nodes(grid);
     if samples > 0 && guess * (h as u64 / samples as u64) < min_nodes / 2 {
         return 0;
     }

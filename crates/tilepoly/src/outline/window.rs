@@ -22,7 +22,7 @@
 //! in the same order.
 
 use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
-use super::scan::{count_row, Trace, NONE};
+use super::scan::{sample_nodes, Trace, NONE};
 use crate::{Grid, Outlines, Point};
 
 /// A band ends once it holds this many nodes (12 bytes each: about 0.8 MB,
@@ -233,27 +233,14 @@ pub(crate) fn pays(grid: &Grid) -> bool {
 }
 
 /// Whether `grid` looks to have more nodes than cells, from a count of
-/// [`SAMPLES`] lattice rows spread over it. There the plain walk does as
+/// a few lattice rows spread over it ([`sample_nodes`]). There the plain walk does as
 /// well or better: rings are small and meet few rows (a checkerboard's
 /// take two), so its steps hit the cache anyway, and the bands' bookkeeping
 /// only costs (a 4096² checkerboard measured 20–28 % slower in windows).
 fn dense(grid: &Grid) -> bool {
-    let (w, h) = (grid.width(), grid.height());
-    let nwords = w as usize / 64 + 1;
-    let n: u64 = (0..SAMPLES.min(h))
-        .map(|j| {
-            let y = 1 + (j as u64 * h as u64 / SAMPLES.min(h) as u64) as u32;
-            if y >= h {
-                return 0;
-            }
-            count_row(grid.row(y - 1), grid.row(y), nwords) as u64
-        })
-        .sum();
-    n > SAMPLES.min(h) as u64 * w as u64
+    let (n, samples) = sample_nodes(grid);
+    n > samples as u64 * grid.width() as u64
 }
-
-/// Rows counted by [`dense`].
-const SAMPLES: u32 = 32;
 
 /// The nodes a window walk sees: node `base + i` at `i` of `pos`, `next`
 /// and `pinch` (bit i; `base` a multiple of 64), and the hole candidates
