@@ -132,7 +132,7 @@ pub(crate) fn outlines<const FOUR: bool>(
     };
     // Most grids too small in nodes to band (a 4096² platformer's 160,568)
     // are told so by a look at a few rows, before a count of every row
-    // that would be thrown away (about 0.7 ms there, an eighth of its trace).
+    // that would be thrown away (0.7-1.3 ms there, of a 4-6 ms trace).
     // (Not in tests, whose grids of a few nodes band on purpose, and whose
     // small ones the sample may miss.)
     let (guess, samples) = sample_nodes(grid);

@@ -475,13 +475,11 @@ mod tests {
 
     #[test]
     fn a_sample_counts_rows_spread_over_the_grid() {
-        // Rows alike: every sampled row makes 2 nodes per solid run (its
-        // top and bottom rows 4 more, but y = 0 is never sampled and the
-        // last sampled row is inside), so the sample is exact per row.
+        // Vertical bars from cell row 1 to 510: lattice rows 1 and 511 hold
+        // their corners. The samples are rows 1 + 16j: row 1 is one (the
+        // bars' top corners), the others cross the bars' straight sides,
+        // which make no node, and row 511 is not one.
         let bars = Grid::from_fn(256, 512, |x, y| x % 8 < 3 && y > 0 && y < 511).unwrap();
-        // Rows 1 and 511 hold the bars' tops and bottoms; samples are
-        // rows 1 + 16j: row 1 is one of them (the bars' top corners), the
-        // others lie inside the bars, which make no node there.
         let (n, samples) = sample_nodes(&bars);
         assert_eq!(samples, SAMPLES);
         assert_eq!(n, count_row(bars.row(0), bars.row(1), 256 / 64 + 1) as u64);
