@@ -28,7 +28,7 @@
 //!    into place.
 
 use super::assemble::{group_by_polygon, ring_of, Rings, VISITED};
-use super::scan::{count_row, sample_nodes, sweep_row, table_pays, BandLinks, Ctx, NONE};
+use super::scan::{count_row, guess_nodes, sweep_row, table_pays, BandLinks, Ctx, NONE};
 use super::window::{join_walk, walk_top, Sink, View, Walked, Windows, JOINED};
 use crate::{Grid, Outlines, Point};
 
@@ -40,7 +40,7 @@ pub(crate) const MIN_CELLS: u64 = 1 << 18;
 const MAX_BANDS: usize = 256;
 
 /// Nor with fewer nodes than this: as a look at a few rows guesses
-/// ([`sample_nodes`]), then as a count of every row tells.
+/// ([`guess_nodes`]), then as a count of every row tells.
 #[cfg(not(test))]
 const MIN_NODES: u64 = 1 << 18;
 #[cfg(test)]
@@ -135,8 +135,7 @@ pub(crate) fn outlines<const FOUR: bool>(
     // that would be thrown away (0.7-1.3 ms there, of a 4-6 ms trace).
     // (Not in tests, whose grids of a few nodes band on purpose, and whose
     // small ones the sample may miss.)
-    let (guess, samples) = sample_nodes(grid);
-    if !cfg!(test) && samples > 0 && guess * (h as u64 / samples as u64) < MIN_NODES {
+    if !cfg!(test) && guess_nodes(grid) < MIN_NODES {
         return false;
     }
     // 1. Nodes per lattice row (none between equal cell rows), and the bands.

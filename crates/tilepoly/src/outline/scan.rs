@@ -294,6 +294,16 @@ pub(crate) fn sample_nodes(grid: &Grid) -> (u64, u32) {
     (n, samples)
 }
 
+/// [`sample_nodes`] scaled up to the whole grid, each sampled row standing
+/// for `height / samples` rows (0 for a grid without rows).
+pub(crate) fn guess_nodes(grid: &Grid) -> u64 {
+    let (n, samples) = sample_nodes(grid);
+    if samples == 0 {
+        return 0;
+    }
+    n * (grid.height() as u64 / samples as u64)
+}
+
 /// The sweep's state within one lattice row, borrowed from [`Trace`] or a band.
 pub(crate) struct Ctx<'a> {
     pub y: u32,

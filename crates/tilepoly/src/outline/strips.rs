@@ -143,8 +143,7 @@ fn plan(grid: &Grid, four: bool, sizes: (u64, u64), ends: &mut Vec<u32>) -> u64 
     let nwords = w as usize / 64 + 1;
     // A first guess from a few rows spread over the grid, so that grids far
     // from the size (caves, a solid map) cost no count of every row.
-    let (guess, samples) = super::scan::sample_nodes(grid);
-    if samples > 0 && guess * (h as u64 / samples as u64) < min_nodes / 2 {
+    if super::scan::guess_nodes(grid) < min_nodes / 2 {
         return 0;
     }
     let zero = vec![0u64; grid.words_per_row()];
